@@ -1,0 +1,9 @@
+# gsph_core: all physics. Links no gRPC or protobuf, so it cannot include them.
+file(GLOB_RECURSE GSPH_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+add_library(gsph_core STATIC ${GSPH_CORE_SOURCES})
+target_include_directories(gsph_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(gsph_core
+  PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX
+  PRIVATE hdf5::hdf5 hdf5::hdf5_cpp spdlog::spdlog)
+target_compile_options(gsph_core PRIVATE $<$<CONFIG:Release>:-O3>)
+set_target_properties(gsph_core PROPERTIES POSITION_INDEPENDENT_CODE ON)

@@ -1,0 +1,33 @@
+// A run request in core types: scene and its parameters, scheme and its options, numerics.
+// The service converts its protobuf JobSpec into this; validation happens in buildSetup().
+#pragma once
+#include <string>
+
+#include "gsph/parameters.hpp"
+#include "gsph/schemes/scheme_options.hpp"
+
+namespace gsph {
+
+struct RunSpec {
+  std::string scene = "sound_wave";
+  int dimension = 0;  // 0: the scene's default
+  ParameterValues sceneParameters;
+  Method method = Method::GodunovSPH;
+  Interpolation interpolation = Interpolation::Auto;
+  InterfacePressure interfacePressure = InterfacePressure::Riemann;
+  bool artificialViscosity = false;
+  double kappa = 3.0;            // kernel truncation, in h
+  double cfl = 0.3;              // C_cfl
+  double tEnd = 1.0;             // end time
+  double outputInterval = 0.0;   // 0: only the final state
+  bool allowUnstable = false;    // run even if no interpolation is stable for these parameters
+};
+
+// Allowed ranges of the numerical fields (documented with the field names used in specs).
+struct NumericLimits {
+  static constexpr double kappaMin = 2.0, kappaMax = 8.0;
+  static constexpr double cflMin = 1e-3, cflMax = 1.0;
+  static constexpr double tEndMin = 1e-12, tEndMax = 1e9;
+};
+
+}  // namespace gsph

@@ -1,0 +1,47 @@
+// Scenes: named initial conditions, each declaring its dimensions and parameters; one table
+// lists them (scene_table.cpp). A scene builds a SimulationSetup for the requested dimension.
+#pragma once
+#include <functional>
+#include <string_view>
+#include <variant>
+#include <vector>
+
+#include "gsph/parameters.hpp"
+#include "gsph/run_spec.hpp"
+#include "gsph/simulation.hpp"
+
+namespace gsph {
+
+using AnySetup = std::variant<SimulationSetup<1>, SimulationSetup<2>, SimulationSetup<3>>;
+
+struct SceneInfo {
+  std::string_view name;
+  std::string_view doc;
+  std::vector<int> dimensions;  // allowed; the first is the default
+  std::vector<ParameterInfo> parameters;
+  double defaultTEnd;
+};
+
+struct SceneEntry {
+  SceneInfo info;
+  // Number of particles the scene would create (for limits, without building).
+  std::function<std::size_t(const ParameterValues&, int dimension)> particleCount;
+  // Builds the setup; parameters are already validated against info.parameters.
+  std::function<AnySetup(const RunSpec&, const ParameterValues&, int dimension)> build;
+};
+
+const std::vector<SceneEntry>& sceneTable();
+const SceneEntry& findScene(std::string_view name);  // throws InvalidArgument("scene", ...)
+
+// Validates every field of the spec (naming field and range) and builds the setup.
+AnySetup buildSetup(const RunSpec& spec);
+// Particle count the spec would create, after validation of the scene fields.
+std::size_t particleCount(const RunSpec& spec);
+
+// Scene helpers shared by the scene files.
+template <int D>
+SchemeOptions schemeFromSpec(const RunSpec& spec, double dx);
+// SPH density sum at a site of the unperturbed periodic lattice of spacing dx, mass m.
+double latticeDensity(int dimension, double dx, double mass, double h, double kappa);
+
+}  // namespace gsph

@@ -1,0 +1,13 @@
+// The scenes of the table (physics.md §9 and the stability checks).
+#pragma once
+#include "gsph/scenes/scene.hpp"
+
+namespace gsph {
+
+SceneEntry soundWaveScene();        // 1-D sound wave under negative (or positive) pressure
+SceneEntry perturbedLatticeScene();  // periodic lattice with tiny random displacements, 1-3-D
+
+// Linear acoustic solution of the sound_wave scene: rho(x, t) / rho_bar - 1.
+double soundWaveRelativeDensity(const ParameterValues& params, double x, double t);
+
+}  // namespace gsph

@@ -1,0 +1,107 @@
+// Pure pair mathematics of Godunov SPH: the interpolants of V = 1/rho along the pair axis and
+// V^2_ij = <V(s)^2>, the mean over a 1-D Gaussian of variance h^2/4 centred on the pair
+// midpoint (physics.md §3; seed eqs. 3-6; I02 eqs. 2.29-2.35). Particle i sits at s = +ds/2,
+// j at s = -ds/2. Gaussian moments: <s^2q> = (2q-1)!! (h^2/4)^q, odd moments vanish.
+#pragma once
+#include <array>
+
+namespace gsph {
+
+enum class Interpolation { Linear, Cubic, Quintic, Auto };
+
+// V and its first two derivatives along e_ij at one particle (physics.md §2).
+struct AxisState {
+  double V = 0, dV = 0, d2V = 0;
+};
+
+// Polynomial V(s) = sum_k a[k] s^k, highest degree 5.
+using AxisPolynomial = std::array<double, 6>;
+
+// Linear: V = C s + D (seed eq. 4, 6).
+inline AxisPolynomial linearInterpolant(double Vi, double Vj, double ds) {
+  return {0.5 * (Vi + Vj), (Vi - Vj) / ds, 0, 0, 0, 0};
+}
+
+// Cubic Hermite through V, V' at both ends.
+inline AxisPolynomial cubicInterpolant(const AxisState& i, const AxisState& j, double ds) {
+  const double dV = i.V - j.V, sV = i.V + j.V, ddV = i.dV - j.dV, sdV = i.dV + j.dV;
+  const double A = -2.0 * dV / (ds * ds * ds) + sdV / (ds * ds);
+  const double B = ddV / (2.0 * ds);
+  const double C = 1.5 * dV / ds - 0.25 * sdV;
+  const double D = 0.5 * sV - 0.125 * ddV * ds;
+  return {D, C, B, A, 0, 0};
+}
+
+// Quintic Hermite through V, V', V'' at both ends.
+inline AxisPolynomial quinticInterpolant(const AxisState& i, const AxisState& j, double ds) {
+  const double dV = i.V - j.V, sV = i.V + j.V, ddV = i.dV - j.dV, sdV = i.dV + j.dV;
+  const double dd2V = i.d2V - j.d2V, sd2V = i.d2V + j.d2V;
+  const double ds2 = ds * ds, ds3 = ds2 * ds, ds4 = ds3 * ds, ds5 = ds4 * ds;
+  const double A = 6.0 * dV / ds5 - 3.0 * sdV / ds4 + 0.5 * dd2V / ds3;
+  const double B = -0.5 * ddV / ds3 + 0.25 * sd2V / ds2;
+  const double C = -5.0 * dV / ds3 + 2.5 * sdV / ds2 - 0.25 * dd2V / ds;
+  const double D = 0.75 * ddV / ds - 0.125 * sd2V;
+  const double E = 1.875 * dV / ds - 0.4375 * sdV + dd2V * ds / 32.0;
+  const double F = 0.5 * sV - 5.0 * ddV * ds / 32.0 + sd2V * ds2 / 64.0;
+  return {F, E, D, C, B, A};
+}
+
+// Gaussian moment <s^n> for variance sigma2 = h^2/4.
+inline double gaussianMoment(int n, double sigma2) {
+  if (n % 2) return 0.0;
+  double m = 1.0;
+  for (int q = 1; q <= n / 2; ++q) m *= (2 * q - 1) * sigma2;
+  return m;
+}
+
+// Generic <V(s)^2> and <s V(s)^2> for any polynomial (reference for the closed forms).
+inline double meanSquare(const AxisPolynomial& a, double h) {
+  const double s2 = 0.25 * h * h;
+  double sum = 0;
+  for (int k = 0; k < 6; ++k)
+    for (int l = 0; l < 6; ++l) sum += a[k] * a[l] * gaussianMoment(k + l, s2);
+  return sum;
+}
+inline double firstMomentOfSquare(const AxisPolynomial& a, double h) {
+  const double s2 = 0.25 * h * h;
+  double sum = 0;
+  for (int k = 0; k < 6; ++k)
+    for (int l = 0; l < 6; ++l) sum += a[k] * a[l] * gaussianMoment(k + l + 1, s2);
+  return sum;
+}
+
+// Closed forms of physics.md §3.
+inline double V2Linear(double Vi, double Vj, double ds, double h) {
+  const double C = (Vi - Vj) / ds, D = 0.5 * (Vi + Vj);
+  return 0.25 * C * C * h * h + D * D;  // seed eq. 5
+}
+
+inline double V2Cubic(const AxisState& i, const AxisState& j, double ds, double h) {
+  const AxisPolynomial p = cubicInterpolant(i, j, ds);
+  const double D = p[0], C = p[1], B = p[2], A = p[3];
+  const double h2 = h * h, h4 = h2 * h2, h6 = h4 * h2;
+  return (15.0 / 64.0) * h6 * A * A + (3.0 / 16.0) * h4 * (2 * A * C + B * B) + 0.25 * h2 * (2 * B * D + C * C) + D * D;
+}
+
+inline double V2Quintic(const AxisState& i, const AxisState& j, double ds, double h) {
+  const AxisPolynomial p = quinticInterpolant(i, j, ds);
+  const double F = p[0], E = p[1], D = p[2], C = p[3], B = p[4], A = p[5];
+  const double h2 = h * h, h4 = h2 * h2, h6 = h4 * h2, h8 = h4 * h4, h10 = h8 * h2;
+  return (945.0 / 1024.0) * h10 * A * A + (105.0 / 256.0) * h8 * (2 * A * C + B * B) +
+         (15.0 / 64.0) * h6 * (2 * A * E + 2 * B * D + C * C) + (3.0 / 16.0) * h4 * (2 * B * F + 2 * C * E + D * D) +
+         0.25 * h2 * (2 * D * F + E * E) + F * F;
+}
+
+// V^2_ij for a concrete interpolation (Auto must be resolved by the caller).
+inline double V2ij(Interpolation interp, const AxisState& i, const AxisState& j, double ds, double h) {
+  switch (interp) {
+    case Interpolation::Cubic: return V2Cubic(i, j, ds, h);
+    case Interpolation::Quintic: return V2Quintic(i, j, ds, h);
+    default: return V2Linear(i.V, j.V, ds, h);
+  }
+}
+
+// Interface position s* = <s V^2> / V^2 (physics.md §3), for second-order states and S*.
+inline double interfacePosition(const AxisPolynomial& a, double h) { return firstMomentOfSquare(a, h) / meanSquare(a, h); }
+
+}  // namespace gsph

@@ -1,0 +1,109 @@
+// Pure pair functions of the equations of motion. Each returns the acceleration of particle i
+// due to j per unit mass m_j, from the two particles' states and x_ij = x_i - x_j only.
+//   Godunov SPH (physics.md §3; seed eq. 2):   -2 P*_ij V2_ij(h) grad_i W(x_ij, sqrt(2) h)
+//   Standard SPH (§7):  -(P_i/rho_i^2 + P_j/rho_j^2 + AS_ij + Pi_ij) grad_i W(x_ij, h)
+// Antisymmetry: f(i, j, x_ij) = -f(j, i, x_ji) (checked in the tests).
+#pragma once
+#include <cmath>
+
+#include "gsph/eos/linear_eos.hpp"
+#include "gsph/kernel/gaussian.hpp"
+#include "gsph/riemann/riemann_solver.hpp"
+#include "gsph/schemes/godunov_pair.hpp"
+#include "gsph/schemes/scheme_options.hpp"
+
+namespace gsph {
+
+template <int D>
+struct PairParticle {
+  Vec<D> v;
+  double rho, P;
+  Vec<D> gradV;  // grad(1/rho)
+  Mat<D> hessV;  // grad grad(1/rho)
+};
+
+// P*_ij with left state j and right state i along e_ij (physics.md §4).
+template <int D>
+double interfacePressure(InterfacePressure kind, const PairParticle<D>& i, const PairParticle<D>& j,
+                         const Vec<D>& e, const LinearEos& eos) {
+  if (kind == InterfacePressure::Mean) return 0.5 * (i.P + j.P);
+  const RiemannSolution s = solveRiemann({j.rho, j.v.dot(e)}, {i.rho, i.v.dot(e)}, eos.Cs);
+  return eos.pressure(s.rho);
+}
+
+// Interpolation for a pair: fixed, or from the sign of the pair pressure for Auto (§3).
+inline Interpolation resolveInterpolation(const SchemeOptions& o, double pairPressure) {
+  if (o.interpolation != Interpolation::Auto) return o.interpolation;
+  return pairPressure > 0.0 ? o.autoRule.positive : o.autoRule.nonPositive;
+}
+
+struct GodunovPairDetail {
+  double Pstar, V2;
+  Interpolation used;
+};
+
+// Godunov SPH pair term. kernel2 is W(., sqrt(2) h); h the smoothing length of V2_ij(h).
+template <int D>
+Vec<D> godunovPairAcceleration(const PairParticle<D>& i, const PairParticle<D>& j, const Vec<D>& xij,
+                               const GaussianKernel<D>& kernel2, double h, const SchemeOptions& o,
+                               const LinearEos& eos, GodunovPairDetail* detail = nullptr) {
+  const double r2 = xij.squaredNorm();
+  const double ds = std::sqrt(r2);
+  const Vec<D> e = xij / ds;
+  const double Pstar = interfacePressure<D>(o.interfacePressure, i, j, e, eos);
+  // The sign that selects the interpolation is that of the pressure the pair exerts, P*
+  // (equal to P_i + P_j's sign for P* = mean, the case of the stability analysis).
+  Interpolation interp = resolveInterpolation(o, Pstar);
+  const double Vi = 1.0 / i.rho, Vj = 1.0 / j.rho;
+  double V2;
+  if (interp == Interpolation::Linear) {
+    V2 = V2Linear(Vi, Vj, ds, h);
+  } else {
+    AxisState si{Vi, e.dot(i.gradV), 0.0}, sj{Vj, e.dot(j.gradV), 0.0};
+    if (interp == Interpolation::Quintic) {
+      si.d2V = e.dot(i.hessV * e);
+      sj.d2V = e.dot(j.hessV * e);
+    }
+    V2 = V2ij(interp, si, sj, ds, h);
+    if (o.interpolation == Interpolation::Auto && o.autoSafeguard) {
+      const double rhoBar = 0.5 * (i.rho + j.rho);
+      if (V2 > 10.0 / (rhoBar * rhoBar)) {  // safeguard of §3
+        V2 = V2Linear(Vi, Vj, ds, h);
+        interp = Interpolation::Linear;
+      }
+    }
+  }
+  if (detail) *detail = {Pstar, V2, interp};
+  return (-2.0 * Pstar * V2 * kernel2.gradFactor(r2)) * xij;
+}
+
+// Monaghan artificial viscosity Pi_ij (Monaghan 1992), zero for receding pairs.
+template <int D>
+double artificialViscosity(const PairParticle<D>& i, const PairParticle<D>& j, const Vec<D>& xij, double h,
+                           double Cs, double alpha, double beta) {
+  const double vr = (i.v - j.v).dot(xij);
+  if (vr >= 0.0) return 0.0;
+  const double mu = h * vr / (xij.squaredNorm() + 0.01 * h * h);
+  return (-alpha * Cs * mu + beta * mu * mu) / (0.5 * (i.rho + j.rho));
+}
+
+// Fluid artificial stress R = eps |P|/rho^2 for P < 0, else 0 (Monaghan 2000; §7).
+inline double artificialStressR(double P, double rho, double eps) { return P < 0.0 ? eps * (-P) / (rho * rho) : 0.0; }
+
+template <int D>
+Vec<D> standardPairAcceleration(const PairParticle<D>& i, const PairParticle<D>& j, const Vec<D>& xij,
+                                const GaussianKernel<D>& kernel, const SchemeOptions& o, const LinearEos& eos) {
+  const double r2 = xij.squaredNorm();
+  double factor = i.P / (i.rho * i.rho) + j.P / (j.rho * j.rho);
+  if (o.method == Method::ArtificialStressSPH) {
+    const double Ri = artificialStressR(i.P, i.rho, o.artificialStressEpsilon);
+    const double Rj = artificialStressR(j.P, j.rho, o.artificialStressEpsilon);
+    const double f = kernel.W(r2) / kernel.W(o.initialSpacing * o.initialSpacing);
+    factor += std::pow(f, o.artificialStressExponent) * (Ri + Rj);
+  }
+  if (o.artificialViscosity)
+    factor += artificialViscosity<D>(i, j, xij, kernel.h(), eos.Cs, o.viscosityAlpha, o.viscosityBeta);
+  return (-factor * kernel.gradFactor(r2)) * xij;
+}
+
+}  // namespace gsph

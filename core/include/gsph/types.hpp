@@ -1,0 +1,17 @@
+// Basic fixed-size types shared by every module; D is the number of space dimensions.
+#pragma once
+#include <Eigen/Core>
+#include <array>
+#include <cstdint>
+
+namespace gsph {
+
+template <int D>
+using Vec = Eigen::Matrix<double, D, 1>;
+template <int D>
+using Mat = Eigen::Matrix<double, D, D>;
+
+inline constexpr int kMinDimension = 1;
+inline constexpr int kMaxDimension = 3;
+
+}  // namespace gsph

@@ -1,0 +1,142 @@
+// Cell-list neighbour search (see neighbors/neighbor_list.hpp).
+#include "gsph/neighbors/neighbor_list.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace gsph {
+
+namespace {
+
+template <int D>
+struct Grid {
+  std::array<int, D> n{};
+  Vec<D> origin, cell;
+  std::array<bool, D> periodic{};
+
+  std::array<int, D> coords(const Vec<D>& x) const {
+    std::array<int, D> c{};
+    for (int k = 0; k < D; ++k) {
+      int ck = static_cast<int>(std::floor((x[k] - origin[k]) / cell[k]));
+      c[k] = std::clamp(ck, 0, n[k] - 1);
+    }
+    return c;
+  }
+  std::size_t flat(const std::array<int, D>& c) const {
+    std::size_t f = 0;
+    for (int k = D - 1; k >= 0; --k) f = f * n[k] + c[k];
+    return f;
+  }
+  std::size_t count() const {
+    std::size_t c = 1;
+    for (int k = 0; k < D; ++k) c *= n[k];
+    return c;
+  }
+};
+
+// Distinct neighbouring cell indices along one axis (deduplicated when the axis has < 3 cells).
+inline int axisNeighbors(int c, int n, bool periodic, std::array<int, 3>& out) {
+  int m = 0;
+  for (int o = -1; o <= 1; ++o) {
+    int cc = c + o;
+    if (periodic) cc = (cc % n + n) % n;
+    else if (cc < 0 || cc >= n) continue;
+    bool seen = false;
+    for (int q = 0; q < m; ++q) seen = seen || out[q] == cc;
+    if (!seen) out[m++] = cc;
+  }
+  for (int a = 1; a < m; ++a)  // insertion sort of at most 3 entries: a fixed visiting order
+    for (int b = a; b > 0 && out[b - 1] > out[b]; --b) std::swap(out[b - 1], out[b]);
+  return m;
+}
+
+template <int D, class F>
+void forEachCandidate(const Grid<D>& g, const std::array<int, D>& c, const std::vector<std::uint32_t>& cellStart,
+                      const std::vector<std::uint32_t>& cellParticles, F&& f) {
+  std::array<std::array<int, 3>, D> nb{};
+  std::array<int, D> nn{};
+  for (int k = 0; k < D; ++k) nn[k] = axisNeighbors(c[k], g.n[k], g.periodic[k], nb[k]);
+  std::array<int, D> idx{};
+  while (true) {
+    std::array<int, D> cc{};
+    for (int k = 0; k < D; ++k) cc[k] = nb[k][idx[k]];
+    const std::size_t cell = g.flat(cc);
+    for (std::uint32_t p = cellStart[cell]; p < cellStart[cell + 1]; ++p) f(cellParticles[p]);
+    int k = 0;
+    while (k < D && ++idx[k] == nn[k]) idx[k++] = 0;
+    if (k == D) break;
+  }
+}
+
+}  // namespace
+
+template <int D>
+void NeighborList<D>::build(std::span<const Vec<D>> x, const Box<D>& box, double cutoff) {
+  const std::size_t N = x.size();
+  Grid<D> g;
+  g.periodic = box.periodic;
+  for (int k = 0; k < D; ++k) {
+    double lo = box.lower[k], hi = box.lower[k] + box.length[k];
+    if (!box.periodic[k]) {
+      for (const auto& p : x) lo = std::min(lo, p[k]), hi = std::max(hi, p[k]);
+    }
+    const double extent = std::max(hi - lo, cutoff);
+    g.n[k] = std::max(1, static_cast<int>(std::floor(extent / cutoff)));
+    g.n[k] = std::min(g.n[k], 1 << 20);
+    g.origin[k] = lo;
+    g.cell[k] = extent / g.n[k];
+  }
+  const std::size_t nCells = g.count();
+  cellOf_.resize(N);
+  cellStart_.assign(nCells + 1, 0);
+  for (std::size_t i = 0; i < N; ++i) {
+    cellOf_[i] = static_cast<std::uint32_t>(g.flat(g.coords(x[i])));
+    ++cellStart_[cellOf_[i] + 1];
+  }
+  for (std::size_t c = 0; c < nCells; ++c) cellStart_[c + 1] += cellStart_[c];
+  cellParticles_.resize(N);
+  {
+    std::vector<std::uint32_t> fill(cellStart_.begin(), cellStart_.end() - 1);
+    for (std::size_t i = 0; i < N; ++i) cellParticles_[fill[cellOf_[i]]++] = static_cast<std::uint32_t>(i);
+  }
+  const double rc2 = cutoff * cutoff;
+  offsets_.assign(N + 1, 0);
+  // Pass 1: count; pass 2: fill. Each particle's gather is sequential, hence deterministic.
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < N; ++i) {
+    std::uint64_t count = 0;
+    forEachCandidate<D>(g, g.coords(x[i]), cellStart_, cellParticles_, [&](std::uint32_t j) {
+      if (j != i && box.minimumImage(x[i] - x[j]).squaredNorm() <= rc2) ++count;
+    });
+    offsets_[i + 1] = count;
+  }
+  for (std::size_t i = 0; i < N; ++i) offsets_[i + 1] += offsets_[i];
+  indices_.resize(offsets_[N]);
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < N; ++i) {
+    std::uint64_t at = offsets_[i];
+    forEachCandidate<D>(g, g.coords(x[i]), cellStart_, cellParticles_, [&](std::uint32_t j) {
+      if (j != i && box.minimumImage(x[i] - x[j]).squaredNorm() <= rc2) indices_[at++] = j;
+    });
+  }
+}
+
+template <int D>
+std::vector<std::vector<std::uint32_t>> bruteForceNeighbors(std::span<const Vec<D>> x, const Box<D>& box,
+                                                            double cutoff) {
+  std::vector<std::vector<std::uint32_t>> out(x.size());
+  for (std::size_t i = 0; i < x.size(); ++i)
+    for (std::size_t j = 0; j < x.size(); ++j)
+      if (j != i && box.minimumImage(x[i] - x[j]).squaredNorm() <= cutoff * cutoff)
+        out[i].push_back(static_cast<std::uint32_t>(j));
+  return out;
+}
+
+template class NeighborList<1>;
+template class NeighborList<2>;
+template class NeighborList<3>;
+template std::vector<std::vector<std::uint32_t>> bruteForceNeighbors<1>(std::span<const Vec<1>>, const Box<1>&, double);
+template std::vector<std::vector<std::uint32_t>> bruteForceNeighbors<2>(std::span<const Vec<2>>, const Box<2>&, double);
+template std::vector<std::vector<std::uint32_t>> bruteForceNeighbors<3>(std::span<const Vec<3>>, const Box<3>&, double);
+
+}  // namespace gsph

@@ -1,0 +1,98 @@
+// Spec validation shared by every scene and the scene table lookup.
+#include <cmath>
+
+#include "gsph/errors.hpp"
+#include "gsph/kernel/gaussian.hpp"
+#include "gsph/scenes/scene.hpp"
+
+namespace gsph {
+
+const SceneEntry& findScene(std::string_view name) {
+  for (const auto& s : sceneTable())
+    if (s.info.name == name) return s;
+  std::string allowed;
+  for (const auto& s : sceneTable()) allowed += (allowed.empty() ? "" : ", ") + std::string(s.info.name);
+  throw InvalidArgument("scene", "unknown scene '" + std::string(name) + "'; allowed: " + allowed);
+}
+
+namespace {
+int resolveDimension(const SceneEntry& scene, int requested) {
+  if (requested == 0) return scene.info.dimensions.front();
+  for (int d : scene.info.dimensions)
+    if (d == requested) return d;
+  std::string allowed;
+  for (int d : scene.info.dimensions) allowed += (allowed.empty() ? "" : ", ") + std::to_string(d);
+  throw InvalidArgument("dimension", "scene " + std::string(scene.info.name) + " runs in dimension " + allowed +
+                                         ", got " + std::to_string(requested));
+}
+
+void checkNumerics(const RunSpec& spec) {
+  checkRange("kappa", spec.kappa, NumericLimits::kappaMin, NumericLimits::kappaMax);
+  checkRange("cfl", spec.cfl, NumericLimits::cflMin, NumericLimits::cflMax);
+  checkRange("t_end", spec.tEnd, NumericLimits::tEndMin, NumericLimits::tEndMax);
+  checkRange("output_interval", spec.outputInterval, 0.0, NumericLimits::tEndMax);
+}
+
+// Periodic axes must hold at least twice the cut-off (minimum-image convention).
+template <int D>
+void checkBox(const SimulationSetup<D>& s) {
+  const double rc = ForceEvaluator<D>(s.box, s.kernel, s.eos, s.scheme).cutoff();
+  for (int k = 0; k < D; ++k) {
+    if (s.box.periodic[k] && s.box.length[k] < 2.0 * rc) {
+      throw InvalidArgument("scene", "periodic box length " + std::to_string(s.box.length[k]) + " along axis " +
+                                         std::to_string(k) + " is below twice the cut-off " + std::to_string(2 * rc) +
+                                         "; use more particles or a smaller kappa");
+    }
+  }
+  if (!(s.kernel.h > 0)) throw InvalidArgument("h", "smoothing length must be > 0");
+  if (!(s.eos.Cs > 0)) throw InvalidArgument("cs", "sound speed must be > 0");
+}
+}  // namespace
+
+std::size_t particleCount(const RunSpec& spec) {
+  const SceneEntry& scene = findScene(spec.scene);
+  const int d = resolveDimension(scene, spec.dimension);
+  return scene.particleCount(resolveParameters(scene.info.parameters, spec.sceneParameters, "scene_parameters"), d);
+}
+
+AnySetup buildSetup(const RunSpec& spec) {
+  const SceneEntry& scene = findScene(spec.scene);
+  const int d = resolveDimension(scene, spec.dimension);
+  checkNumerics(spec);
+  const ParameterValues params = resolveParameters(scene.info.parameters, spec.sceneParameters, "scene_parameters");
+  AnySetup setup = scene.build(spec, params, d);
+  std::visit([](const auto& s) { checkBox(s); }, setup);
+  return setup;
+}
+
+template <int D>
+SchemeOptions schemeFromSpec(const RunSpec& spec, double dx) {
+  SchemeOptions o;
+  o.method = spec.method;
+  o.interpolation = spec.interpolation;
+  o.interfacePressure = spec.interfacePressure;
+  o.artificialViscosity = spec.artificialViscosity;
+  o.autoRule = paperSignRule(D);
+  o.initialSpacing = dx;
+  return o;
+}
+template SchemeOptions schemeFromSpec<1>(const RunSpec&, double);
+template SchemeOptions schemeFromSpec<2>(const RunSpec&, double);
+template SchemeOptions schemeFromSpec<3>(const RunSpec&, double);
+
+double latticeDensity(int dimension, double dx, double mass, double h, double kappa) {
+  // Direct sum over lattice sites within kappa h (separable Gaussian, truncated radially).
+  const int n = static_cast<int>(std::ceil(kappa * h / dx)) + 1;
+  const double norm = std::pow(h * std::sqrt(M_PI), -dimension);
+  double sum = 0;
+  const int ny = dimension >= 2 ? n : 0, nz = dimension >= 3 ? n : 0;
+  for (int a = -n; a <= n; ++a)
+    for (int b = -ny; b <= ny; ++b)
+      for (int c = -nz; c <= nz; ++c) {
+        const double r2 = dx * dx * (a * a + b * b + c * c);
+        if (r2 <= kappa * kappa * h * h) sum += std::exp(-r2 / (h * h));
+      }
+  return mass * norm * sum;
+}
+
+}  // namespace gsph

@@ -1,0 +1,49 @@
+// Name tables of the schemes (see schemes/scheme_options.hpp).
+#include "gsph/schemes/scheme_options.hpp"
+
+namespace gsph {
+
+const std::vector<NamedMethod>& methodTable() {
+  static const std::vector<NamedMethod> table = {
+      {"standard", Method::StandardSPH, "standard SPH: pressure terms P/rho^2 with grad W(h) (tensile-unstable at P<0)"},
+      {"standard_as", Method::ArtificialStressSPH, "standard SPH with Monaghan (2000) artificial stress"},
+      {"godunov", Method::GodunovSPH, "Godunov SPH (Inutsuka 2002): interface pressure P*, V^2_ij, grad W(sqrt(2) h)"},
+  };
+  return table;
+}
+
+const std::vector<NamedInterpolation>& interpolationTable() {
+  static const std::vector<NamedInterpolation> table = {
+      {"linear", Interpolation::Linear, "1/rho linear along the pair axis (seed eq. 4-6)"},
+      {"cubic", Interpolation::Cubic, "cubic Hermite spline of 1/rho through V and V'"},
+      {"quintic", Interpolation::Quintic, "quintic Hermite spline through V, V', V''"},
+      {"auto", Interpolation::Auto, "per pair from the sign of P* and the dimension (stability table)"},
+  };
+  return table;
+}
+
+const std::vector<NamedInterfacePressure>& interfacePressureTable() {
+  static const std::vector<NamedInterfacePressure> table = {
+      {"mean", InterfacePressure::Mean, "P* = (P_i + P_j)/2"},
+      {"riemann", InterfacePressure::Riemann, "exact Riemann solver for P = Cs^2 (rho - rho0)"},
+  };
+  return table;
+}
+
+std::string_view toString(Method m) {
+  for (const auto& e : methodTable())
+    if (e.method == m) return e.name;
+  return "?";
+}
+std::string_view toString(Interpolation i) {
+  for (const auto& e : interpolationTable())
+    if (e.interpolation == i) return e.name;
+  return "?";
+}
+std::string_view toString(InterfacePressure p) {
+  for (const auto& e : interfacePressureTable())
+    if (e.value == p) return e.name;
+  return "?";
+}
+
+}  // namespace gsph

@@ -1,0 +1,103 @@
+// Kick-drift-kick leapfrog (physics.md §8) and the run loop.
+#include "gsph/simulation.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace gsph {
+
+template <int D>
+Simulation<D>::Simulation(SimulationSetup<D> setup)
+    : setup_(std::move(setup)), p_(setup_.particles),
+      forces_(setup_.box, setup_.kernel, setup_.eos, setup_.scheme), time_(setup_.time), step_(setup_.step) {
+  p_.resizeDerived();
+  for (auto& x : p_.x) setup_.box.wrap(x);
+  stats_ = forces_.evaluate(p_);
+  if (setup_.restartAcceleration.size() == p_.size()) p_.a = setup_.restartAcceleration;
+  if (setup_.restartMaxDivV >= 0) stats_.maxDivV = setup_.restartMaxDivV;
+  setup_.restartAcceleration.clear();
+}
+
+template <int D>
+double Simulation<D>::stableTimeStep() const {
+  const double h = setup_.kernel.h;
+  const double c = setup_.signalSpeed > 0 ? setup_.signalSpeed : setup_.eos.Cs;
+  return setup_.cfl * h / (c + h * stats_.maxDivV);  // §8
+}
+
+template <int D>
+StepReport Simulation<D>::advance(double maxDt) {
+  const double dt = std::min(stableTimeStep(), maxDt);
+  const std::size_t N = p_.size();
+  for (std::size_t i = 0; i < N; ++i) {
+    if (p_.isFixed(i)) continue;
+    p_.v[i] += (0.5 * dt) * p_.a[i];  // kick
+    p_.x[i] += dt * p_.v[i];          // drift
+    setup_.box.wrap(p_.x[i]);
+  }
+  stats_ = forces_.evaluate(p_);
+  for (std::size_t i = 0; i < N; ++i)
+    if (!p_.isFixed(i)) p_.v[i] += (0.5 * dt) * p_.a[i];  // kick
+  time_ += dt;
+  ++step_;
+  return {step_, time_, dt, 0.0, diagnostics()};
+}
+
+template <int D>
+Diagnostics Simulation<D>::diagnostics() const {
+  Diagnostics d;
+  d.minDensity = std::numeric_limits<double>::infinity();
+  d.maxDensity = -d.minDensity;
+  for (std::size_t i = 0; i < p_.size(); ++i) {
+    d.totalMass += p_.m[i];
+    for (int k = 0; k < D; ++k) d.momentum[k] += p_.m[i] * p_.v[i][k];
+    d.kineticEnergy += 0.5 * p_.m[i] * p_.v[i].squaredNorm();
+    d.maxAcceleration = std::max(d.maxAcceleration, p_.a[i].norm());
+    d.minDensity = std::min(d.minDensity, p_.rho[i]);
+    d.maxDensity = std::max(d.maxDensity, p_.rho[i]);
+  }
+  d.minPairDistanceOverDx = stats_.minPairDistance / setup_.dx;
+  d.pairEvaluations = stats_.pairEvaluations;
+  return d;
+}
+
+template <int D>
+std::optional<std::size_t> Simulation<D>::firstNonFinite() const {
+  for (std::size_t i = 0; i < p_.size(); ++i)
+    if (!p_.x[i].allFinite() || !p_.v[i].allFinite() || !std::isfinite(p_.rho[i]) || !p_.a[i].allFinite()) return i;
+  return std::nullopt;
+}
+
+template <int D>
+RunOutcome Simulation<D>::run(double tEnd, double outputInterval, std::stop_token stop, const Observer<D>& observer) {
+  // Output times are k * outputInterval; the step is shortened to land on them and on tEnd.
+  auto nextOutput = [&](double t) {
+    if (!(outputInterval > 0)) return tEnd;
+    const double k = std::floor(t / outputInterval * (1 + 1e-12)) + 1;
+    return std::min(tEnd, k * outputInterval);
+  };
+  const double eps = 1e-12 * std::max(1.0, tEnd);
+  double target = nextOutput(time_);
+  while (time_ < tEnd - eps) {
+    if (stop.stop_requested()) return {RunStatus::Stopped, "stop requested", step_, time_, -1};
+    StepReport r = advance(target - time_);
+    r.tEnd = tEnd;
+    if (target - time_ <= eps) time_ = target;  // remove the round-off of the last step
+    if (auto bad = firstNonFinite()) {
+      return {RunStatus::Failed, "non-finite particle state", step_, time_, p_.id.empty() ? std::int64_t(*bad) : p_.id[*bad]};
+    }
+    r.t = time_;
+    if (observer.onStep) observer.onStep(r);
+    if (time_ >= target - eps) {
+      if (observer.onOutput) observer.onOutput(*this);
+      target = nextOutput(time_);
+    }
+  }
+  return {RunStatus::Completed, "", step_, time_, -1};
+}
+
+template class Simulation<1>;
+template class Simulation<2>;
+template class Simulation<3>;
+
+}  // namespace gsph

@@ -1,0 +1,1 @@
+# Offline programs built on core alone.
