@@ -9,13 +9,19 @@ namespace gsph {
 template <int D>
 Simulation<D>::Simulation(SimulationSetup<D> setup)
     : setup_(std::move(setup)), p_(setup_.particles),
-      forces_(setup_.box, setup_.kernel, setup_.eos, setup_.scheme), time_(setup_.time), step_(setup_.step) {
+      forces_(setup_.box, setup_.kernel, setup_.eos, setup_.scheme,
+              setup_.material ? setup_.material->shearModulus() : 0.0),
+      time_(setup_.time), step_(setup_.step) {
   p_.resizeDerived();
   for (auto& x : p_.x) setup_.box.wrap(x);
   stats_ = forces_.evaluate(p_);
   if (setup_.restartAcceleration.size() == p_.size()) p_.a = setup_.restartAcceleration;
   if (setup_.restartMaxDivV >= 0) stats_.maxDivV = setup_.restartMaxDivV;
   setup_.restartAcceleration.clear();
+  if (p_.isSolid() && setup_.restartStressRate.size() == p_.size()) p_.dSdt = setup_.restartStressRate;
+  if (p_.evolvesDensity() && setup_.restartDensityRate.size() == p_.size()) p_.drhodt = setup_.restartDensityRate;
+  setup_.restartStressRate.clear();
+  setup_.restartDensityRate.clear();
 }
 
 template <int D>
@@ -35,9 +41,31 @@ StepReport Simulation<D>::advance(double maxDt) {
     p_.x[i] += dt * p_.v[i];          // drift
     setup_.box.wrap(p_.x[i]);
   }
+  // Stress and evolved density (§5, §8) are kicked like v: a half step with the old rate; the
+  // force evaluation sees them predicted to the end of the step (old rate over dt), and the
+  // second half step uses the new rate. Clamped particles keep v = 0 but their S and rho
+  // still respond to their moving neighbours, as the clamp's material does.
+  std::vector<Mat<D>> Shalf;
+  std::vector<double> rhoHalf;
+  if (p_.isSolid()) {
+    Shalf.resize(N);
+    for (std::size_t i = 0; i < N; ++i) {
+      Shalf[i] = p_.S[i] + (0.5 * dt) * p_.dSdt[i];
+      p_.S[i] = Shalf[i] + (0.5 * dt) * p_.dSdt[i];
+    }
+  }
+  if (p_.evolvesDensity()) {
+    rhoHalf.resize(N);
+    for (std::size_t i = 0; i < N; ++i) {
+      rhoHalf[i] = p_.rhoEvolved[i] + 0.5 * dt * p_.drhodt[i];
+      p_.rhoEvolved[i] = rhoHalf[i] + 0.5 * dt * p_.drhodt[i];
+    }
+  }
   stats_ = forces_.evaluate(p_);
   for (std::size_t i = 0; i < N; ++i)
     if (!p_.isFixed(i)) p_.v[i] += (0.5 * dt) * p_.a[i];  // kick
+  for (std::size_t i = 0; i < Shalf.size(); ++i) p_.S[i] = Shalf[i] + (0.5 * dt) * p_.dSdt[i];
+  for (std::size_t i = 0; i < rhoHalf.size(); ++i) p_.rhoEvolved[i] = rhoHalf[i] + 0.5 * dt * p_.drhodt[i];
   time_ += dt;
   ++step_;
   return {step_, time_, dt, 0.0, diagnostics()};

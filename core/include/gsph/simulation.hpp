@@ -7,6 +7,7 @@
 #include <stop_token>
 #include <string>
 
+#include "gsph/elastic/material.hpp"
 #include "gsph/schemes/force_evaluator.hpp"
 
 namespace gsph {
@@ -43,6 +44,11 @@ struct SimulationSetup {
   // half-step velocities when forces depend on v), so a checkpoint stores them; empty = fresh start.
   std::vector<Vec<D>> restartAcceleration;
   double restartMaxDivV = -1.0;
+  // Elastic solids (physics.md §5): the material (its shear modulus enters Hooke's law); set
+  // exactly when particles.S is non-empty. Restart also needs the last rates of S and rhoEvolved.
+  std::optional<ElasticMaterial> material;
+  std::vector<Mat<D>> restartStressRate;
+  std::vector<double> restartDensityRate;
 };
 
 enum class RunStatus { Completed, Stopped, Failed };

@@ -17,6 +17,11 @@ ForceEvaluator<D>::ForceEvaluator(const Box<D>& box, KernelParams kernel, Linear
     : box_(box), kernel_(kernel), eos_(eos), scheme_(scheme) {}
 
 template <int D>
+ForceEvaluator<D>::ForceEvaluator(const Box<D>& box, KernelParams kernel, LinearEos eos, SchemeOptions scheme,
+                                  double shearModulus)
+    : box_(box), kernel_(kernel), eos_(eos), scheme_(scheme), shearModulus_(shearModulus) {}
+
+template <int D>
 double ForceEvaluator<D>::cutoff() const {
   const double rc = kernel_.kappa * kernel_.h;
   return scheme_.method == Method::GodunovSPH ? std::sqrt(2.0) * rc : rc;
@@ -41,40 +46,55 @@ bool ForceEvaluator<D>::needsGradient() const {
 
 template <int D>
 void ForceEvaluator<D>::computeDensity(ParticleSet<D>& p) const {
-  const GaussianKernel<D> W(kernel_.h, kernel_.kappa);
   const std::size_t N = p.size();
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < N; ++i) densityAt(p, i, neighbors_.of(i));
+}
+
+// Density of one particle from the given neighbours (those beyond kappa h are skipped).
+template <int D>
+void ForceEvaluator<D>::densityAt(ParticleSet<D>& p, std::size_t i, std::span<const std::uint32_t> nbrs) const {
+  const GaussianKernel<D> W(kernel_.h, kernel_.kappa);
   const bool grad = needsGradient(), hess = needsHessian();
   const double invH2 = 1.0 / (kernel_.h * kernel_.h);
-#pragma omp parallel for schedule(static)
-  for (std::size_t i = 0; i < N; ++i) {
-    // rho_i = sum_j m_j W(x_ij, h), self term included (§1).
-    double rho = p.m[i] * W.W0();
-    Vec<D> gradRho = Vec<D>::Zero();
-    // Hessian with the self term m_i grad grad W(0) = -2 m_i W(0)/h^2 I (§2).
-    Mat<D> hessRho = (-2.0 * invH2 * p.m[i] * W.W0()) * Mat<D>::Identity();
-    for (std::uint32_t j : neighbors_.of(i)) {
-      const Vec<D> r = box_.minimumImage(p.x[i] - p.x[j]);
-      const double r2 = r.squaredNorm();
-      if (r2 > W.cutoff2()) continue;
-      const double mw = p.m[j] * W.W(r2);
-      rho += mw;
-      if (grad) gradRho += (-2.0 * invH2 * mw) * r;  // derivative of the density sum
-      if (hess) hessRho += (4.0 * invH2 * invH2 * mw) * (r * r.transpose()) - (2.0 * invH2 * mw) * Mat<D>::Identity();
-    }
-    p.rho[i] = rho;
-    p.P[i] = eos_.pressure(rho);
-    p.gradV[i] = -gradRho / (rho * rho);
-    p.hessV[i] = hess ? Mat<D>(2.0 * gradRho * gradRho.transpose() / (rho * rho * rho) - hessRho / (rho * rho))
-                      : Mat<D>::Zero();
+  // rho_i = sum_j m_j W(x_ij, h), self term included (§1).
+  double rho = p.m[i] * W.W0();
+  Vec<D> gradRho = Vec<D>::Zero();
+  // Hessian with the self term m_i grad grad W(0) = -2 m_i W(0)/h^2 I (§2).
+  Mat<D> hessRho = (-2.0 * invH2 * p.m[i] * W.W0()) * Mat<D>::Identity();
+  for (std::uint32_t j : nbrs) {
+    const Vec<D> r = box_.minimumImage(p.x[i] - p.x[j]);
+    const double r2 = r.squaredNorm();
+    if (r2 > W.cutoff2()) continue;
+    const double mw = p.m[j] * W.W(r2);
+    rho += mw;
+    if (grad) gradRho += (-2.0 * invH2 * mw) * r;  // derivative of the density sum
+    if (hess) hessRho += (4.0 * invH2 * invH2 * mw) * (r * r.transpose()) - (2.0 * invH2 * mw) * Mat<D>::Identity();
+  }
+  p.rho[i] = rho;
+  p.P[i] = eos_.pressure(rho);
+  p.gradV[i] = -gradRho / (rho * rho);
+  p.hessV[i] = hess ? Mat<D>(2.0 * gradRho * gradRho.transpose() / (rho * rho * rho) - hessRho / (rho * rho))
+                    : Mat<D>::Zero();
+  // Evolved (continuity) density, physics.md §5: rho and P from it; grad V and grad grad V
+  // above stay those of the kernel sum (§2).
+  if (p.evolvesDensity()) {
+    p.rho[i] = p.rhoEvolved[i];
+    p.P[i] = eos_.pressure(p.rhoEvolved[i]);
   }
 }
 
 template <int D>
 ForceStats ForceEvaluator<D>::evaluate(ParticleSet<D>& p) {
-  if (p.rho.size() != p.size() || p.a.size() != p.size()) p.resizeDerived();
+  if (p.rho.size() != p.size() || p.a.size() != p.size() || p.dSdt.size() != p.S.size() ||
+      p.gradVel.size() != p.S.size() || p.drhodt.size() != p.rhoEvolved.size())
+    p.resizeDerived();
   neighbors_.build(p.x, box_, cutoff());
   computeDensity(p);
-  return scheme_.method == Method::GodunovSPH ? computeGodunov(p) : computeStandard(p);
+  if (p.isSolid()) return computeSolid(p);
+  const ForceStats st = scheme_.method == Method::GodunovSPH ? computeGodunov(p) : computeStandard(p);
+  if (p.evolvesDensity()) computeContinuity(p);
+  return st;
 }
 
 namespace {
@@ -136,6 +156,138 @@ ForceStats ForceEvaluator<D>::computeStandard(ParticleSet<D>& p) const {
   return gatherAccelerations<D>(p, neighbors_, box_, Wh, [&](std::size_t a, std::size_t b, const Vec<D>& r) {
     return standardPairAcceleration<D>(s[a], s[b], r, Wh, scheme_, eos_);
   });
+}
+
+// Continuity density rate (physics.md §5): drho_i/dt = sum_j m_j (v_i - v_j) . grad_i W(x_ij, h).
+template <int D>
+void ForceEvaluator<D>::computeContinuity(ParticleSet<D>& p) const {
+  const GaussianKernel<D> Wh(kernel_.h, kernel_.kappa);
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    double drho = 0.0;
+    for (std::uint32_t j : neighbors_.of(i)) {
+      const Vec<D> r = box_.minimumImage(p.x[i] - p.x[j]);
+      const double r2 = r.squaredNorm();
+      if (r2 <= Wh.cutoff2()) drho += p.m[j] * Wh.gradFactor(r2) * (p.v[i] - p.v[j]).dot(r);
+    }
+    p.drhodt[i] = drho;
+  }
+}
+
+// Elastic solids (physics.md §5, §7): acceleration, velocity gradient L, Hooke + Jaumann dS/dt
+// and, for an evolved density, the continuity rate, in one gather per particle. Pair terms
+// are evaluated with the lower index first, as for fluids.
+template <int D>
+ForceStats ForceEvaluator<D>::computeSolid(ParticleSet<D>& p) const {
+  const GaussianKernel<D> Wh(kernel_.h, kernel_.kappa);
+  const GaussianKernel<D> W2(std::sqrt(2.0) * kernel_.h, kernel_.kappa);
+  const auto s = pairStates(p);
+  const double h = kernel_.h;
+  const bool godunov = scheme_.method == Method::GodunovSPH;
+  const bool cont = p.evolvesDensity();
+  const std::size_t N = p.size();
+  // Tensor artificial stress R_i of GMS01 (§7), zero unless requested.
+  std::vector<Mat<D>> R(N, Mat<D>::Zero());
+  if (scheme_.method == Method::ArtificialStressSPH) {
+    for (std::size_t i = 0; i < N; ++i)
+      R[i] = artificialStressTensor<D>(totalStress<D>(p.P[i], p.S[i]), p.rho[i], scheme_.artificialStressEpsilon);
+  }
+  auto pair = [&](std::size_t a, std::size_t b, const Vec<D>& r) {
+    if (godunov) return godunovSolidPair<D>(s[a], p.S[a], s[b], p.S[b], r, W2, h, scheme_, eos_);
+    return standardSolidPair<D>(s[a], p.S[a], R[a], s[b], p.S[b], R[b], r, Wh, scheme_, eos_);
+  };
+  std::vector<double> minDist(N, std::numeric_limits<double>::infinity());
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < N; ++i) {
+    Vec<D> acc = Vec<D>::Zero();
+    Mat<D> L = Mat<D>::Zero();
+    double div = 0.0, drho = 0.0, dmin2 = std::numeric_limits<double>::infinity();
+    for (std::uint32_t j : neighbors_.of(i)) {
+      const Vec<D> r = box_.minimumImage(p.x[i] - p.x[j]);
+      const double r2 = r.squaredNorm();
+      dmin2 = std::min(dmin2, r2);
+      SolidPairTerm<D> t;
+      if (i < j) {
+        t = pair(i, j, r);
+      } else {
+        t = pair(j, i, Vec<D>(-r));
+        t.acceleration = -t.acceleration;
+        t.gradientWeight = -t.gradientWeight;
+      }
+      acc += p.m[j] * t.acceleration;
+      L += p.m[j] * (p.v[j] - p.v[i]) * t.gradientWeight.transpose();
+      if (r2 <= Wh.cutoff2()) {
+        const double F = Wh.gradFactor(r2);
+        div += p.m[j] / p.rho[j] * F * (p.v[j] - p.v[i]).dot(r);
+        if (cont) drho += p.m[j] * F * (p.v[i] - p.v[j]).dot(r);
+      }
+    }
+    p.a[i] = acc;
+    p.divV[i] = div;
+    // L_i = rho_i sum m_j (v_j - v_i) g^T (Godunov, §5) or (1/rho_i) sum ... (standard, GMS01).
+    p.gradVel[i] = godunov ? Mat<D>(p.rho[i] * L) : Mat<D>(L / p.rho[i]);
+    p.dSdt[i] = jaumannStressRate<D>(p.gradVel[i], p.S[i], shearModulus_);
+    if (cont) p.drhodt[i] = drho;
+    minDist[i] = std::sqrt(dmin2);
+  }
+  ForceStats st;
+  st.pairEvaluations = neighbors_.totalPairs();
+  st.minPairDistance = N ? *std::min_element(minDist.begin(), minDist.end()) : 0.0;
+  for (double d : p.divV) st.maxDivV = std::max(st.maxDivV, std::abs(d));
+  return st;
+}
+
+// Accelerations of a few target particles only (linear stability analysis, physics.md §6):
+// neighbours by direct search among the particles within cutoff + kappa h of a target, the
+// densities of the targets and their neighbours by densityAt, the pair terms by the same pair
+// functions as evaluate(), lower index first.
+template <int D>
+void ForceEvaluator<D>::evaluateTargets(ParticleSet<D>& p, std::span<const std::uint32_t> targets) const {
+  if (p.rho.size() != p.size() || p.a.size() != p.size()) p.resizeDerived();
+  const std::size_t N = p.size();
+  const double rc = cutoff(), rd = kernel_.kappa * kernel_.h, reach2 = (rc + rd) * (rc + rd);
+  std::vector<std::uint32_t> cand;
+  for (std::size_t j = 0; j < N; ++j)
+    for (std::uint32_t t : targets)
+      if (box_.minimumImage(p.x[j] - p.x[t]).squaredNorm() <= reach2) {
+        cand.push_back(static_cast<std::uint32_t>(j));
+        break;
+      }
+  auto within = [&](std::size_t i, double radius) {
+    std::vector<std::uint32_t> out;
+    for (std::uint32_t j : cand)
+      if (j != i && box_.minimumImage(p.x[i] - p.x[j]).squaredNorm() <= radius * radius) out.push_back(j);
+    return out;
+  };
+  std::vector<std::vector<std::uint32_t>> force(targets.size());
+  std::vector<std::uint8_t> need(N, 0);
+  for (std::size_t q = 0; q < targets.size(); ++q) {
+    force[q] = within(targets[q], rc);
+    need[targets[q]] = 1;
+    for (std::uint32_t j : force[q]) need[j] = 1;
+  }
+  std::vector<std::uint32_t> dens;
+  for (std::uint32_t j : cand)
+    if (need[j]) dens.push_back(j);
+#pragma omp parallel for schedule(dynamic, 16)
+  for (std::size_t q = 0; q < dens.size(); ++q) densityAt(p, dens[q], within(dens[q], rd));
+  const GaussianKernel<D> Wh(kernel_.h, kernel_.kappa);
+  const GaussianKernel<D> W2(std::sqrt(2.0) * kernel_.h, kernel_.kappa);
+  auto state = [&](std::size_t i) { return PairParticle<D>{p.v[i], p.rho[i], p.P[i], p.gradV[i], p.hessV[i]}; };
+  for (std::size_t q = 0; q < targets.size(); ++q) {
+    const std::size_t i = targets[q];
+    Vec<D> acc = Vec<D>::Zero();
+    for (std::uint32_t j : force[q]) {
+      const Vec<D> r = box_.minimumImage(p.x[i] - p.x[j]);
+      const std::size_t a = std::min<std::size_t>(i, j), b = std::max<std::size_t>(i, j);
+      const Vec<D> rab = a == i ? r : Vec<D>(-r);
+      const Vec<D> f = scheme_.method == Method::GodunovSPH
+                           ? godunovPairAcceleration<D>(state(a), state(b), rab, W2, kernel_.h, scheme_, eos_)
+                           : standardPairAcceleration<D>(state(a), state(b), rab, Wh, scheme_, eos_);
+      acc += a == i ? Vec<D>(p.m[j] * f) : Vec<D>(-p.m[j] * f);
+    }
+    p.a[i] = acc;
+  }
 }
 
 template class ForceEvaluator<1>;

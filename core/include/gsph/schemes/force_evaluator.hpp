@@ -22,8 +22,13 @@ template <int D>
 class ForceEvaluator {
  public:
   ForceEvaluator(const Box<D>& box, KernelParams kernel, LinearEos eos, SchemeOptions scheme);
+  // Elastic solids (physics.md §5): shear modulus mu of Hooke's law. Particle sets with a
+  // non-empty S then get the solid equation of motion, the velocity gradient and dS/dt;
+  // sets with a non-empty rhoEvolved get rho from it and drho/dt by continuity.
+  ForceEvaluator(const Box<D>& box, KernelParams kernel, LinearEos eos, SchemeOptions scheme, double shearModulus);
 
-  // Fills rho, P, gradV, hessV, divV and a for the current positions and velocities.
+  // Fills rho, P, gradV, hessV, divV and a for the current positions and velocities
+  // (and gradVel, dSdt for solids, drhodt for an evolved density).
   ForceStats evaluate(ParticleSet<D>& p);
 
   // Largest interaction radius (kappa sqrt(2) h for Godunov SPH, kappa h otherwise).
@@ -33,21 +38,31 @@ class ForceEvaluator {
   const KernelParams& kernel() const { return kernel_; }
   const LinearEos& eos() const { return eos_; }
   const SchemeOptions& scheme() const { return scheme_; }
+  double shearModulus() const { return shearModulus_; }
 
   // Whether the derivative estimates of §2 are needed (splines) and the Hessian (quintic).
   bool needsGradient() const;
   bool needsHessian() const;
 
+  // Accelerations a of the target particles only, for the linear stability analysis (§6):
+  // rho, P, gradV, hessV are filled for the targets and their neighbours, nothing else changes.
+  void evaluateTargets(ParticleSet<D>& p, std::span<const std::uint32_t> targets) const;
+
  private:
+  // Density by summation and the derivatives of V at particle i from the given neighbours (§1-2).
+  void densityAt(ParticleSet<D>& p, std::size_t i, std::span<const std::uint32_t> nbrs) const;
   void computeDensity(ParticleSet<D>& p) const;
   ForceStats computeGodunov(ParticleSet<D>& p) const;
   ForceStats computeStandard(ParticleSet<D>& p) const;
+  ForceStats computeSolid(ParticleSet<D>& p) const;  // Godunov or standard SPH for solids (§5, §7)
+  void computeContinuity(ParticleSet<D>& p) const;   // drho/dt for an evolved fluid density (§5)
 
   Box<D> box_;
   KernelParams kernel_;
   LinearEos eos_;
   SchemeOptions scheme_;
   NeighborList<D> neighbors_;
+  double shearModulus_ = 0.0;
 };
 
 }  // namespace gsph

@@ -6,6 +6,7 @@
 #pragma once
 #include <cmath>
 
+#include "gsph/elastic/stress.hpp"
 #include "gsph/eos/linear_eos.hpp"
 #include "gsph/kernel/gaussian.hpp"
 #include "gsph/riemann/riemann_solver.hpp"
@@ -104,6 +105,88 @@ Vec<D> standardPairAcceleration(const PairParticle<D>& i, const PairParticle<D>&
   if (o.artificialViscosity)
     factor += artificialViscosity<D>(i, j, xij, kernel.h(), eos.Cs, o.viscosityAlpha, o.viscosityBeta);
   return (-factor * kernel.gradFactor(r2)) * xij;
+}
+
+// ---- Elastic solids (physics.md §5, §7; seed eq. 12; SI17; GMS01) ----
+// Each solid pair function returns the acceleration of i per unit m_j and the pair weight g_ij
+// of the velocity gradient, L_i = c_i sum_j m_j (v_j - v_i) g_ij^T (c_i = rho_i for Godunov SPH,
+// 1 / rho_i for standard SPH). Both are antisymmetric under (i, j, x_ij) -> (j, i, -x_ij).
+template <int D>
+struct SolidPairTerm {
+  Vec<D> acceleration;
+  Vec<D> gradientWeight;
+};
+
+// V2_ij(h) of the pair with the interpolation resolved from the sign of the pair pressure
+// (physics.md §3, incl. the safeguard); same selection as godunovPairAcceleration.
+template <int D>
+double godunovPairV2(const PairParticle<D>& i, const PairParticle<D>& j, const Vec<D>& e, double ds, double h,
+                     const SchemeOptions& o, double pairPressure, Interpolation* used = nullptr) {
+  Interpolation interp = resolveInterpolation(o, pairPressure);
+  const double Vi = 1.0 / i.rho, Vj = 1.0 / j.rho;
+  double V2;
+  if (interp == Interpolation::Linear) {
+    V2 = V2Linear(Vi, Vj, ds, h);
+  } else {
+    AxisState si{Vi, e.dot(i.gradV), 0.0}, sj{Vj, e.dot(j.gradV), 0.0};
+    if (interp == Interpolation::Quintic) {
+      si.d2V = e.dot(i.hessV * e);
+      sj.d2V = e.dot(j.hessV * e);
+    }
+    V2 = V2ij(interp, si, sj, ds, h);
+    if (o.interpolation == Interpolation::Auto && o.autoSafeguard) {
+      const double rhoBar = 0.5 * (i.rho + j.rho);
+      if (V2 > 10.0 / (rhoBar * rhoBar)) {
+        V2 = V2Linear(Vi, Vj, ds, h);
+        interp = Interpolation::Linear;
+      }
+    }
+  }
+  if (used) *used = interp;
+  return V2;
+}
+
+// Godunov SPH for solids (seed eq. 12): a_i^a = 2 sum_j m_j sigma*^{ab}_ij V2_ij(h) d_b W(x_ij, sqrt2 h),
+// sigma* = -P*_ij I + S*_ij, S* = (S_i + S_j) / 2 (seed), P* as for fluids (§4). The
+// interpolation follows the sign of P* (§5, as §3). Velocity gradient consistent with the
+// equation of motion (§5): with v* = (v_i + v_j)/2, (grad v)_i / rho_i = sum_j m_j (v* - v_i) (x) G_ij,
+// G_ij = 2 V2_ij grad_i W(x_ij, sqrt2 h), i.e. g_ij = V2_ij grad_i W(x_ij, sqrt2 h).
+template <int D>
+SolidPairTerm<D> godunovSolidPair(const PairParticle<D>& i, const Mat<D>& Si, const PairParticle<D>& j,
+                                  const Mat<D>& Sj, const Vec<D>& xij, const GaussianKernel<D>& kernel2, double h,
+                                  const SchemeOptions& o, const LinearEos& eos,
+                                  GodunovPairDetail* detail = nullptr) {
+  const double r2 = xij.squaredNorm();
+  const double ds = std::sqrt(r2);
+  const Vec<D> e = xij / ds;
+  const double Pstar = interfacePressure<D>(o.interfacePressure, i, j, e, eos);
+  Interpolation used;
+  const double V2 = godunovPairV2<D>(i, j, e, ds, h, o, Pstar, &used);
+  if (detail) *detail = {Pstar, V2, used};
+  const Mat<D> sigmaStar = totalStress<D>(Pstar, Mat<D>(0.5 * (Si + Sj)));
+  const Vec<D> g = (V2 * kernel2.gradFactor(r2)) * xij;
+  return {2.0 * (sigmaStar * g), g};
+}
+
+// Standard SPH for solids (§7; GMS01 eq. 9): a_i = sum_j m_j (sigma_i/rho_i^2 + sigma_j/rho_j^2
+// + f_ij^n (R_i + R_j) - Pi_ij I) grad_i W(x_ij, h), R the tensor artificial stress
+// (artificialStressTensor, zero unless Method::ArtificialStressSPH), f_ij = W(ds)/W(Delta p).
+// Velocity gradient (GMS01): L_i = (1/rho_i) sum_j m_j (v_j - v_i) (x) grad_i W, g_ij = grad_i W(x_ij, h).
+template <int D>
+SolidPairTerm<D> standardSolidPair(const PairParticle<D>& i, const Mat<D>& Si, const Mat<D>& Ri,
+                                   const PairParticle<D>& j, const Mat<D>& Sj, const Mat<D>& Rj, const Vec<D>& xij,
+                                   const GaussianKernel<D>& kernel, const SchemeOptions& o, const LinearEos& eos) {
+  const double r2 = xij.squaredNorm();
+  Mat<D> factor = totalStress<D>(i.P, Si) / (i.rho * i.rho) + totalStress<D>(j.P, Sj) / (j.rho * j.rho);
+  if (o.method == Method::ArtificialStressSPH) {
+    const double f = kernel.W(r2) / kernel.W(o.initialSpacing * o.initialSpacing);
+    factor += std::pow(f, o.artificialStressExponent) * (Ri + Rj);
+  }
+  if (o.artificialViscosity)
+    factor -= artificialViscosity<D>(i, j, xij, kernel.h(), eos.Cs, o.viscosityAlpha, o.viscosityBeta) *
+              Mat<D>::Identity();
+  const Vec<D> g = kernel.gradFactor(r2) * xij;
+  return {factor * g, g};
 }
 
 }  // namespace gsph
