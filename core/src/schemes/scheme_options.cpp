@@ -1,6 +1,8 @@
 // Name tables of the schemes (see schemes/scheme_options.hpp).
 #include "gsph/schemes/scheme_options.hpp"
 
+#include "gsph/errors.hpp"
+
 namespace gsph {
 
 const std::vector<NamedMethod>& methodTable() {
@@ -28,6 +30,28 @@ const std::vector<NamedInterfacePressure>& interfacePressureTable() {
       {"riemann", InterfacePressure::Riemann, "exact Riemann solver for P = Cs^2 (rho - rho0)"},
   };
   return table;
+}
+
+namespace {
+template <class Table, class Get>
+auto parseName(const Table& table, std::string_view name, std::string_view field, Get get) {
+  std::string allowed;
+  for (const auto& e : table) {
+    if (e.name == name) return get(e);
+    allowed += (allowed.empty() ? "" : ", ") + std::string(e.name);
+  }
+  throw InvalidArgument(std::string(field), "unknown value '" + std::string(name) + "'; allowed: " + allowed);
+}
+}  // namespace
+
+Method parseMethod(std::string_view name, std::string_view field) {
+  return parseName(methodTable(), name, field, [](const auto& e) { return e.method; });
+}
+Interpolation parseInterpolation(std::string_view name, std::string_view field) {
+  return parseName(interpolationTable(), name, field, [](const auto& e) { return e.interpolation; });
+}
+InterfacePressure parseInterfacePressure(std::string_view name, std::string_view field) {
+  return parseName(interfacePressureTable(), name, field, [](const auto& e) { return e.value; });
 }
 
 std::string_view toString(Method m) {

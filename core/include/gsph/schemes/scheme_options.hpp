@@ -66,6 +66,11 @@ struct NamedInterfacePressure {
 };
 const std::vector<NamedInterfacePressure>& interfacePressureTable();
 
+// Name -> value; throw InvalidArgument naming `field` and listing the allowed names.
+Method parseMethod(std::string_view name, std::string_view field = "method");
+Interpolation parseInterpolation(std::string_view name, std::string_view field = "interpolation");
+InterfacePressure parseInterfacePressure(std::string_view name, std::string_view field = "interface_pressure");
+
 std::string_view toString(Method m);
 std::string_view toString(Interpolation i);
 std::string_view toString(InterfacePressure p);

@@ -1,0 +1,77 @@
+// Force-loop throughput: pair evaluations per second for every scheme and dimension, on a
+// perturbed periodic lattice (P0 = -0.5, so `auto` exercises its negative-pressure branch).
+// Counters: pairs/s (pair evaluations of the acceleration pass per wall second of one
+// ForceEvaluator::evaluate, which also builds neighbours and sums densities), neighbours per
+// particle, bytes per particle (particle arrays + neighbour lists).
+#include <benchmark/benchmark.h>
+#include <omp.h>
+
+#include "gsph/engine.hpp"
+
+namespace {
+
+using namespace gsph;
+
+struct Case {
+  Method method;
+  Interpolation interp;
+  InterfacePressure pstar;
+};
+
+template <int D>
+std::size_t particleBytes(const ParticleSet<D>& p) {
+  const std::size_t n = p.size();
+  return n * (4 * sizeof(Vec<D>) + sizeof(Mat<D>) + 4 * sizeof(double) + sizeof(std::int64_t) + 1);
+}
+
+template <int D>
+void BM_Forces(benchmark::State& state) {
+  const Case c{static_cast<Method>(state.range(0)), static_cast<Interpolation>(state.range(1)),
+               static_cast<InterfacePressure>(state.range(2))};
+  const int threads = static_cast<int>(state.range(3));
+  const int n = D == 1 ? 20000 : (D == 2 ? 120 : 24);
+  RunSpec spec;
+  spec.scene = "perturbed_lattice";
+  spec.dimension = D;
+  spec.sceneParameters = {{"n", n}, {"p0", -0.5}, {"displacement", 0.05}};
+  spec.method = c.method;
+  spec.interpolation = c.interp;
+  spec.interfacePressure = c.pstar;
+  spec.kappa = 3.0;
+  spec.allowUnstable = true;
+  omp_set_num_threads(threads);
+  auto setup = std::get<SimulationSetup<D>>(buildSetup(spec));
+  ForceEvaluator<D> fe(setup.box, setup.kernel, setup.eos, setup.scheme);
+  ParticleSet<D> p = setup.particles;
+  p.resizeDerived();
+  std::uint64_t pairs = 0;
+  for (auto _ : state) {
+    pairs += fe.evaluate(p).pairEvaluations;
+    benchmark::DoNotOptimize(p.a.data());
+  }
+  state.counters["pairs_per_s"] = benchmark::Counter(static_cast<double>(pairs), benchmark::Counter::kIsRate);
+  state.counters["neighbours"] = static_cast<double>(fe.neighbors().totalPairs()) / p.size();
+  state.counters["bytes_per_particle"] =
+      static_cast<double>(particleBytes(p) + fe.neighbors().bytes()) / p.size();
+  state.counters["threads"] = threads;
+  state.SetLabel(std::string(toString(c.method)) + "/" + std::string(toString(c.interp)) + "/" +
+                 std::string(toString(c.pstar)));
+}
+
+void schemes(benchmark::internal::Benchmark* b) {
+  for (int t : {1, 2}) {
+    b->Args({int(Method::StandardSPH), int(Interpolation::Linear), int(InterfacePressure::Mean), t});
+    for (auto i : {Interpolation::Linear, Interpolation::Cubic, Interpolation::Quintic, Interpolation::Auto})
+      b->Args({int(Method::GodunovSPH), int(i), int(InterfacePressure::Mean), t});
+    b->Args({int(Method::GodunovSPH), int(Interpolation::Cubic), int(InterfacePressure::Riemann), t});
+  }
+  b->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime()->UseRealTime();
+}
+
+BENCHMARK(BM_Forces<1>)->Apply(schemes);
+BENCHMARK(BM_Forces<2>)->Apply(schemes);
+BENCHMARK(BM_Forces<3>)->Apply(schemes);
+
+}  // namespace
+
+BENCHMARK_MAIN();

@@ -1,0 +1,248 @@
+// Engine conformance: uniform lattices are in equilibrium, momentum is conserved, pair terms
+// are antisymmetric, results do not depend on the thread count, and a sound wave travels at Cs.
+#include <gtest/gtest.h>
+#include <omp.h>
+
+#include <cmath>
+#include <complex>
+#include <numeric>
+#include <cstring>
+#include <random>
+
+#include "engine_test_support.hpp"
+#include "gsph/errors.hpp"
+#include "gsph/schemes/pair_forces.hpp"
+#include "gsph/scenes/scenes.hpp"
+
+namespace gsph {
+namespace {
+
+using testing::allSchemes;
+using testing::latticeSpec;
+using testing::smallestLattice;
+
+template <int D>
+Simulation<D>& asDim(Engine& e) {
+  Simulation<D>* out = nullptr;
+  e.visit([&](auto& s) {
+    if constexpr (std::is_same_v<std::decay_t<decltype(s)>, Simulation<D>>) out = &s;
+  });
+  return *out;
+}
+
+TEST(EngineLattice, UniformPeriodicLatticeHasNoAcceleration) {
+  for (int d = 1; d <= 3; ++d)
+    for (const auto& s : allSchemes())
+      for (double p0 : {-0.5, 0.5}) {
+        Engine e = Engine::fromSpec(latticeSpec(d, s, p0, 0.0, smallestLattice()));
+        const double amax = e.diagnostics().maxAcceleration;
+        // Cs = 1, Delta x = 1: relative to Cs^2 / Delta x.
+        EXPECT_LT(amax, 1e-12) << s.label << " D=" << d << " p0=" << p0;
+      }
+}
+
+TEST(EngineMomentum, ConservedOverHundredStepsOfPerturbedLattice) {
+  for (int d = 1; d <= 3; ++d)
+    for (const auto& s : allSchemes()) {
+      RunSpec spec = latticeSpec(d, s, 0.5, 0.05, smallestLattice());
+      Engine e = Engine::fromSpec(spec);
+      double impulse = 0;  // sum over steps of dt sum_i m_i |a_i|: the scale of the round-off
+      e.visit([&](auto& sim) {
+        for (int q = 0; q < 100; ++q) {
+          const double dt = sim.advance().dt;
+          const auto& p = sim.particles();
+          for (std::size_t i = 0; i < p.size(); ++i) impulse += dt * p.m[i] * p.a[i].norm();
+        }
+      });
+      const Diagnostics dg = e.diagnostics();
+      const double P = std::sqrt(dg.momentum[0] * dg.momentum[0] + dg.momentum[1] * dg.momentum[1] +
+                                 dg.momentum[2] * dg.momentum[2]);
+      ASSERT_GT(impulse, 1e-8) << s.label;  // the particles really were pushed
+      EXPECT_LT(P / impulse, 1e-13) << s.label << " D=" << d;
+    }
+}
+
+TEST(PairForces, GodunovAndStandardPairTermsAreAntisymmetric) {
+  std::mt19937_64 rng(9);
+  std::uniform_real_distribution<double> U(-1, 1);
+  const GaussianKernel<3> W(1.0, 3.0), W2(std::sqrt(2.0), 3.0);
+  const LinearEos eos{1.0, 1.2};
+  for (const auto& sc : allSchemes())
+    for (int t = 0; t < 20; ++t) {
+      auto make = [&] {
+        PairParticle<3> p;
+        p.v = Vec<3>(U(rng), U(rng), U(rng)) * 0.1;
+        p.rho = 1 + 0.1 * U(rng);
+        p.P = eos.pressure(p.rho);
+        p.gradV = Vec<3>(U(rng), U(rng), U(rng)) * 0.1;
+        Mat<3> A = Mat<3>::Random() * 0.1;
+        p.hessV = A + A.transpose();
+        return p;
+      };
+      const PairParticle<3> a = make(), b = make();
+      const Vec<3> r(0.9 * U(rng), 0.9 * U(rng), 0.9 * U(rng));
+      SchemeOptions o;
+      o.method = sc.method;
+      o.interpolation = sc.interpolation;
+      o.interfacePressure = sc.pstar;
+      o.artificialViscosity = sc.viscosity;
+      o.autoRule = paperSignRule(3);
+      o.initialSpacing = 1.0;
+      Vec<3> fab, fba;
+      if (sc.method == Method::GodunovSPH) {
+        fab = godunovPairAcceleration<3>(a, b, r, W2, 1.0, o, eos);
+        fba = godunovPairAcceleration<3>(b, a, Vec<3>(-r), W2, 1.0, o, eos);
+      } else {
+        fab = standardPairAcceleration<3>(a, b, r, W, o, eos);
+        fba = standardPairAcceleration<3>(b, a, Vec<3>(-r), W, o, eos);
+      }
+      EXPECT_LT((fab + fba).norm(), 1e-13 * (1 + fab.norm())) << sc.label;
+      EXPECT_GT(fab.norm(), 0.0) << sc.label;
+    }
+}
+
+TEST(EngineThreads, BitIdenticalWithOneAndTwoThreads) {
+  for (int d = 1; d <= 3; ++d)
+    for (const auto& s : {allSchemes()[2], allSchemes()[9]}) {  // standard_as, godunov/auto/riemann... see list
+      std::vector<double> out[2];
+      for (int threads : {1, 2}) {
+        omp_set_num_threads(threads);
+        Engine e = Engine::fromSpec(latticeSpec(d, s, -0.5, 0.05, smallestLattice() + 1));
+        e.visit([&](auto& sim) {
+          for (int q = 0; q < 20; ++q) sim.advance();
+          for (const auto& x : sim.particles().x)
+            for (int k = 0; k < x.size(); ++k) out[threads - 1].push_back(x[k]);
+          for (const auto& v : sim.particles().v)
+            for (int k = 0; k < v.size(); ++k) out[threads - 1].push_back(v[k]);
+        });
+      }
+      omp_set_num_threads(2);
+      ASSERT_EQ(out[0].size(), out[1].size());
+      EXPECT_EQ(0, std::memcmp(out[0].data(), out[1].data(), out[0].size() * sizeof(double))) << s.label << " D=" << d;
+    }
+}
+
+// Fourier coefficient of the first harmonic of rho/rho_bar - 1 (box length 1).
+std::complex<double> firstHarmonic(const ParticleSet<1>& p) {
+  double mean = 0;
+  for (double r : p.rho) mean += r;
+  mean /= p.size();
+  std::complex<double> c = 0;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    c += (p.rho[i] / mean - 1.0) * std::exp(std::complex<double>(0, -2 * M_PI * p.x[i][0]));
+  return 2.0 * c / static_cast<double>(p.size());
+}
+
+TEST(EngineSoundWave, PositivePressureWavePropagatesAtCsAndKeepsItsShape) {
+  // kappa = 4: with h = Delta x a cut-off of 3h sits exactly on a lattice shell, and neighbours
+  // crossing it make the density sum jump by 2 m W(3h)/rho ~ 1.4e-4, a square wave of 8 % of a
+  // 1e-3 amplitude; at 4h the jump is 2e-7 (physics.md §1: kappa is an accuracy knob).
+  RunSpec spec;
+  spec.scene = "sound_wave";
+  spec.sceneParameters = {{"n", 100}, {"p0", 0.5}, {"amplitude", 1e-3}};
+  spec.method = Method::GodunovSPH;
+  spec.interpolation = Interpolation::Linear;
+  spec.interfacePressure = InterfacePressure::Riemann;
+  spec.kappa = 4.0;
+  Engine e = Engine::fromSpec(spec);
+  auto& sim = asDim<1>(e);
+  const std::complex<double> c0 = firstHarmonic(sim.particles());
+  EXPECT_NEAR(std::abs(c0), 1e-3, 1e-5);  // SPH smoothing reduces it by O((kh)^2) = 4e-3
+  // Track the phase of the first harmonic through one period (T = 1): phase speed = -dphi/dt / k.
+  double unwrapped = 0, lastPhase = std::arg(c0);
+  const std::vector<double> rho0 = sim.particles().rho;
+  while (sim.time() < 1.0 - 1e-12) {
+    sim.advance(1.0 - sim.time());
+    const double ph = std::arg(firstHarmonic(sim.particles()));
+    double dph = ph - lastPhase;
+    while (dph > M_PI) dph -= 2 * M_PI;
+    while (dph < -M_PI) dph += 2 * M_PI;
+    unwrapped += dph;
+    lastPhase = ph;
+  }
+  const double speed = -unwrapped / (2 * M_PI * sim.time());
+  EXPECT_NEAR(speed, 1.0, 0.01) << "phase speed / Cs";
+  // Shape after one period: each particle is back at its place; compare the density perturbation
+  // normalised by its first-harmonic amplitude (the Riemann solver's dissipation damps the wave,
+  // which is reported separately), relative L2.
+  const std::complex<double> c1 = firstHarmonic(sim.particles());
+  auto meanOf = [](const std::vector<double>& v) { return std::accumulate(v.begin(), v.end(), 0.0) / v.size(); };
+  const double m0 = meanOf(rho0), m1 = meanOf(sim.particles().rho);
+  double num = 0, den = 0;
+  for (std::size_t i = 0; i < rho0.size(); ++i) {
+    const double a = (rho0[i] / m0 - 1) / std::abs(c0), b = (sim.particles().rho[i] / m1 - 1) / std::abs(c1);
+    num += (a - b) * (a - b);
+    den += a * a;
+  }
+  const double shapeError = std::sqrt(num / den);
+  const double damping = std::abs(c1) / std::abs(c0);
+  EXPECT_LT(shapeError, 0.05) << "relative L2 change of the normalised density profile after one period";
+  EXPECT_GT(damping, 0.5);
+  EXPECT_LT(damping, 1.0);  // the Riemann solver dissipates, it never amplifies
+  std::printf("sound wave P0>0: phase speed %.5f Cs, shape change %.4f, amplitude ratio %.4f after one period\n",
+              speed, shapeError, damping);
+}
+
+TEST(EngineInput, InvalidParametersNameTheField) {
+  auto expectField = [](RunSpec spec, const std::string& field) {
+    try {
+      (void)buildSetup(spec);
+      ADD_FAILURE() << "accepted invalid " << field;
+    } catch (const InvalidArgument& e) {
+      EXPECT_EQ(e.field(), field) << e.what();
+      EXPECT_NE(std::string(e.what()).find(field), std::string::npos);
+    }
+  };
+  RunSpec base;
+  base.sceneParameters = {{"n", 100}};
+  RunSpec s = base;
+  s.sceneParameters["eta"] = 0.0;  // non-positive h
+  expectField(s, "scene_parameters.eta");
+  s = base;
+  s.sceneParameters["n"] = -5;
+  expectField(s, "scene_parameters.n");
+  s = base;
+  s.sceneParameters["cs"] = -1;
+  expectField(s, "scene_parameters.cs");
+  s = base;
+  s.tEnd = 0;
+  expectField(s, "t_end");
+  s = base;
+  s.tEnd = std::nan("");
+  expectField(s, "t_end");
+  s = base;
+  s.sceneParameters["amplitude"] = std::nan("");
+  expectField(s, "scene_parameters.amplitude");
+  s = base;
+  s.kappa = 1.5;
+  expectField(s, "kappa");
+  s = base;
+  s.scene = "no_such_scene";
+  expectField(s, "scene");
+  s = base;
+  s.sceneParameters["bogus"] = 1;
+  expectField(s, "scene_parameters.bogus");
+  s = base;
+  s.dimension = 3;  // sound_wave is 1-D only
+  expectField(s, "dimension");
+  s = base;
+  s.sceneParameters["n"] = 16;  // box of 16 particles, cut-off 4.24 dx at kappa = 3: still fits
+  EXPECT_NO_THROW((void)buildSetup(s));
+  s.kappa = 6;  // 2 * 6 sqrt(2) dx > 16 dx: box too small for the cut-off
+  expectField(s, "scene");
+  try {
+    (void)parseMethod("sph2000");
+    ADD_FAILURE();
+  } catch (const InvalidArgument& e) {
+    EXPECT_EQ(e.field(), "method");
+  }
+  try {
+    (void)parseInterpolation("septic");
+    ADD_FAILURE();
+  } catch (const InvalidArgument& e) {
+    EXPECT_EQ(e.field(), "interpolation");
+  }
+}
+
+}  // namespace
+}  // namespace gsph

@@ -1,0 +1,47 @@
+// Shared helpers of the engine tests: every scheme the engine offers, and lattice setups.
+#pragma once
+#include <string>
+#include <vector>
+
+#include "gsph/engine.hpp"
+
+namespace gsph::testing {
+
+struct SchemeCase {
+  std::string label;
+  Method method;
+  Interpolation interpolation;
+  InterfacePressure pstar;
+  bool viscosity;
+};
+
+inline std::vector<SchemeCase> allSchemes() {
+  std::vector<SchemeCase> c = {
+      {"standard", Method::StandardSPH, Interpolation::Linear, InterfacePressure::Mean, false},
+      {"standard+av", Method::StandardSPH, Interpolation::Linear, InterfacePressure::Mean, true},
+      {"standard_as", Method::ArtificialStressSPH, Interpolation::Linear, InterfacePressure::Mean, false},
+  };
+  for (auto interp : {Interpolation::Linear, Interpolation::Cubic, Interpolation::Quintic, Interpolation::Auto})
+    for (auto p : {InterfacePressure::Mean, InterfacePressure::Riemann})
+      c.push_back({"godunov/" + std::string(toString(interp)) + "/" + std::string(toString(p)), Method::GodunovSPH,
+                   interp, p, false});
+  return c;
+}
+
+inline RunSpec latticeSpec(int dimension, const SchemeCase& s, double p0, double displacement, int n) {
+  RunSpec spec;
+  spec.scene = "perturbed_lattice";
+  spec.dimension = dimension;
+  spec.sceneParameters = {{"n", n}, {"p0", p0}, {"displacement", displacement}};
+  spec.method = s.method;
+  spec.interpolation = s.interpolation;
+  spec.interfacePressure = s.pstar;
+  spec.artificialViscosity = s.viscosity;
+  spec.allowUnstable = true;
+  return spec;
+}
+
+// Smallest lattice (particles per axis) whose periodic box holds twice the Godunov cut-off.
+inline int smallestLattice(double kappa = 3.0) { return static_cast<int>(std::ceil(2 * kappa * std::sqrt(2.0))) + 1; }
+
+}  // namespace gsph::testing

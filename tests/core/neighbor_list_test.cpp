@@ -1,0 +1,54 @@
+// Cell-list neighbours equal the brute-force O(N^2) search, periodic and open.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <random>
+
+#include "gsph/neighbors/neighbor_list.hpp"
+
+namespace gsph {
+namespace {
+
+template <int D>
+void compareWithBruteForce(bool periodic, int N, double L, double cutoff, unsigned seed) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> U(0, L);
+  std::vector<Vec<D>> x(N);
+  for (auto& p : x)
+    for (int k = 0; k < D; ++k) p[k] = U(rng);
+  Box<D> box;
+  box.length = Vec<D>::Constant(L);
+  box.periodic.fill(periodic);
+  if (!periodic)  // open boundaries: some particles outside the nominal box
+    for (int q = 0; q < N / 10; ++q) x[q] *= 1.3;
+  NeighborList<D> nl;
+  nl.build(x, box, cutoff);
+  const auto ref = bruteForceNeighbors<D>(x, box, cutoff);
+  ASSERT_EQ(nl.size(), x.size());
+  std::size_t total = 0;
+  for (int i = 0; i < N; ++i) {
+    std::vector<std::uint32_t> got(nl.of(i).begin(), nl.of(i).end());
+    std::sort(got.begin(), got.end());
+    EXPECT_EQ(got, ref[i]) << "D=" << D << " periodic=" << periodic << " i=" << i;
+    total += ref[i].size();
+  }
+  EXPECT_EQ(nl.totalPairs(), total);
+  EXPECT_GT(total, 0u);
+}
+
+TEST(NeighborList, EqualsBruteForcePeriodic) {
+  compareWithBruteForce<1>(true, 300, 10.0, 1.3, 1);
+  compareWithBruteForce<2>(true, 600, 10.0, 1.3, 2);
+  compareWithBruteForce<3>(true, 800, 6.0, 1.3, 3);
+  // Box of only two cells per axis: neighbouring cells coincide and must not be visited twice.
+  compareWithBruteForce<2>(true, 200, 2.7, 1.3, 4);
+}
+
+TEST(NeighborList, EqualsBruteForceOpen) {
+  compareWithBruteForce<1>(false, 300, 10.0, 1.3, 5);
+  compareWithBruteForce<2>(false, 600, 10.0, 1.3, 6);
+  compareWithBruteForce<3>(false, 800, 6.0, 1.3, 7);
+}
+
+}  // namespace
+}  // namespace gsph
