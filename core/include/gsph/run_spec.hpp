@@ -21,6 +21,7 @@ struct RunSpec {
   double tEnd = 1.0;             // end time
   double outputInterval = 0.0;   // 0: only the final state
   bool allowUnstable = false;    // run even if no interpolation is stable for these parameters
+  std::string inputFile;         // HDF5 file of the initial_conditions scene (docs/elastic.md)
 };
 
 // Allowed ranges of the numerical fields (documented with the field names used in specs).

@@ -7,6 +7,8 @@ const std::vector<SceneEntry>& sceneTable() {
   static const std::vector<SceneEntry> table = {
       soundWaveScene(),
       perturbedLatticeScene(),
+      plateScene(),
+      initialConditionsScene(),
   };
   return table;
 }

@@ -6,6 +6,11 @@ namespace gsph {
 
 SceneEntry soundWaveScene();        // 1-D sound wave under negative (or positive) pressure
 SceneEntry perturbedLatticeScene();  // periodic lattice with tiny random displacements, 1-3-D
+SceneEntry plateScene();              // cantilever elastic plate (seed §4.2), 3-D strip / free sides, 2-D
+SceneEntry initialConditionsScene();  // particles from a user's HDF5 file (docs/elastic.md)
+
+// Thin-plate (plane-strain) period of the plate scene's first bending mode (physics.md §9).
+double platePeriodPlaneStrain(const ParameterValues& params);
 
 // Linear acoustic solution of the sound_wave scene: rho(x, t) / rho_bar - 1.
 double soundWaveRelativeDensity(const ParameterValues& params, double x, double t);
