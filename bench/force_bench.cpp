@@ -1,10 +1,13 @@
 // Force-loop throughput: pair evaluations per second for every scheme and dimension, on a
 // perturbed periodic lattice (P0 = -0.5, so `auto` exercises its negative-pressure branch).
-// Counters: pairs/s (pair evaluations of the acceleration pass per wall second of one
-// ForceEvaluator::evaluate, which also builds neighbours and sums densities), neighbours per
-// particle, bytes per particle (particle arrays + neighbour lists).
+// Counters: pairs_per_s (pair evaluations of the acceleration pass per second of one
+// ForceEvaluator::evaluate with current neighbour lists: density sums, derivatives and
+// accelerations); neighbours per particle within the cut-off; bytes per particle (particle
+// arrays + neighbour lists with their Verlet skin). BM_NeighborBuild times a list build.
 #include <benchmark/benchmark.h>
 #include <omp.h>
+
+#include <ctime>
 
 #include "gsph/engine.hpp"
 
@@ -17,6 +20,12 @@ struct Case {
   Interpolation interp;
   InterfacePressure pstar;
 };
+
+double processCpuSeconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return ts.tv_sec + 1e-9 * ts.tv_nsec;
+}
 
 template <int D>
 std::size_t particleBytes(const ParticleSet<D>& p) {
@@ -44,19 +53,41 @@ void BM_Forces(benchmark::State& state) {
   ForceEvaluator<D> fe(setup.box, setup.kernel, setup.eos, setup.scheme);
   ParticleSet<D> p = setup.particles;
   p.resizeDerived();
+  const std::uint64_t pairsPerEvaluation = fe.evaluate(p).pairEvaluations;  // builds the lists
   std::uint64_t pairs = 0;
+  const double cpu0 = processCpuSeconds();
   for (auto _ : state) {
     pairs += fe.evaluate(p).pairEvaluations;
     benchmark::DoNotOptimize(p.a.data());
   }
+  const double cpu = processCpuSeconds() - cpu0;
+  // Pair evaluations per CPU-second, summed over threads: per core, whatever the load.
+  state.counters["pairs_per_cpu_s"] = static_cast<double>(pairs) / cpu;
   state.counters["pairs_per_s"] = benchmark::Counter(static_cast<double>(pairs), benchmark::Counter::kIsRate);
-  state.counters["neighbours"] = static_cast<double>(fe.neighbors().totalPairs()) / p.size();
+  state.counters["neighbours"] = static_cast<double>(pairsPerEvaluation) / p.size();
   state.counters["bytes_per_particle"] =
       static_cast<double>(particleBytes(p) + fe.neighbors().bytes()) / p.size();
   state.counters["threads"] = threads;
   state.SetLabel(std::string(toString(c.method)) + "/" + std::string(toString(c.interp)) + "/" +
                  std::string(toString(c.pstar)));
 }
+
+template <int D>
+void BM_NeighborBuild(benchmark::State& state) {
+  const int n = D == 1 ? 20000 : (D == 2 ? 120 : 24);
+  RunSpec spec;
+  spec.scene = "perturbed_lattice";
+  spec.dimension = D;
+  spec.sceneParameters = {{"n", n}, {"p0", -0.5}, {"displacement", 0.05}};
+  omp_set_num_threads(static_cast<int>(state.range(0)));
+  auto setup = std::get<SimulationSetup<D>>(buildSetup(spec));
+  ForceEvaluator<D> fe(setup.box, setup.kernel, setup.eos, setup.scheme);
+  NeighborList<D> nl;
+  for (auto _ : state) nl.build(setup.particles.x, setup.box, fe.cutoff() + fe.skin());
+  state.counters["particles_per_s"] =
+      benchmark::Counter(static_cast<double>(state.iterations() * setup.particles.size()), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_NeighborBuild<3>)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime()->UseRealTime();
 
 void schemes(benchmark::internal::Benchmark* b) {
   for (int t : {1, 2}) {

@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include <omp.h>
+
 namespace gsph {
 
 namespace {
@@ -71,8 +73,11 @@ void forEachCandidate(const Grid<D>& g, const std::array<int, D>& c, const std::
 }  // namespace
 
 template <int D>
-void NeighborList<D>::build(std::span<const Vec<D>> x, const Box<D>& box, double cutoff) {
+void NeighborList<D>::build(std::span<const Vec<D>> x, const Box<D>& box, double radius) {
   const std::size_t N = x.size();
+  radius_ = radius;
+  ++builds_;
+  xBuilt_.assign(x.begin(), x.end());
   Grid<D> g;
   g.periodic = box.periodic;
   for (int k = 0; k < D; ++k) {
@@ -80,8 +85,8 @@ void NeighborList<D>::build(std::span<const Vec<D>> x, const Box<D>& box, double
     if (!box.periodic[k]) {
       for (const auto& p : x) lo = std::min(lo, p[k]), hi = std::max(hi, p[k]);
     }
-    const double extent = std::max(hi - lo, cutoff);
-    g.n[k] = std::max(1, static_cast<int>(std::floor(extent / cutoff)));
+    const double extent = std::max(hi - lo, radius);
+    g.n[k] = std::max(1, static_cast<int>(std::floor(extent / radius)));
     g.n[k] = std::min(g.n[k], 1 << 20);
     g.origin[k] = lo;
     g.cell[k] = extent / g.n[k];
@@ -99,26 +104,44 @@ void NeighborList<D>::build(std::span<const Vec<D>> x, const Box<D>& box, double
     std::vector<std::uint32_t> fill(cellStart_.begin(), cellStart_.end() - 1);
     for (std::size_t i = 0; i < N; ++i) cellParticles_[fill[cellOf_[i]]++] = static_cast<std::uint32_t>(i);
   }
-  const double rc2 = cutoff * cutoff;
+  const double rc2 = radius * radius;
   offsets_.assign(N + 1, 0);
-  // Pass 1: count; pass 2: fill. Each particle's gather is sequential, hence deterministic.
-#pragma omp parallel for schedule(static)
-  for (std::size_t i = 0; i < N; ++i) {
-    std::uint64_t count = 0;
-    forEachCandidate<D>(g, g.coords(x[i]), cellStart_, cellParticles_, [&](std::uint32_t j) {
-      if (j != i && box.minimumImage(x[i] - x[j]).squaredNorm() <= rc2) ++count;
-    });
-    offsets_[i + 1] = count;
+  // One pass: each thread gathers a contiguous block of particles into its own buffer, each
+  // list sorted by j; the blocks are then concatenated in particle order.
+  std::vector<std::vector<std::uint32_t>> blocks;
+#pragma omp parallel
+  {
+#pragma omp single
+    blocks.resize(omp_get_num_threads());
+    std::vector<std::uint32_t>& buf = blocks[omp_get_thread_num()];
+#pragma omp for schedule(static)
+    for (std::size_t i = 0; i < N; ++i) {
+      const std::size_t start = buf.size();
+      const Vec<D> xi = x[i];
+      forEachCandidate<D>(g, g.coords(xi), cellStart_, cellParticles_, [&](std::uint32_t j) {
+        if (j != i && box.minimumImage(xi - x[j]).squaredNorm() <= rc2) buf.push_back(j);
+      });
+      std::sort(buf.begin() + start, buf.end());
+      offsets_[i + 1] = buf.size() - start;
+    }
   }
   for (std::size_t i = 0; i < N; ++i) offsets_[i + 1] += offsets_[i];
-  indices_.resize(offsets_[N]);
-#pragma omp parallel for schedule(static)
-  for (std::size_t i = 0; i < N; ++i) {
-    std::uint64_t at = offsets_[i];
-    forEachCandidate<D>(g, g.coords(x[i]), cellStart_, cellParticles_, [&](std::uint32_t j) {
-      if (j != i && box.minimumImage(x[i] - x[j]).squaredNorm() <= rc2) indices_[at++] = j;
-    });
-  }
+  indices_.clear();
+  indices_.reserve(offsets_[N]);
+  for (const auto& b : blocks) indices_.insert(indices_.end(), b.begin(), b.end());
+}
+
+template <int D>
+bool NeighborList<D>::update(std::span<const Vec<D>> x, const Box<D>& box, double cutoff, double skin) {
+  bool rebuild = x.size() != xBuilt_.size() || cutoff != cutoffBuilt_ || skin != skinBuilt_;
+  const double limit2 = 0.25 * skin * skin;
+  for (std::size_t i = 0; !rebuild && i < x.size(); ++i)
+    rebuild = box.minimumImage(x[i] - xBuilt_[i]).squaredNorm() > limit2;
+  if (!rebuild) return false;
+  cutoffBuilt_ = cutoff;
+  skinBuilt_ = skin;
+  build(x, box, cutoff + skin);
+  return true;
 }
 
 template <int D>

@@ -2,6 +2,7 @@
 #include "gsph/riemann/riemann_solver.hpp"
 
 #include <cmath>
+#include <initializer_list>
 
 namespace gsph {
 
@@ -26,25 +27,37 @@ double twoShockDensity(const RiemannState& L, const RiemannState& R, double Cs) 
   return X * X;
 }
 
-RiemannSolution solveRiemann(const RiemannState& L, const RiemannState& R, double Cs) {
-  const double yL = std::log(L.rho), yR = std::log(R.rho);
-  const double du = (L.u - R.u) / Cs;
-  // Two rarefactions are exact when y* <= min(yL, yR).
+LogRiemannSolution solveRiemannLog(double yL, double uL, double yR, double uR, double Cs) {
+  const double du = (uL - uR) / Cs;
+  // Two rarefactions are exact when y* <= min(yL, yR). F(y) = g(y-yL) + g(y-yR) - du is convex
+  // and increasing with F >= 0 at this guess (g(z) >= z), so Newton decreases monotonically.
   double y = 0.5 * (yL + yR + du);
   int it = 0;
   if (y > std::min(yL, yR)) {
-    if (y > std::max(yL, yR)) y = std::max(y, std::log(twoShockDensity(L, R, Cs)));
     for (; it < 50; ++it) {
-      const double F = g(y - yL) + g(y - yR) - du;
-      const double dF = dg(y - yL) + dg(y - yR);
+      double F = -du, dF = 0;
+      for (double z : {y - yL, y - yR}) {
+        if (z <= 0.0) {
+          F += z;
+          dF += 1.0;
+        } else {  // 2 sinh(z/2) and cosh(z/2) from one exponential
+          const double e = std::exp(0.5 * z), ie = 1.0 / e;
+          F += e - ie;
+          dF += 0.5 * (e + ie);
+        }
+      }
       const double step = F / dF;
       y -= step;
       if (std::abs(step) < 1e-15 * (1.0 + std::abs(y))) break;
     }
   }
-  const double rho = std::exp(y);
-  const double u = 0.5 * (L.u - Cs * g(y - yL) + R.u + Cs * g(y - yR));
-  return {rho, u, it};
+  const double u = 0.5 * (uL - Cs * g(y - yL) + uR + Cs * g(y - yR));
+  return {y, u, it};
+}
+
+RiemannSolution solveRiemann(const RiemannState& L, const RiemannState& R, double Cs) {
+  const LogRiemannSolution s = solveRiemannLog(std::log(L.rho), L.u, std::log(R.rho), R.u, Cs);
+  return {std::exp(s.y), s.u, s.iterations};
 }
 
 }  // namespace gsph

@@ -77,6 +77,7 @@ TEST(PairForces, GodunovAndStandardPairTermsAreAntisymmetric) {
         p.gradV = Vec<3>(U(rng), U(rng), U(rng)) * 0.1;
         Mat<3> A = Mat<3>::Random() * 0.1;
         p.hessV = A + A.transpose();
+        p.logRho = std::log(p.rho);
         return p;
       };
       const PairParticle<3> a = make(), b = make();

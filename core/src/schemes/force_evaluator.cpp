@@ -27,6 +27,16 @@ double ForceEvaluator<D>::cutoff() const {
   return scheme_.method == Method::GodunovSPH ? std::sqrt(2.0) * rc : rc;
 }
 
+// Verlet skin: 10 % of the cut-off, less where a periodic box cannot hold cutoff + skin twice.
+template <int D>
+double ForceEvaluator<D>::skin() const {
+  const double rc = cutoff();
+  double skin = 0.1 * rc;
+  for (int k = 0; k < D; ++k)
+    if (box_.periodic[k]) skin = std::min(skin, 0.5 * box_.length[k] - rc);
+  return std::max(skin, 0.0);
+}
+
 namespace {
 bool uses(const SchemeOptions& o, Interpolation which) {
   if (o.method != Method::GodunovSPH) return false;
@@ -89,7 +99,7 @@ ForceStats ForceEvaluator<D>::evaluate(ParticleSet<D>& p) {
   if (p.rho.size() != p.size() || p.a.size() != p.size() || p.dSdt.size() != p.S.size() ||
       p.gradVel.size() != p.S.size() || p.drhodt.size() != p.rhoEvolved.size())
     p.resizeDerived();
-  neighbors_.build(p.x, box_, cutoff());
+  neighbors_.update(p.x, box_, cutoff(), skin());
   computeDensity(p);
   if (p.isSolid()) return computeSolid(p);
   const ForceStats st = scheme_.method == Method::GodunovSPH ? computeGodunov(p) : computeStandard(p);
@@ -102,23 +112,27 @@ namespace {
 template <int D>
 std::vector<PairParticle<D>> pairStates(const ParticleSet<D>& p) {
   std::vector<PairParticle<D>> s(p.size());
-  for (std::size_t i = 0; i < p.size(); ++i) s[i] = {p.v[i], p.rho[i], p.P[i], p.gradV[i], p.hessV[i]};
+  for (std::size_t i = 0; i < p.size(); ++i) s[i] = makePairParticle<D>(p.v[i], p.rho[i], p.P[i], p.gradV[i], p.hessV[i]);
   return s;
 }
 
 // Shared loop: pairTerm(a, b, x_ab) with a < b; divergence and minimum distance on the side.
 template <int D, class PairTerm>
 ForceStats gatherAccelerations(ParticleSet<D>& p, const NeighborList<D>& nl, const Box<D>& box,
-                               const GaussianKernel<D>& Wh, PairTerm&& pairTerm) {
+                               const GaussianKernel<D>& Wh, double cutoff, PairTerm&& pairTerm) {
   const std::size_t N = p.size();
+  const double rc2 = cutoff * cutoff;
   std::vector<double> minDist(N, std::numeric_limits<double>::infinity());
-#pragma omp parallel for schedule(static)
+  std::uint64_t pairs = 0;
+#pragma omp parallel for schedule(static) reduction(+ : pairs)
   for (std::size_t i = 0; i < N; ++i) {
     Vec<D> acc = Vec<D>::Zero();
     double div = 0.0, dmin2 = std::numeric_limits<double>::infinity();
     for (std::uint32_t j : nl.of(i)) {
       const Vec<D> r = box.minimumImage(p.x[i] - p.x[j]);
       const double r2 = r.squaredNorm();
+      if (r2 > rc2) continue;  // in the Verlet skin
+      ++pairs;
       dmin2 = std::min(dmin2, r2);
       if (i < j) acc += p.m[j] * pairTerm(i, j, r);
       else acc -= p.m[j] * pairTerm(j, i, Vec<D>(-r));
@@ -130,7 +144,7 @@ ForceStats gatherAccelerations(ParticleSet<D>& p, const NeighborList<D>& nl, con
     minDist[i] = std::sqrt(dmin2);
   }
   ForceStats st;
-  st.pairEvaluations = nl.totalPairs();
+  st.pairEvaluations = pairs;
   st.minPairDistance = *std::min_element(minDist.begin(), minDist.end());
   for (double d : p.divV) st.maxDivV = std::max(st.maxDivV, std::abs(d));
   return st;
@@ -144,7 +158,7 @@ ForceStats ForceEvaluator<D>::computeGodunov(ParticleSet<D>& p) const {
   const GaussianKernel<D> W2(std::sqrt(2.0) * kernel_.h, kernel_.kappa);
   const auto s = pairStates(p);
   const double h = kernel_.h;
-  return gatherAccelerations<D>(p, neighbors_, box_, Wh, [&](std::size_t a, std::size_t b, const Vec<D>& r) {
+  return gatherAccelerations<D>(p, neighbors_, box_, Wh, cutoff(), [&](std::size_t a, std::size_t b, const Vec<D>& r) {
     return godunovPairAcceleration<D>(s[a], s[b], r, W2, h, scheme_, eos_);
   });
 }
@@ -153,7 +167,7 @@ template <int D>
 ForceStats ForceEvaluator<D>::computeStandard(ParticleSet<D>& p) const {
   const GaussianKernel<D> Wh(kernel_.h, kernel_.kappa);
   const auto s = pairStates(p);
-  return gatherAccelerations<D>(p, neighbors_, box_, Wh, [&](std::size_t a, std::size_t b, const Vec<D>& r) {
+  return gatherAccelerations<D>(p, neighbors_, box_, Wh, cutoff(), [&](std::size_t a, std::size_t b, const Vec<D>& r) {
     return standardPairAcceleration<D>(s[a], s[b], r, Wh, scheme_, eos_);
   });
 }
@@ -197,7 +211,9 @@ ForceStats ForceEvaluator<D>::computeSolid(ParticleSet<D>& p) const {
     return standardSolidPair<D>(s[a], p.S[a], R[a], s[b], p.S[b], R[b], r, Wh, scheme_, eos_);
   };
   std::vector<double> minDist(N, std::numeric_limits<double>::infinity());
-#pragma omp parallel for schedule(static)
+  const double rc2 = cutoff() * cutoff();
+  std::uint64_t pairs = 0;
+#pragma omp parallel for schedule(static) reduction(+ : pairs)
   for (std::size_t i = 0; i < N; ++i) {
     Vec<D> acc = Vec<D>::Zero();
     Mat<D> L = Mat<D>::Zero();
@@ -205,6 +221,8 @@ ForceStats ForceEvaluator<D>::computeSolid(ParticleSet<D>& p) const {
     for (std::uint32_t j : neighbors_.of(i)) {
       const Vec<D> r = box_.minimumImage(p.x[i] - p.x[j]);
       const double r2 = r.squaredNorm();
+      if (r2 > rc2) continue;  // in the Verlet skin
+      ++pairs;
       dmin2 = std::min(dmin2, r2);
       SolidPairTerm<D> t;
       if (i < j) {
@@ -231,7 +249,7 @@ ForceStats ForceEvaluator<D>::computeSolid(ParticleSet<D>& p) const {
     minDist[i] = std::sqrt(dmin2);
   }
   ForceStats st;
-  st.pairEvaluations = neighbors_.totalPairs();
+  st.pairEvaluations = pairs;
   st.minPairDistance = N ? *std::min_element(minDist.begin(), minDist.end()) : 0.0;
   for (double d : p.divV) st.maxDivV = std::max(st.maxDivV, std::abs(d));
   return st;
@@ -273,7 +291,7 @@ void ForceEvaluator<D>::evaluateTargets(ParticleSet<D>& p, std::span<const std::
   for (std::size_t q = 0; q < dens.size(); ++q) densityAt(p, dens[q], within(dens[q], rd));
   const GaussianKernel<D> Wh(kernel_.h, kernel_.kappa);
   const GaussianKernel<D> W2(std::sqrt(2.0) * kernel_.h, kernel_.kappa);
-  auto state = [&](std::size_t i) { return PairParticle<D>{p.v[i], p.rho[i], p.P[i], p.gradV[i], p.hessV[i]}; };
+  auto state = [&](std::size_t i) { return makePairParticle<D>(p.v[i], p.rho[i], p.P[i], p.gradV[i], p.hessV[i]); };
   for (std::size_t q = 0; q < targets.size(); ++q) {
     const std::size_t i = targets[q];
     Vec<D> acc = Vec<D>::Zero();

@@ -1,6 +1,8 @@
-// Neighbour lists by cell lists, periodic and open axes, O(N) per build.
-// Each particle gathers its own neighbours (j != i, |x_ij| <= cutoff) in a fixed order, so the
-// result does not depend on the number of threads.
+// Neighbour lists by cell lists, periodic and open axes, O(N) per build, with a Verlet skin:
+// the lists hold every j != i with |x_ij| <= cutoff + skin and are rebuilt only when some
+// particle has moved more than skin/2 since the last build, so they always contain every pair
+// within the cutoff. Each list is sorted by j: sums run in a canonical order, independent of
+// the thread count and of when the list was built (exact restarts).
 #pragma once
 #include <cstdint>
 #include <span>
@@ -13,23 +15,32 @@ namespace gsph {
 template <int D>
 class NeighborList {
  public:
-  // Rebuild for the given positions; cutoff is the largest interaction radius.
-  void build(std::span<const Vec<D>> x, const Box<D>& box, double cutoff);
+  // Unconditional build with radius `radius`.
+  void build(std::span<const Vec<D>> x, const Box<D>& box, double radius);
+
+  // Verlet update: rebuilds with radius cutoff + skin when needed; returns true if rebuilt.
+  bool update(std::span<const Vec<D>> x, const Box<D>& box, double cutoff, double skin);
 
   std::span<const std::uint32_t> of(std::size_t i) const {
     return {indices_.data() + offsets_[i], indices_.data() + offsets_[i + 1]};
   }
   std::size_t size() const { return offsets_.empty() ? 0 : offsets_.size() - 1; }
-  std::size_t totalPairs() const { return indices_.size(); }
+  std::size_t totalPairs() const { return indices_.size(); }  // entries, skin included
+  double radius() const { return radius_; }
+  std::size_t builds() const { return builds_; }
   std::size_t bytes() const {
     return indices_.capacity() * sizeof(std::uint32_t) + offsets_.capacity() * sizeof(std::uint64_t) +
-           cellStart_.capacity() * sizeof(std::uint32_t) + cellParticles_.capacity() * sizeof(std::uint32_t);
+           cellStart_.capacity() * sizeof(std::uint32_t) + cellParticles_.capacity() * sizeof(std::uint32_t) +
+           cellOf_.capacity() * sizeof(std::uint32_t) + xBuilt_.capacity() * sizeof(Vec<D>);
   }
 
  private:
   std::vector<std::uint64_t> offsets_;
   std::vector<std::uint32_t> indices_;
   std::vector<std::uint32_t> cellStart_, cellParticles_, cellOf_;
+  std::vector<Vec<D>> xBuilt_;  // positions at the last build (Verlet criterion)
+  double radius_ = 0, cutoffBuilt_ = -1, skinBuilt_ = -1;
+  std::size_t builds_ = 0;
 };
 
 // O(N^2) reference used by the tests.

@@ -22,6 +22,14 @@ struct RiemannSolution {
 // Left = particle j, right = particle i (physics.md §4). Cs > 0, densities > 0.
 RiemannSolution solveRiemann(const RiemannState& left, const RiemannState& right, double Cs);
 
+// The same in y = ln rho, for callers that keep ln rho per particle (the pair loop).
+struct LogRiemannSolution {
+  double y;  // ln rho*
+  double u;
+  int iterations;
+};
+LogRiemannSolution solveRiemannLog(double yL, double uL, double yR, double uR, double Cs);
+
 // Closed forms used to check the iteration.
 double twoRarefactionDensity(const RiemannState& left, const RiemannState& right, double Cs);
 double twoShockDensity(const RiemannState& left, const RiemannState& right, double Cs);

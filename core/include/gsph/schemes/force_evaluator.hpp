@@ -33,6 +33,8 @@ class ForceEvaluator {
 
   // Largest interaction radius (kappa sqrt(2) h for Godunov SPH, kappa h otherwise).
   double cutoff() const;
+  // Verlet skin of the neighbour lists (rebuilt when a particle moved more than skin/2).
+  double skin() const;
   const NeighborList<D>& neighbors() const { return neighbors_; }
   const Box<D>& box() const { return box_; }
   const KernelParams& kernel() const { return kernel_; }

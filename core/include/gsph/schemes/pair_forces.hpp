@@ -21,15 +21,21 @@ struct PairParticle {
   double rho, P;
   Vec<D> gradV;  // grad(1/rho)
   Mat<D> hessV;  // grad grad(1/rho)
+  double logRho; // ln rho, for the Riemann solver
 };
+
+template <int D>
+PairParticle<D> makePairParticle(const Vec<D>& v, double rho, double P, const Vec<D>& gradV, const Mat<D>& hessV) {
+  return {v, rho, P, gradV, hessV, std::log(rho)};
+}
 
 // P*_ij with left state j and right state i along e_ij (physics.md §4).
 template <int D>
 double interfacePressure(InterfacePressure kind, const PairParticle<D>& i, const PairParticle<D>& j,
                          const Vec<D>& e, const LinearEos& eos) {
   if (kind == InterfacePressure::Mean) return 0.5 * (i.P + j.P);
-  const RiemannSolution s = solveRiemann({j.rho, j.v.dot(e)}, {i.rho, i.v.dot(e)}, eos.Cs);
-  return eos.pressure(s.rho);
+  const LogRiemannSolution s = solveRiemannLog(j.logRho, j.v.dot(e), i.logRho, i.v.dot(e), eos.Cs);
+  return eos.pressure(std::exp(s.y));
 }
 
 // Interpolation for a pair: fixed, or from the sign of the pair pressure for Auto (§3).
