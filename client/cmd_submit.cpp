@@ -1,0 +1,91 @@
+// gsph submit [SPEC.json] [flags] [--watch]: create a job from a JSON spec and / or flags.
+#include <google/protobuf/util/json_util.h>
+
+#include <fstream>
+#include <optional>
+#include <sstream>
+
+#include "commands.hpp"
+
+namespace gsph::client {
+
+namespace {
+struct SubmitArgs {
+  std::string specFile, scene, method, interpolation, interfacePressure, requestId;
+  std::vector<std::string> params;
+  std::optional<unsigned> dimension;
+  std::optional<double> kappa, cfl, tEnd, outputInterval, maxWallTime;
+  bool watch = false;
+};
+
+v1::JobSpec buildSpec(const SubmitArgs& a) {
+  v1::JobSpec spec;
+  if (!a.specFile.empty()) {
+    std::ifstream in(a.specFile);
+    if (!in) throw UsageError("cannot read spec file " + a.specFile);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    const auto st = google::protobuf::util::JsonStringToMessage(ss.str(), &spec);
+    if (!st.ok()) throw UsageError("malformed spec " + a.specFile + ": " + std::string(st.message()));
+  }
+  if (!a.scene.empty()) spec.set_scene(a.scene);
+  if (a.dimension) spec.set_dimension(*a.dimension);
+  for (const std::string& kv : a.params) {
+    const auto eq = kv.find('=');
+    if (eq == std::string::npos || eq == 0) throw UsageError("--param expects NAME=VALUE, got '" + kv + "'");
+    std::size_t used = 0;
+    double v = 0;
+    try {
+      v = std::stod(kv.substr(eq + 1), &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used == 0 || used != kv.size() - eq - 1) throw UsageError("--param " + kv + ": value is not a number");
+    (*spec.mutable_scene_parameters())[kv.substr(0, eq)] = v;
+  }
+  auto* sc = spec.mutable_scheme();
+  if (!a.method.empty()) sc->set_method(a.method);
+  if (!a.interpolation.empty()) sc->set_interpolation(a.interpolation);
+  if (!a.interfacePressure.empty()) sc->set_interface_pressure(a.interfacePressure);
+  if (a.kappa) sc->set_kappa(*a.kappa);
+  if (a.cfl) sc->set_cfl(*a.cfl);
+  if (a.tEnd) spec.set_t_end(*a.tEnd);
+  if (a.outputInterval) spec.set_output_interval(*a.outputInterval);
+  if (a.maxWallTime) spec.mutable_limits()->set_max_wall_time_s(*a.maxWallTime);
+  if (spec.scene().empty()) throw UsageError("give a spec file or --scene (see 'gsph scenes')");
+  return spec;
+}
+}  // namespace
+
+Command addSubmit(CLI::App& app, Context& ctx) {
+  auto a = std::make_shared<SubmitArgs>();
+  CLI::App* s = app.add_subcommand("submit", "submit a job: a JSON spec (gsph.v1.JobSpec) and / or flags");
+  s->add_option("spec", a->specFile, "spec file, JSON; flags below override its fields");
+  s->add_option("--scene", a->scene, "scene name (gsph scenes)");
+  s->add_option("--dim", a->dimension, "dimension where the scene allows a choice");
+  s->add_option("-p,--param", a->params, "scene parameter NAME=VALUE (repeatable)");
+  s->add_option("--method", a->method, "godunov, standard, standard_as (gsph schemes)");
+  s->add_option("--interpolation", a->interpolation, "linear, cubic, quintic, auto");
+  s->add_option("--interface-pressure", a->interfacePressure, "riemann or mean");
+  s->add_option("--kappa", a->kappa, "kernel truncation in h");
+  s->add_option("--cfl", a->cfl, "CFL number");
+  s->add_option("--t-end", a->tEnd, "end time");
+  s->add_option("--output-interval", a->outputInterval, "time between snapshots");
+  s->add_option("--max-wall-time", a->maxWallTime, "wall seconds for this job");
+  s->add_option("--request-id", a->requestId, "idempotency key: a retry with it returns the same job");
+  s->add_flag("-w,--watch", a->watch, "watch the job to its end (exit code from its final state)");
+  addJsonFlag(s, ctx);
+  return {s, [a, &ctx]() -> int {
+            v1::SubmitJobRequest req;
+            *req.mutable_spec() = buildSpec(*a);
+            req.set_request_id(a->requestId);
+            Connection conn(ctx.conn);
+            const v1::Job job = conn.submit(req);
+            if (ctx.json) *ctx.out << toJson(job) << "\n";
+            else *ctx.out << job.id() << "\n";
+            if (!a->watch) return kOk;
+            return watchJob(ctx, job.id(), false, 1, 1.0);
+          }};
+}
+
+}  // namespace gsph::client

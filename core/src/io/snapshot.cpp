@@ -1,0 +1,437 @@
+// HDF5 snapshots / checkpoints and their XDMF sidecars (see io/snapshot.hpp, docs/hdf5_schema.md).
+// The particle fields are one table, particleFields<D>(): adding an optional field is one row
+// (a field a ParticleSet does not have, or leaves empty, is simply not written).
+#include "gsph/io/snapshot.hpp"
+
+#include <hdf5.h>
+
+#include <cstring>
+#include <fstream>
+#include <iomanip>
+#include <functional>
+#include <map>
+#include <stdexcept>
+#include <type_traits>
+
+#include "gsph/scenes/scene.hpp"
+
+namespace gsph::io {
+
+namespace {
+
+// ---- thin RAII over the HDF5 C API ----
+class Hid {
+ public:
+  Hid(hid_t id, herr_t (*close)(hid_t), const std::string& what) : id_(id), close_(close) {
+    if (id_ < 0) throw std::runtime_error("HDF5: " + what + " failed");
+  }
+  Hid(const Hid&) = delete;
+  Hid& operator=(const Hid&) = delete;
+  Hid(Hid&& o) noexcept : id_(o.id_), close_(o.close_) { o.id_ = -1; }
+  ~Hid() {
+    if (id_ >= 0) close_(id_);
+  }
+  operator hid_t() const { return id_; }
+
+ private:
+  hid_t id_;
+  herr_t (*close_)(hid_t);
+};
+
+void check(herr_t e, const std::string& what) {
+  if (e < 0) throw std::runtime_error("HDF5: " + what + " failed");
+}
+
+// Creation property list without modification times, so equal states give equal files.
+Hid noTimes(hid_t cls) {
+  Hid p(H5Pcreate(cls), H5Pclose, "property list");
+  check(H5Pset_obj_track_times(p, 0), "set_obj_track_times");
+  return p;
+}
+
+template <class T>
+hid_t nativeType() {
+  if constexpr (std::is_same_v<T, double>) return H5T_NATIVE_DOUBLE;
+  else if constexpr (std::is_same_v<T, std::int64_t>) return H5T_NATIVE_INT64;
+  else if constexpr (std::is_same_v<T, std::uint8_t>) return H5T_NATIVE_UINT8;
+  else static_assert(sizeof(T) == 0, "unsupported element type");
+}
+
+void writeStringAttr(hid_t obj, const std::string& name, const std::string& value) {
+  Hid type(H5Tcopy(H5T_C_S1), H5Tclose, "string type");
+  check(H5Tset_size(type, std::max<std::size_t>(1, value.size())), "set_size");
+  check(H5Tset_strpad(type, H5T_STR_NULLTERM), "set_strpad");
+  Hid space(H5Screate(H5S_SCALAR), H5Sclose, "scalar space");
+  Hid attr(H5Acreate2(obj, name.c_str(), type, space, H5P_DEFAULT, H5P_DEFAULT), H5Aclose, "attribute " + name);
+  std::string padded = value.empty() ? std::string(1, '\0') : value;
+  check(H5Awrite(attr, type, padded.data()), "write attribute " + name);
+}
+
+template <class T>
+void writeAttr(hid_t obj, const std::string& name, const T* values, std::size_t n) {
+  const hsize_t dims[1] = {n};
+  Hid space(n == 1 ? H5Screate(H5S_SCALAR) : H5Screate_simple(1, dims, nullptr), H5Sclose, "space");
+  Hid attr(H5Acreate2(obj, name.c_str(), nativeType<T>(), space, H5P_DEFAULT, H5P_DEFAULT), H5Aclose,
+           "attribute " + name);
+  check(H5Awrite(attr, nativeType<T>(), values), "write attribute " + name);
+}
+template <class T>
+void writeAttr(hid_t obj, const std::string& name, T value) {
+  writeAttr(obj, name, &value, 1);
+}
+
+template <class T>
+T readAttr(hid_t obj, const std::string& name) {
+  if (H5Aexists(obj, name.c_str()) <= 0) throw std::runtime_error("snapshot: missing attribute " + name);
+  Hid attr(H5Aopen(obj, name.c_str(), H5P_DEFAULT), H5Aclose, "open attribute " + name);
+  T v{};
+  check(H5Aread(attr, nativeType<T>(), &v), "read attribute " + name);
+  return v;
+}
+
+std::string readStringAttr(hid_t obj, const std::string& name) {
+  if (H5Aexists(obj, name.c_str()) <= 0) throw std::runtime_error("snapshot: missing attribute " + name);
+  Hid attr(H5Aopen(obj, name.c_str(), H5P_DEFAULT), H5Aclose, "open attribute " + name);
+  Hid type(H5Aget_type(attr), H5Tclose, "attribute type");
+  std::string s(H5Tget_size(type), '\0');
+  check(H5Aread(attr, type, s.data()), "read attribute " + name);
+  s.resize(std::strlen(s.c_str()));
+  return s;
+}
+
+// Row-major element storage of one particle field, shape N x (extra dims).
+struct Column {
+  hid_t type = H5T_NATIVE_DOUBLE;
+  std::vector<hsize_t> shape;
+  std::vector<unsigned char> bytes;
+};
+
+template <class T>
+void append(Column& c, const T& v) {
+  const auto* p = reinterpret_cast<const unsigned char*>(&v);
+  c.bytes.insert(c.bytes.end(), p, p + sizeof(T));
+}
+
+// Flattens one per-particle vector: scalars, Vec<D> (N x D) or Mat<D> (N x D x D, [i][row][col]).
+template <int D, class E>
+Column toColumn(const std::vector<E>& field) {
+  Column c;
+  const hsize_t n = field.size();
+  if constexpr (std::is_arithmetic_v<E>) {
+    c.type = nativeType<E>();
+    c.shape = {n};
+    for (const E& e : field) append(c, e);
+  } else if constexpr (E::ColsAtCompileTime == 1) {
+    c.shape = {n, hsize_t(D)};
+    for (const E& e : field)
+      for (int k = 0; k < D; ++k) append(c, double(e[k]));
+  } else {
+    c.shape = {n, hsize_t(D), hsize_t(D)};
+    for (const E& e : field)
+      for (int r = 0; r < D; ++r)
+        for (int k = 0; k < D; ++k) append(c, double(e(r, k)));
+  }
+  return c;
+}
+
+// Reads the dataset name of file into field (sized n), converting to E's element type.
+template <int D, class E>
+void fromDataset(hid_t file, const std::string& name, std::size_t n, std::vector<E>& field) {
+  using Scalar = std::conditional_t<std::is_arithmetic_v<E>, E, double>;
+  constexpr std::size_t per = std::is_arithmetic_v<E> ? 1 : sizeof(E) / sizeof(double);
+  std::vector<Scalar> flat(n * per);
+  if (H5Lexists(file, name.c_str(), H5P_DEFAULT) <= 0) throw std::runtime_error("snapshot: missing dataset " + name);
+  Hid ds(H5Dopen2(file, name.c_str(), H5P_DEFAULT), H5Dclose, "open dataset " + name);
+  Hid space(H5Dget_space(ds), H5Sclose, "dataset space");
+  if (static_cast<std::size_t>(H5Sget_simple_extent_npoints(space)) != flat.size())
+    throw std::runtime_error("snapshot: dataset " + name + " has the wrong size");
+  check(H5Dread(ds, nativeType<Scalar>(), H5S_ALL, H5S_ALL, H5P_DEFAULT, flat.data()), "read " + name);
+  field.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    if constexpr (std::is_arithmetic_v<E>) {
+      field[i] = flat[i];
+    } else if constexpr (E::ColsAtCompileTime == 1) {
+      for (int k = 0; k < D; ++k) field[i][k] = flat[i * D + k];
+    } else {
+      for (int r = 0; r < D; ++r)
+        for (int k = 0; k < D; ++k) field[i](r, k) = flat[i * D * D + r * D + k];
+    }
+  }
+}
+
+// One row of the field table.
+template <int D>
+struct ParticleField {
+  std::string name, unit, doc;
+  bool state;  // time-integrated: read back by loadCheckpoint
+  std::function<bool(const ParticleSet<D>&)> present;
+  std::function<Column(const ParticleSet<D>&)> get;
+  std::function<void(hid_t, ParticleSet<D>&)> read;  // only for state fields
+};
+
+template <int D, class E>
+ParticleField<D> field(std::string name, std::vector<E> ParticleSet<D>::*member, std::string unit, std::string doc,
+                       bool state) {
+  ParticleField<D> f{name, std::move(unit), std::move(doc), state, nullptr, nullptr, nullptr};
+  f.present = [member](const ParticleSet<D>& p) { return (p.*member).size() == p.size(); };
+  f.get = [member](const ParticleSet<D>& p) { return toColumn<D>(p.*member); };
+  f.read = [member, name](hid_t file, ParticleSet<D>& p) { fromDataset<D>(file, name, p.size(), p.*member); };
+  return f;
+}
+
+// The particle fields of a snapshot. Units: a run's own length, time and mass units (the scenes
+// use box length 1 and lattice density 1).
+template <int D>
+std::vector<ParticleField<D>> particleFields() {
+  using P = ParticleSet<D>;
+  std::vector<ParticleField<D>> t = {
+      field<D>("position", &P::x, "length", "particle positions x_i", true),
+      field<D>("velocity", &P::v, "length/time", "particle velocities v_i", true),
+      field<D>("density", &P::rho, "mass/length^D", "SPH density rho_i (physics.md §1)", false),
+      field<D>("pressure", &P::P, "mass/(length^(D-2) time^2)", "P_i = Cs^2 (rho_i - rho0)", false),
+      field<D>("mass", &P::m, "mass", "particle masses m_i", false),
+      field<D>("ids", &P::id, "", "particle ids", false),
+  };
+  // Optional fields: written when the particle set carries them (sized like x).
+  t.push_back(field<D>("stress_deviatoric", &P::S, "mass/(length^(D-2) time^2)",
+                       "deviatoric stress S_i [N, D, D] (elastic solids, physics.md §5)", true));
+  t.push_back(field<D>("density_evolved", &P::rhoEvolved, "mass/length^D",
+                       "continuity density (physics.md §5), when the run evolves it", true));
+  return t;
+}
+
+Column filled(std::size_t n, double value) {
+  Column c;
+  c.shape = {n};
+  for (std::size_t i = 0; i < n; ++i) append(c, value);
+  return c;
+}
+
+void writeColumn(hid_t file, const std::string& name, const Column& c, const std::string& unit,
+                 const std::string& doc) {
+  Hid space(H5Screate_simple(int(c.shape.size()), c.shape.data(), nullptr), H5Sclose, "space " + name);
+  Hid dcpl = noTimes(H5P_DATASET_CREATE);
+  Hid ds(H5Dcreate2(file, name.c_str(), c.type, space, H5P_DEFAULT, dcpl, H5P_DEFAULT), H5Dclose, "create " + name);
+  if (!c.bytes.empty()) check(H5Dwrite(ds, c.type, H5S_ALL, H5S_ALL, H5P_DEFAULT, c.bytes.data()), "write " + name);
+  writeStringAttr(ds, "unit", unit);
+  writeStringAttr(ds, "doc", doc);
+}
+
+// Every run parameter as an attribute of group /run ("<name>.unit" beside those with units).
+template <int D>
+void writeRunAttributes(hid_t file, const Simulation<D>& sim, const RunSpec& spec) {
+  Hid gcpl = noTimes(H5P_GROUP_CREATE);
+  Hid run(H5Gcreate2(file, "run", H5P_DEFAULT, gcpl, H5P_DEFAULT), H5Gclose, "group run");
+  writeStringAttr(run, "scene", spec.scene);
+  const SceneEntry& scene = findScene(spec.scene);
+  const ParameterValues params = resolveParameters(scene.info.parameters, spec.sceneParameters, "scene_parameters");
+  for (const ParameterInfo& info : scene.info.parameters) {
+    const std::string key = "scene_parameters." + info.name;
+    writeAttr(run, key, params.at(info.name));
+    if (!info.unit.empty()) writeStringAttr(run, key + ".unit", info.unit);
+  }
+  writeStringAttr(run, "method", std::string(toString(spec.method)));
+  writeStringAttr(run, "interpolation", std::string(toString(spec.interpolation)));
+  writeStringAttr(run, "interface_pressure", std::string(toString(spec.interfacePressure)));
+  writeAttr<std::int64_t>(run, "artificial_viscosity", spec.artificialViscosity ? 1 : 0);
+  writeAttr<std::int64_t>(run, "allow_unstable", spec.allowUnstable ? 1 : 0);
+  writeAttr(run, "kappa", spec.kappa);
+  writeAttr(run, "cfl", spec.cfl);
+  writeAttr(run, "t_end", spec.tEnd);
+  writeStringAttr(run, "t_end.unit", "time");
+  writeAttr(run, "output_interval", spec.outputInterval);
+  writeStringAttr(run, "output_interval.unit", "time");
+  const auto& s = sim.setup();
+  writeAttr(run, "h", s.kernel.h);
+  writeStringAttr(run, "h.unit", "length");
+  writeAttr(run, "cs", s.eos.Cs);
+  writeStringAttr(run, "cs.unit", "length/time");
+  writeAttr(run, "rho0_eos", s.eos.rho0);
+  writeStringAttr(run, "rho0_eos.unit", "mass/length^D");
+  writeAttr(run, "dx", s.dx);
+  writeStringAttr(run, "dx.unit", "length");
+  if (s.material) {
+    writeAttr(run, "youngs_modulus", s.material->E);
+    writeAttr(run, "poisson_ratio", s.material->nu);
+    writeAttr(run, "material_rho0", s.material->rho0);
+  }
+  writeAttr<std::int64_t>(run, "continuity_density", sim.particles().evolvesDensity() ? 1 : 0);
+  writeAttr(run, "box_lower", s.box.lower.data(), D);
+  writeAttr(run, "box_length", s.box.length.data(), D);
+  std::int64_t periodic[D];
+  for (int k = 0; k < D; ++k) periodic[k] = s.box.periodic[k] ? 1 : 0;
+  writeAttr(run, "box_periodic", periodic, D);
+}
+
+void writeXdmf(const std::filesystem::path& h5, int D, std::size_t n, double time, bool hasStress, bool hasEvolved) {
+  const std::string file = h5.filename().string();
+  const std::string geometry = D == 3 ? "position" : "position_xyz";
+  std::ofstream x(std::filesystem::path(h5).replace_extension(".xmf"));
+  x << "<?xml version=\"1.0\" ?>\n<Xdmf Version=\"3.0\">\n <Domain>\n  <Grid Name=\"particles\" GridType=\"Uniform\">\n"
+    << "   <Time Value=\"" << std::setprecision(17) << time << "\"/>\n"
+    << "   <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"" << n << "\" NodesPerElement=\"1\"/>\n"
+    << "   <Geometry GeometryType=\"XYZ\">\n    <DataItem Dimensions=\"" << n
+    << " 3\" NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">" << file << ":/" << geometry
+    << "</DataItem>\n   </Geometry>\n";
+  auto attr = [&](const std::string& name, const std::string& type, const std::string& dims, const std::string& num,
+                  int prec) {
+    x << "   <Attribute Name=\"" << name << "\" AttributeType=\"" << type << "\" Center=\"Node\">\n    <DataItem Dimensions=\""
+      << dims << "\" NumberType=\"" << num << "\" Precision=\"" << prec << "\" Format=\"HDF\">" << file << ":/" << name
+      << "</DataItem>\n   </Attribute>\n";
+  };
+  const std::string nd = std::to_string(n) + " " + std::to_string(D);
+  attr("velocity", D == 1 ? "Scalar" : "Vector", D == 1 ? std::to_string(n) + " 1" : nd, "Float", 8);
+  for (const char* s : {"density", "pressure", "mass", "h"}) attr(s, "Scalar", std::to_string(n), "Float", 8);
+  attr("ids", "Scalar", std::to_string(n), "Int", 8);
+  attr("fixed", "Scalar", std::to_string(n), "UChar", 1);
+  if (hasStress) attr("stress_deviatoric", D == 3 ? "Tensor" : "Matrix", nd + " " + std::to_string(D), "Float", 8);
+  if (hasEvolved) attr("density_evolved", "Scalar", std::to_string(n), "Float", 8);
+  x << "  </Grid>\n </Domain>\n</Xdmf>\n";
+}
+
+}  // namespace
+
+template <int D>
+void writeSnapshot(const std::filesystem::path& path, const Simulation<D>& sim, const RunSpec& spec,
+                   SnapshotKind kind, std::int64_t snapshotIndex) {
+  const ParticleSet<D>& p = sim.particles();
+  const std::size_t n = p.size();
+  const std::filesystem::path tmp = std::filesystem::path(path).concat(".tmp");
+  bool hasStress = false, hasEvolved = false;
+  {
+    Hid fcpl = noTimes(H5P_FILE_CREATE);
+    Hid file(H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, fcpl, H5P_DEFAULT), H5Fclose, "create " + tmp.string());
+    writeStringAttr(file, "format", "gsph-snapshot");
+    writeAttr<std::int64_t>(file, "format_version", 1);
+    writeStringAttr(file, "kind", kind == SnapshotKind::Checkpoint ? "checkpoint" : "snapshot");
+    writeAttr<std::int64_t>(file, "dimension", D);
+    writeAttr<std::int64_t>(file, "particle_count", std::int64_t(n));
+    writeAttr(file, "time", sim.time());
+    writeStringAttr(file, "time.unit", "time");
+    writeAttr<std::int64_t>(file, "step", sim.step());
+    writeAttr<std::int64_t>(file, "snapshot_index", snapshotIndex);
+    writeStringAttr(file, "units",
+                    "a run's own length, time and mass units; scenes use box length 1, lattice density 1, Cs as given");
+    for (const auto& f : particleFields<D>()) {
+      if (!f.present(p)) continue;
+      writeColumn(file, f.name, f.get(p), f.unit, f.doc);
+      if (f.name == "stress_deviatoric") hasStress = true;
+      if (f.name == "density_evolved") hasEvolved = true;
+    }
+    writeColumn(file, "h", filled(n, sim.setup().kernel.h), "length", "smoothing length h");
+    std::vector<std::uint8_t> fixed(n, 0);
+    for (std::size_t i = 0; i < n; ++i) fixed[i] = p.isFixed(i) ? 1 : 0;
+    writeColumn(file, "fixed", toColumn<D>(fixed), "", "1: clamped particle");
+    if constexpr (D < 3) {
+      Column xyz;
+      xyz.shape = {n, 3};
+      for (std::size_t i = 0; i < n; ++i)
+        for (int k = 0; k < 3; ++k) append(xyz, k < D ? p.x[i][k] : 0.0);
+      writeColumn(file, "position_xyz", xyz, "length", "positions padded with zeros to 3-D (for ParaView)");
+    }
+    if (kind == SnapshotKind::Checkpoint) {
+      writeColumn(file, "acceleration", toColumn<D>(p.a), "length/time^2", "last accelerations (leapfrog state)");
+      if (p.isSolid()) writeColumn(file, "stress_rate", toColumn<D>(p.dSdt), "stress/time", "last dS/dt (leapfrog state)");
+      if (p.evolvesDensity())
+        writeColumn(file, "density_rate", toColumn<D>(p.drhodt), "mass/(length^D time)", "last drho/dt (leapfrog state)");
+      writeAttr(file, "max_div_v", sim.maxDivV());
+    }
+    writeRunAttributes(file, sim, spec);
+    check(H5Fflush(file, H5F_SCOPE_GLOBAL), "flush");
+  }
+  std::filesystem::rename(tmp, path);
+  if (kind == SnapshotKind::Snapshot) writeXdmf(path, D, n, sim.time(), hasStress, hasEvolved);
+}
+
+template void writeSnapshot<1>(const std::filesystem::path&, const Simulation<1>&, const RunSpec&, SnapshotKind,
+                               std::int64_t);
+template void writeSnapshot<2>(const std::filesystem::path&, const Simulation<2>&, const RunSpec&, SnapshotKind,
+                               std::int64_t);
+template void writeSnapshot<3>(const std::filesystem::path&, const Simulation<3>&, const RunSpec&, SnapshotKind,
+                               std::int64_t);
+
+void writeSnapshot(const std::filesystem::path& path, const Engine& engine, const RunSpec& spec, SnapshotKind kind,
+                   std::int64_t snapshotIndex) {
+  engine.visit([&](const auto& sim) { writeSnapshot(path, sim, spec, kind, snapshotIndex); });
+}
+
+namespace {
+Hid openRead(const std::filesystem::path& path) {
+  if (!std::filesystem::exists(path)) throw std::runtime_error("snapshot: no file " + path.string());
+  return Hid(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose, "open " + path.string());
+}
+
+// Replaces the time-integrated fields, clock and leapfrog state of a fresh setup s by the checkpoint's.
+template <int D>
+void restoreState(hid_t file, SimulationSetup<D>& s) {
+  const std::size_t n = s.particles.size();
+  if (readAttr<std::int64_t>(file, "dimension") != D || readAttr<std::int64_t>(file, "particle_count") != std::int64_t(n))
+    throw std::runtime_error("checkpoint: dimension or particle count differs from the spec");
+  std::vector<std::int64_t> ids;
+  fromDataset<D>(file, "ids", n, ids);
+  if (!s.particles.id.empty() && ids != s.particles.id) throw std::runtime_error("checkpoint: particle ids differ from the spec");
+  // The spec decides which optional fields exist; each one it has must be in the checkpoint.
+  for (const auto& f : particleFields<D>())
+    if (f.state && f.present(s.particles)) f.read(file, s.particles);
+  fromDataset<D>(file, "acceleration", n, s.restartAcceleration);
+  if (s.particles.isSolid()) fromDataset<D>(file, "stress_rate", n, s.restartStressRate);
+  if (s.particles.evolvesDensity()) fromDataset<D>(file, "density_rate", n, s.restartDensityRate);
+  s.restartMaxDivV = readAttr<double>(file, "max_div_v");
+  s.time = readAttr<double>(file, "time");
+  s.step = readAttr<std::int64_t>(file, "step");
+}
+}  // namespace
+
+SnapshotHeader readHeader(const std::filesystem::path& path) {
+  Hid file = openRead(path);
+  if (readStringAttr(file, "format") != "gsph-snapshot") throw std::runtime_error("snapshot: not a gsph snapshot");
+  SnapshotHeader h;
+  h.kind = readStringAttr(file, "kind") == "checkpoint" ? SnapshotKind::Checkpoint : SnapshotKind::Snapshot;
+  h.dimension = int(readAttr<std::int64_t>(file, "dimension"));
+  h.particleCount = readAttr<std::int64_t>(file, "particle_count");
+  h.time = readAttr<double>(file, "time");
+  h.step = readAttr<std::int64_t>(file, "step");
+  h.snapshotIndex = readAttr<std::int64_t>(file, "snapshot_index");
+  return h;
+}
+
+AnySetup loadCheckpoint(const std::filesystem::path& path, const RunSpec& spec) {
+  AnySetup setup = buildSetup(spec);
+  Hid file = openRead(path);
+  if (readStringAttr(file, "kind") != "checkpoint") throw std::runtime_error("snapshot: " + path.string() + " is not a checkpoint");
+  std::visit([&](auto& s) { restoreState(file, s); }, setup);
+  return setup;
+}
+
+Dataset readDataset(const std::filesystem::path& path, const std::string& name) {
+  Hid file = openRead(path);
+  if (H5Lexists(file, name.c_str(), H5P_DEFAULT) <= 0) throw std::runtime_error("snapshot: missing dataset " + name);
+  Hid ds(H5Dopen2(file, name.c_str(), H5P_DEFAULT), H5Dclose, "open dataset " + name);
+  Hid space(H5Dget_space(ds), H5Sclose, "dataset space");
+  Dataset d;
+  const int rank = H5Sget_simple_extent_ndims(space);
+  std::vector<hsize_t> dims(rank);
+  H5Sget_simple_extent_dims(space, dims.data(), nullptr);
+  d.shape.assign(dims.begin(), dims.end());
+  d.values.resize(H5Sget_simple_extent_npoints(space));
+  if (!d.values.empty())
+    check(H5Dread(ds, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, d.values.data()), "read " + name);
+  return d;
+}
+
+std::vector<std::string> datasetNames(const std::filesystem::path& path) {
+  Hid file = openRead(path);
+  std::vector<std::string> names;
+  H5Literate(
+      file, H5_INDEX_NAME, H5_ITER_INC, nullptr,
+      [](hid_t g, const char* name, const H5L_info_t*, void* out) -> herr_t {
+        H5O_info_t info;
+        if (H5Oget_info_by_name(g, name, &info, H5P_DEFAULT) >= 0 && info.type == H5O_TYPE_DATASET)
+          static_cast<std::vector<std::string>*>(out)->push_back(name);
+        return 0;
+      },
+      &names);
+  return names;
+}
+
+}  // namespace gsph::io

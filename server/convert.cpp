@@ -1,0 +1,163 @@
+// Conversions between gsph.v1 messages and core / job-manager types (see convert.hpp).
+#include "convert.hpp"
+
+#include <google/protobuf/util/json_util.h>
+
+#include "gsph/errors.hpp"
+#include "gsph/scenes/scene.hpp"
+
+namespace gsph::server {
+
+RunSpec toRunSpec(const v1::JobSpec& in) {
+  RunSpec s;
+  if (in.scene().empty()) {
+    std::string allowed;
+    for (const auto& e : sceneTable()) allowed += (allowed.empty() ? "" : ", ") + std::string(e.info.name);
+    throw InvalidArgument("scene", "required; allowed: " + allowed);
+  }
+  const SceneEntry& scene = findScene(in.scene());
+  s.scene = in.scene();
+  s.dimension = static_cast<int>(in.dimension());
+  for (const auto& [name, value] : in.scene_parameters()) s.sceneParameters[name] = value;
+  const v1::Scheme& sc = in.scheme();
+  s.method = parseMethod(sc.method().empty() ? "godunov" : sc.method(), "scheme.method");
+  s.interpolation = parseInterpolation(sc.interpolation().empty() ? "auto" : sc.interpolation(), "scheme.interpolation");
+  s.interfacePressure = parseInterfacePressure(sc.interface_pressure().empty() ? "riemann" : sc.interface_pressure(),
+                                               "scheme.interface_pressure");
+  s.artificialViscosity = sc.artificial_viscosity();
+  s.allowUnstable = sc.allow_unstable();
+  if (sc.has_kappa()) s.kappa = sc.kappa();
+  if (sc.has_cfl()) s.cfl = sc.cfl();
+  s.tEnd = in.has_t_end() ? in.t_end() : scene.info.defaultTEnd;
+  s.outputInterval = in.output_interval();
+  return s;
+}
+
+v1::JobSpec specFromJson(const std::string& json) {
+  v1::JobSpec spec;
+  google::protobuf::util::JsonParseOptions opts;
+  opts.ignore_unknown_fields = false;
+  const auto st = google::protobuf::util::JsonStringToMessage(json, &spec, opts);
+  if (!st.ok()) throw InvalidArgument("spec", "malformed JSON: " + std::string(st.message()));
+  return spec;
+}
+
+std::string specToJson(const v1::JobSpec& spec) {
+  std::string out;
+  google::protobuf::util::JsonPrintOptions opts;
+  opts.preserve_proto_field_names = true;
+  (void)google::protobuf::util::MessageToJsonString(spec, &out, opts);
+  return out;
+}
+
+RunSpec decodeStoredSpec(const std::string& json) { return toRunSpec(specFromJson(json)); }
+
+v1::JobState toProto(JobState s) { return static_cast<v1::JobState>(static_cast<int>(s)); }
+
+JobState fromProto(v1::JobState s) {
+  if (s < v1::JOB_STATE_QUEUED || s > v1::JOB_STATE_CANCELLED)
+    throw InvalidArgument("states", "unknown job state " + std::to_string(int(s)));
+  return static_cast<JobState>(static_cast<int>(s));
+}
+
+void toProto(const JobRecord& j, v1::Job* out) {
+  out->set_id(j.id);
+  out->set_request_id(j.requestId);
+  try {
+    *out->mutable_spec() = specFromJson(j.specJson);
+  } catch (const std::exception&) {
+  }
+  out->set_state(toProto(j.state));
+  out->set_created_unix_s(j.created);
+  out->set_started_unix_s(j.started);
+  out->set_finished_unix_s(j.finished);
+  out->set_step(j.step);
+  out->set_t(j.t);
+  out->set_t_end(j.tEnd);
+  out->set_particle_count(j.particles);
+  out->set_dimension(static_cast<std::uint32_t>(j.dimension));
+  out->set_message(j.message);
+  out->set_failure_step(j.failureStep);
+  out->set_failure_time(j.failureTime);
+  out->set_resumes(static_cast<std::uint32_t>(j.resumes));
+}
+
+void toProto(const ProgressInfo& p, v1::Progress* out) {
+  out->set_step(p.step);
+  out->set_t(p.t);
+  out->set_t_end(p.tEnd);
+  out->set_dt(p.dt);
+  out->set_wall_time_s(p.wallTime);
+  out->set_eta_s(p.eta);
+  auto* d = out->mutable_diagnostics();
+  const Diagnostics& g = p.diagnostics;
+  d->set_total_mass(g.totalMass);
+  for (double m : g.momentum) d->add_momentum(m);
+  d->set_kinetic_energy(g.kineticEnergy);
+  d->set_max_acceleration(g.maxAcceleration);
+  d->set_min_density(g.minDensity);
+  d->set_max_density(g.maxDensity);
+  d->set_min_pair_distance_over_dx(g.minPairDistanceOverDx);
+  d->set_pair_evaluations(g.pairEvaluations);
+}
+
+void toProto(const FieldFrameData& f, v1::FieldFrame* out) {
+  out->set_step(f.step);
+  out->set_t(f.t);
+  out->set_dimension(static_cast<std::uint32_t>(f.dimension));
+  out->set_stride(f.stride);
+  out->mutable_ids()->Add(f.ids.begin(), f.ids.end());
+  out->mutable_position()->Add(f.position.begin(), f.position.end());
+  out->mutable_velocity()->Add(f.velocity.begin(), f.velocity.end());
+  out->mutable_density()->Add(f.density.begin(), f.density.end());
+  out->mutable_pressure()->Add(f.pressure.begin(), f.pressure.end());
+}
+
+namespace {
+void toProto(const ParameterInfo& p, v1::ParameterInfo* out) {
+  out->set_name(p.name);
+  out->set_default_value(p.defaultValue);
+  out->set_min(p.min);
+  out->set_max(p.max);
+  out->set_unit(p.unit);
+  out->set_doc(p.doc);
+  out->set_integer(p.integer);
+}
+template <class Table>
+void addOptions(const Table& table, google::protobuf::RepeatedPtrField<v1::NamedOption>* out) {
+  for (const auto& e : table) {
+    auto* o = out->Add();
+    o->set_name(std::string(e.name));
+    o->set_doc(std::string(e.doc));
+  }
+}
+}  // namespace
+
+void listScenes(v1::ListScenesResponse* out) {
+  for (const SceneEntry& s : sceneTable()) {
+    auto* sc = out->add_scenes();
+    sc->set_name(std::string(s.info.name));
+    sc->set_doc(std::string(s.info.doc));
+    for (int d : s.info.dimensions) sc->add_dimensions(static_cast<std::uint32_t>(d));
+    for (const ParameterInfo& p : s.info.parameters) toProto(p, sc->add_parameters());
+    sc->set_default_t_end(s.info.defaultTEnd);
+  }
+}
+
+void listSchemes(v1::ListSchemesResponse* out) {
+  addOptions(methodTable(), out->mutable_methods());
+  addOptions(interpolationTable(), out->mutable_interpolations());
+  addOptions(interfacePressureTable(), out->mutable_interface_pressures());
+  const RunSpec defaults;
+  using L = NumericLimits;
+  toProto({"kappa", defaults.kappa, L::kappaMin, L::kappaMax, "h", "kernel truncation radius (scheme.kappa)"},
+          out->add_numerics());
+  toProto({"cfl", defaults.cfl, L::cflMin, L::cflMax, "", "CFL number C_cfl of the time step (scheme.cfl)"},
+          out->add_numerics());
+  toProto({"t_end", 0, L::tEndMin, L::tEndMax, "time", "end time; unset: the scene's default_t_end"},
+          out->add_numerics());
+  toProto({"output_interval", 0, 0, L::tEndMax, "time", "time between snapshots; 0: initial and final only"},
+          out->add_numerics());
+}
+
+}  // namespace gsph::server

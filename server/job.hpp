@@ -1,0 +1,49 @@
+// A job as the server keeps it (gRPC-free): identity, spec, state, timings, failure.
+#pragma once
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+
+#include "gsph/run_spec.hpp"
+
+namespace gsph::server {
+
+// Values equal the proto enum gsph.v1.JobState.
+enum class JobState { Queued = 1, Running = 2, Succeeded = 3, Failed = 4, Cancelled = 5 };
+inline bool isTerminal(JobState s) { return s == JobState::Succeeded || s == JobState::Failed || s == JobState::Cancelled; }
+const char* toString(JobState s);
+
+struct JobRecord {
+  std::int64_t num = 0;    // store order (1, 2, ...)
+  std::string id;          // "job-<num>"
+  std::string requestId;   // client-chosen idempotency key, may be empty
+  std::string specJson;    // the submitted spec (proto JSON), as stored
+  RunSpec spec;            // decoded and validated
+  JobState state = JobState::Queued;
+  double created = 0, started = 0, finished = 0;  // unix seconds
+  std::int64_t step = 0;
+  double t = 0, tEnd = 0;
+  std::uint64_t particles = 0;
+  int dimension = 0;
+  std::string message;
+  std::int64_t failureStep = 0;
+  double failureTime = 0;
+  int resumes = 0;
+  double maxWallTime = 0;  // seconds, 0: unlimited
+};
+
+// Errors of the job API that are not spec errors (see status.cpp for the mapping).
+class NotFound : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+class FailedPrecondition : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+class Unavailable : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+}  // namespace gsph::server

@@ -1,0 +1,421 @@
+// The job manager (see job_manager.hpp).
+#include "job_manager.hpp"
+
+#include <algorithm>
+#include <limits>
+#include <set>
+
+#include "gsph/errors.hpp"
+#include "gsph/scenes/scene.hpp"
+
+namespace gsph::server {
+
+namespace {
+double unixNow() {
+  return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
+}
+}  // namespace
+
+// Per-job event fan-out. The worker only appends (never blocks on a reader); progress and field
+// events live in a bounded ring (a reader that falls behind skips to the newest), state changes
+// are never dropped.
+struct JobManager::Channel {
+  std::mutex m;
+  std::condition_variable cv;
+  std::uint64_t nextSeq = 1;
+  std::deque<JobEvent> ring;
+  std::vector<JobEvent> states;
+  std::size_t capacity = 1024;
+  bool ended = false;
+  std::optional<ProgressInfo> latest;
+  std::multiset<std::pair<double, std::uint32_t>> fieldRequests;  // (interval, stride)
+  std::atomic<std::uint32_t> fieldStride{0};                      // 0: nobody wants fields
+  double fieldInterval = 1.0;
+  std::chrono::steady_clock::time_point lastFrame{};
+
+  void push(JobEvent e) {  // needs m
+    e.seq = nextSeq++;
+    if (e.kind == JobEvent::Kind::State) {
+      states.push_back(std::move(e));
+    } else {
+      ring.push_back(std::move(e));
+      if (ring.size() > capacity) ring.pop_front();
+    }
+    cv.notify_all();
+  }
+  void pushProgress(const ProgressInfo& p) {
+    std::lock_guard l(m);
+    latest = p;
+    JobEvent e;
+    e.kind = JobEvent::Kind::Progress;
+    e.progress = p;
+    push(std::move(e));
+  }
+  void pushFields(std::shared_ptr<const FieldFrameData> f) {
+    std::lock_guard l(m);
+    JobEvent e;
+    e.kind = JobEvent::Kind::Fields;
+    e.fields = std::move(f);
+    push(std::move(e));
+  }
+  void updateFieldWants() {  // needs m
+    if (fieldRequests.empty()) {
+      fieldStride = 0;
+      return;
+    }
+    std::uint32_t stride = std::numeric_limits<std::uint32_t>::max();
+    for (const auto& r : fieldRequests) stride = std::min(stride, r.second);
+    fieldInterval = fieldRequests.begin()->first;
+    fieldStride = std::max<std::uint32_t>(1, stride);
+  }
+  void close() {
+    std::lock_guard l(m);
+    ended = true;
+    cv.notify_all();
+  }
+};
+
+struct JobManager::Entry {
+  JobRecord rec;
+  std::shared_ptr<Channel> ch = std::make_shared<Channel>();
+  std::stop_source stop;
+  enum class StopWhy { None, Cancel, Shutdown };
+  std::atomic<StopWhy> why{StopWhy::None};
+};
+
+JobManager::JobManager(ManagerConfig config)
+    : cfg_(std::move(config)),
+      store_((std::filesystem::create_directories(cfg_.dataDir), cfg_.dataDir / "jobs.db")) {
+  std::filesystem::create_directories(cfg_.dataDir / "jobs");
+  std::vector<std::shared_ptr<Entry>> resumed, queued;
+  for (JobRecord& r : store_.loadAll()) {
+    auto e = std::make_shared<Entry>();
+    e->ch->capacity = cfg_.eventBuffer;
+    const JobState stored = r.state;
+    e->rec = std::move(r);
+    if (!isTerminal(stored)) {
+      try {
+        e->rec.spec = cfg_.decodeSpec(e->rec.specJson);
+      } catch (const std::exception& ex) {
+        e->rec.state = JobState::Failed;
+        e->rec.finished = unixNow();
+        e->rec.message = std::string("cannot decode the stored spec after restart: ") + ex.what();
+        store_.update(e->rec);
+      }
+    }
+    if (e->rec.state == JobState::Running) {
+      e->rec.state = JobState::Queued;  // until a worker picks it up again
+      ++e->rec.resumes;
+      store_.update(e->rec);
+      resumed.push_back(e);
+    } else if (e->rec.state == JobState::Queued) {
+      queued.push_back(e);
+    }
+    if (isTerminal(e->rec.state)) e->ch->ended = true;
+    jobs_[e->rec.id] = e;
+    byNum_[e->rec.num] = e;
+  }
+  for (auto& e : resumed) queue_.push_back(e);  // interrupted jobs first
+  for (auto& e : queued) queue_.push_back(e);
+  for (int i = 0; i < std::max(1, cfg_.workers); ++i)
+    workers_.emplace_back([this](std::stop_token st) { workerLoop(st); });
+}
+
+JobManager::~JobManager() { shutdown(); }
+
+std::filesystem::path JobManager::resultDir(const std::string& id) const { return cfg_.dataDir / "jobs" / id; }
+
+std::shared_ptr<JobManager::Entry> JobManager::find(const std::string& id) const {
+  auto it = jobs_.find(id);
+  if (it == jobs_.end()) throw NotFound("job_id: no job '" + id + "'");
+  return it->second;
+}
+
+JobRecord JobManager::snapshotRecord(const Entry& e) const {
+  JobRecord r = e.rec;
+  if (r.state == JobState::Running) {
+    std::lock_guard l(e.ch->m);
+    if (e.ch->latest && e.ch->latest->step > r.step) {
+      r.step = e.ch->latest->step;
+      r.t = e.ch->latest->t;
+    }
+  }
+  return r;
+}
+
+void JobManager::setState(Entry& e, JobState s, const std::string& message) {
+  e.rec.state = s;
+  if (s == JobState::Running) e.rec.started = unixNow();
+  if (isTerminal(s)) e.rec.finished = unixNow();
+  if (!message.empty()) e.rec.message = message;
+  store_.update(e.rec);
+  std::lock_guard l(e.ch->m);
+  JobEvent ev;
+  ev.kind = JobEvent::Kind::State;
+  ev.job = e.rec;
+  e.ch->push(std::move(ev));
+  if (isTerminal(s)) {
+    e.ch->ended = true;
+    e.ch->cv.notify_all();
+  }
+}
+
+JobRecord JobManager::submit(const RunSpec& spec, const std::string& specJson, const std::string& requestId,
+                             double maxWallTime) {
+  {
+    std::lock_guard lock(mu_);
+    if (!requestId.empty())
+      for (const auto& [id, e] : jobs_)
+        if (e->rec.requestId == requestId) return snapshotRecord(*e);
+  }
+  // Validation: the scene fields and the particle limit first (cheap), then the whole spec.
+  const std::size_t n = particleCount(spec);
+  if (n > cfg_.maxParticles)
+    throw ResourceExhausted("scene_parameters", "the spec creates " + std::to_string(n) +
+                                                    " particles; this server allows at most " +
+                                                    std::to_string(cfg_.maxParticles));
+  if (!(maxWallTime >= 0)) throw InvalidArgument("limits.max_wall_time_s", "must be >= 0");
+  const AnySetup setup = buildSetup(spec);
+
+  std::lock_guard lock(mu_);
+  if (!accepting_) throw Unavailable("the server is shutting down");
+  if (!requestId.empty())  // a concurrent retry may have won the race
+    for (const auto& [id, e] : jobs_)
+      if (e->rec.requestId == requestId) return snapshotRecord(*e);
+  if (queue_.size() >= cfg_.queueLimit)
+    throw ResourceExhausted("queue", "the queue holds " + std::to_string(queue_.size()) + " jobs, the limit is " +
+                                         std::to_string(cfg_.queueLimit) + "; retry later");
+  auto e = std::make_shared<Entry>();
+  e->ch->capacity = cfg_.eventBuffer;
+  JobRecord& r = e->rec;
+  r.requestId = requestId;
+  r.specJson = specJson;
+  r.spec = spec;
+  r.state = JobState::Queued;
+  r.created = unixNow();
+  r.tEnd = spec.tEnd;
+  r.particles = n;
+  r.dimension = int(setup.index()) + 1;
+  const double limit = cfg_.maxWallTime;
+  r.maxWallTime = maxWallTime > 0 && limit > 0 ? std::min(maxWallTime, limit) : std::max(maxWallTime, limit);
+  store_.insert(r);
+  jobs_[r.id] = e;
+  byNum_[r.num] = e;
+  queue_.push_back(e);
+  queueCv_.notify_one();
+  return r;
+}
+
+JobRecord JobManager::get(const std::string& id) const {
+  std::lock_guard lock(mu_);
+  return snapshotRecord(*find(id));
+}
+
+ListResult JobManager::list(std::size_t pageSize, const std::string& pageToken,
+                            const std::vector<JobState>& states) const {
+  if (pageSize == 0) pageSize = 50;
+  pageSize = std::min<std::size_t>(pageSize, 1000);
+  std::int64_t below = std::numeric_limits<std::int64_t>::max();
+  if (!pageToken.empty()) {
+    std::size_t used = 0;
+    try {
+      below = std::stoll(pageToken, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used != pageToken.size()) throw InvalidArgument("page_token", "malformed page token '" + pageToken + "'");
+  }
+  std::lock_guard lock(mu_);
+  ListResult out;
+  for (auto it = std::make_reverse_iterator(byNum_.lower_bound(below)); it != byNum_.rend(); ++it) {
+    const Entry& e = *it->second;
+    if (!states.empty() && std::find(states.begin(), states.end(), e.rec.state) == states.end()) continue;
+    if (out.jobs.size() == pageSize) {
+      out.nextPageToken = std::to_string(out.jobs.back().num);
+      break;
+    }
+    out.jobs.push_back(snapshotRecord(e));
+  }
+  return out;
+}
+
+JobRecord JobManager::cancel(const std::string& id) {
+  std::lock_guard lock(mu_);
+  auto e = find(id);
+  if (e->rec.state == JobState::Queued) {
+    queue_.erase(std::remove(queue_.begin(), queue_.end(), e), queue_.end());
+    setState(*e, JobState::Cancelled, "cancelled before it started");
+  } else if (e->rec.state == JobState::Running) {
+    e->why = Entry::StopWhy::Cancel;
+    e->stop.request_stop();
+  }
+  return snapshotRecord(*e);
+}
+
+std::vector<std::string> JobManager::resultFiles(const std::string& id) const {
+  {
+    std::lock_guard lock(mu_);
+    find(id);
+  }
+  return server::resultFiles(resultDir(id));
+}
+
+std::unique_ptr<JobManager::Watch> JobManager::watch(const std::string& id, const WatchOptions& opts) {
+  std::lock_guard lock(mu_);
+  auto e = find(id);
+  auto w = std::unique_ptr<Watch>(new Watch);
+  w->ch_ = e->ch;
+  w->opts_ = opts;
+  w->opts_.fieldStride = std::max<std::uint32_t>(1, opts.fieldStride);
+  if (!(w->opts_.fieldInterval > 0)) w->opts_.fieldInterval = 1.0;
+  w->first_ = snapshotRecord(*e);
+  std::lock_guard l(e->ch->m);
+  w->lastSeq_ = e->ch->nextSeq - 1;
+  if (opts.includeFields) {
+    e->ch->fieldRequests.insert({w->opts_.fieldInterval, w->opts_.fieldStride});
+    e->ch->updateFieldWants();
+  }
+  return w;
+}
+
+JobManager::Watch::~Watch() {
+  if (!opts_.includeFields) return;
+  std::lock_guard l(ch_->m);
+  auto it = ch_->fieldRequests.find({opts_.fieldInterval, opts_.fieldStride});
+  if (it != ch_->fieldRequests.end()) ch_->fieldRequests.erase(it);
+  ch_->updateFieldWants();
+}
+
+std::optional<std::vector<JobEvent>> JobManager::Watch::next(std::chrono::milliseconds timeout) {
+  std::vector<JobEvent> out;
+  if (first_) {
+    JobEvent ev;
+    ev.seq = lastSeq_;
+    ev.kind = JobEvent::Kind::State;
+    ev.job = std::move(*first_);
+    done_ = isTerminal(ev.job.state);
+    first_.reset();
+    out.push_back(std::move(ev));
+    return out;
+  }
+  if (done_) return std::nullopt;
+  std::unique_lock l(ch_->m);
+  ch_->cv.wait_for(l, timeout, [&] { return ch_->nextSeq - 1 > lastSeq_ || ch_->ended; });
+  for (const JobEvent& e : ch_->states)
+    if (e.seq > lastSeq_) out.push_back(e);
+  for (const JobEvent& e : ch_->ring)
+    if (e.seq > lastSeq_ && (e.kind != JobEvent::Kind::Fields || opts_.includeFields)) out.push_back(e);
+  std::sort(out.begin(), out.end(), [](const JobEvent& a, const JobEvent& b) { return a.seq < b.seq; });
+  lastSeq_ = ch_->nextSeq - 1;
+  for (const JobEvent& e : out)
+    if (e.kind == JobEvent::Kind::State && isTerminal(e.job.state)) done_ = true;
+  if (out.empty() && ch_->ended) {
+    done_ = true;
+    return std::nullopt;
+  }
+  return out;
+}
+
+void JobManager::workerLoop(std::stop_token stop) {
+  while (true) {
+    std::shared_ptr<Entry> e;
+    {
+      std::unique_lock lock(mu_);
+      queueCv_.wait(lock, stop, [&] { return !queue_.empty(); });
+      if (stop.stop_requested() || !accepting_) return;
+      e = queue_.front();
+      queue_.pop_front();
+      setState(*e, JobState::Running);
+    }
+    runOne(e);
+  }
+}
+
+void JobManager::runOne(const std::shared_ptr<Entry>& e) {
+  const std::string id = e->rec.id;
+  const RunSpec spec = e->rec.spec;
+  Channel& ch = *e->ch;
+  RunHooks hooks;
+  hooks.threads = cfg_.threadsPerJob;
+  hooks.checkpointInterval = std::chrono::duration<double>(cfg_.checkpointInterval);
+  hooks.maxWallTime = std::chrono::duration<double>(e->rec.maxWallTime);
+  double lastPublished = -std::numeric_limits<double>::infinity();
+  std::optional<ProgressInfo> pending;  // last step, if not published yet
+  hooks.onStep = [&](const ProgressInfo& p) {
+    if (p.wallTime - lastPublished >= cfg_.progressPeriod) {
+      lastPublished = p.wallTime;
+      ch.pushProgress(p);
+      pending.reset();
+    } else {
+      pending = p;
+    }
+  };
+  hooks.wantFields = [&]() -> std::uint32_t {
+    const std::uint32_t stride = ch.fieldStride.load(std::memory_order_relaxed);
+    if (stride == 0) return 0;
+    std::lock_guard l(ch.m);
+    const auto now = std::chrono::steady_clock::now();
+    if (now - ch.lastFrame < std::chrono::duration<double>(ch.fieldInterval)) return 0;
+    ch.lastFrame = now;
+    return ch.fieldStride;
+  };
+  hooks.onFields = [&](std::shared_ptr<const FieldFrameData> f) { ch.pushFields(std::move(f)); };
+  hooks.onCheckpoint = [&](const ProgressInfo& p) {
+    std::lock_guard lock(mu_);
+    e->rec.step = p.step;
+    e->rec.t = p.t;
+    store_.update(e->rec);
+  };
+
+  RunResult r;
+  try {
+    r = runSpec(spec, resultDir(id), /*resume=*/true, e->stop.get_token(), hooks);
+  } catch (const std::exception& ex) {
+    std::lock_guard lock(mu_);
+    setState(*e, JobState::Failed, std::string(e->rec.resumes > 0 ? "cannot resume: " : "cannot start: ") + ex.what());
+    return;
+  }
+  if (pending) ch.pushProgress(*pending);
+
+  std::lock_guard lock(mu_);
+  e->rec.step = r.step;
+  e->rec.t = r.time;
+  switch (r.end) {
+    case RunEnd::Completed:
+      setState(*e, JobState::Succeeded);
+      break;
+    case RunEnd::Failed:
+    case RunEnd::WallTimeExceeded:
+      e->rec.failureStep = r.step;
+      e->rec.failureTime = r.time;
+      setState(*e, JobState::Failed, r.message);
+      break;
+    case RunEnd::Stopped:
+      if (e->why == Entry::StopWhy::Shutdown) {
+        store_.update(e->rec);  // stays RUNNING with its checkpoint; resumes on the next start
+        ch.close();
+      } else {
+        setState(*e, JobState::Cancelled, "cancelled at step " + std::to_string(r.step));
+      }
+      break;
+  }
+}
+
+void JobManager::shutdown() {
+  {
+    std::lock_guard lock(mu_);
+    if (!accepting_ && workers_.empty()) return;
+    accepting_ = false;
+    for (auto& [id, e] : jobs_)
+      if (e->rec.state == JobState::Running) {
+        e->why = Entry::StopWhy::Shutdown;
+        e->stop.request_stop();
+      }
+  }
+  for (auto& w : workers_) w.request_stop();
+  workers_.clear();  // joins
+  std::lock_guard lock(mu_);
+  for (auto& [id, e] : jobs_) e->ch->close();
+}
+
+}  // namespace gsph::server

@@ -1,0 +1,145 @@
+// One run of a spec into a result directory (see job_runner.hpp).
+#include "job_runner.hpp"
+
+#include <omp.h>
+
+#include <cstdio>
+#include <optional>
+
+#include "gsph/engine.hpp"
+#include "gsph/io/snapshot.hpp"
+
+namespace gsph::server {
+
+namespace fs = std::filesystem;
+
+std::string snapshotName(std::int64_t index) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "snapshot_%06lld.h5", static_cast<long long>(index));
+  return buf;
+}
+
+std::vector<std::string> resultFiles(const fs::path& dir) {
+  std::vector<std::string> files;
+  if (!fs::is_directory(dir)) return files;
+  for (const auto& e : fs::directory_iterator(dir)) {
+    const std::string name = e.path().filename().string();
+    if (e.is_regular_file() && name.rfind("snapshot_", 0) == 0 &&
+        (e.path().extension() == ".h5" || e.path().extension() == ".xmf"))
+      files.push_back(name);
+  }
+  std::sort(files.begin(), files.end());
+  return files;
+}
+
+namespace {
+
+template <int D>
+std::shared_ptr<const FieldFrameData> captureFields(const Simulation<D>& sim, std::uint32_t stride) {
+  auto f = std::make_shared<FieldFrameData>();
+  const auto& p = sim.particles();
+  f->step = sim.step();
+  f->t = sim.time();
+  f->dimension = D;
+  f->stride = stride;
+  for (std::size_t i = 0; i < p.size(); i += stride) {
+    f->ids.push_back(p.id.empty() ? std::int64_t(i) : p.id[i]);
+    for (int k = 0; k < D; ++k) {
+      f->position.push_back(p.x[i][k]);
+      f->velocity.push_back(p.v[i][k]);
+    }
+    f->density.push_back(p.rho[i]);
+    f->pressure.push_back(p.P[i]);
+  }
+  return f;
+}
+
+void clearResults(const fs::path& dir) {
+  for (const std::string& name : resultFiles(dir)) fs::remove(dir / name);
+  fs::remove(dir / kCheckpointName);
+}
+
+}  // namespace
+
+RunResult runSpec(const RunSpec& spec, const fs::path& dir, bool resume, std::stop_token stop, const RunHooks& hooks) {
+  fs::create_directories(dir);
+  const fs::path ckpt = dir / kCheckpointName;
+  std::int64_t index = 0;
+  std::optional<Engine> engine;
+  if (resume && fs::exists(ckpt)) {
+    engine.emplace(io::loadCheckpoint(ckpt, spec));
+    index = io::readHeader(ckpt).snapshotIndex;
+  } else {
+    clearResults(dir);
+    engine.emplace(Engine::fromSpec(spec));
+    io::writeSnapshot(dir / snapshotName(0), *engine, spec, io::SnapshotKind::Snapshot, 0);
+    index = 1;
+  }
+  if (hooks.threads > 0) omp_set_num_threads(hooks.threads);
+
+  using Clock = std::chrono::steady_clock;
+  const auto start = Clock::now();
+  auto lastCheckpoint = start;
+  std::int64_t checkpointStep = -1;
+  const double t0 = engine->time();
+  bool wallExceeded = false;
+  std::stop_source internal;
+  std::stop_callback forward(stop, [&] { internal.request_stop(); });
+
+  const RunOutcome outcome = engine->visit([&](auto& sim) {
+    constexpr int D = std::decay_t<decltype(sim.particles().x[0])>::RowsAtCompileTime;
+    auto writeCheckpoint = [&](const Simulation<D>& s) {
+      io::writeSnapshot(ckpt, s, spec, io::SnapshotKind::Checkpoint, index);
+      checkpointStep = s.step();
+    };
+    Observer<D> obs;
+    obs.onStep = [&](const StepReport& r) {
+      const auto now = Clock::now();
+      const double wall = std::chrono::duration<double>(now - start).count();
+      ProgressInfo p{r.step, r.t, r.tEnd, r.dt, wall, 0.0, r.diagnostics};
+      if (r.t > t0) p.eta = wall * (r.tEnd - r.t) / (r.t - t0);
+      if (hooks.onStep) hooks.onStep(p);
+      if (hooks.wantFields && hooks.onFields)
+        if (const std::uint32_t stride = hooks.wantFields()) hooks.onFields(captureFields(sim, stride));
+      if (hooks.checkpointInterval.count() > 0 && now - lastCheckpoint >= hooks.checkpointInterval) {
+        writeCheckpoint(sim);
+        lastCheckpoint = now;
+        if (hooks.onCheckpoint) hooks.onCheckpoint(p);
+      }
+      if (hooks.maxWallTime.count() > 0 && wall > hooks.maxWallTime.count()) {
+        wallExceeded = true;
+        internal.request_stop();
+      }
+    };
+    obs.onOutput = [&](const Simulation<D>& s) {
+      io::writeSnapshot(dir / snapshotName(index), s, spec, io::SnapshotKind::Snapshot, index);
+      ++index;
+      // A checkpoint of this very step was written before this output: give it the new index.
+      if (checkpointStep == s.step()) writeCheckpoint(s);
+    };
+    RunOutcome o = sim.run(spec.tEnd, spec.outputInterval, internal.get_token(), obs);
+    if (o.status == RunStatus::Stopped) writeCheckpoint(sim);
+    return o;
+  });
+
+  RunResult res{RunEnd::Completed, outcome.message, outcome.step, outcome.time};
+  switch (outcome.status) {
+    case RunStatus::Completed:
+      fs::remove(ckpt);
+      break;
+    case RunStatus::Failed:
+      res.end = RunEnd::Failed;
+      res.message = "step " + std::to_string(outcome.step) + ", t = " + std::to_string(outcome.time) + ": " +
+                    outcome.message + (outcome.particle >= 0 ? " (particle " + std::to_string(outcome.particle) + ")" : "");
+      break;
+    case RunStatus::Stopped:
+      res.end = wallExceeded ? RunEnd::WallTimeExceeded : RunEnd::Stopped;
+      if (wallExceeded)
+        res.message = "wall time limit of " + std::to_string(hooks.maxWallTime.count()) + " s exceeded at step " +
+                      std::to_string(outcome.step);
+      break;
+  }
+  return res;
+}
+
+}  // namespace gsph::server

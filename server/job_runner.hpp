@@ -1,0 +1,70 @@
+// Runs one spec into a result directory: snapshot files (initial state, every output time, final
+// state), periodic checkpoints, progress callbacks. gRPC-free; shared by the job manager and the
+// offline mode `gsphd run`, so both write identical files for the same spec.
+#pragma once
+#include <chrono>
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <memory>
+#include <stop_token>
+#include <string>
+#include <vector>
+
+#include "gsph/run_spec.hpp"
+#include "gsph/simulation.hpp"
+
+namespace gsph::server {
+
+struct ProgressInfo {
+  std::int64_t step = 0;
+  double t = 0, tEnd = 0, dt = 0;
+  double wallTime = 0;  // seconds since this run (or resume) began
+  double eta = 0;       // seconds to t_end, extrapolated from this run's rate
+  Diagnostics diagnostics;
+};
+
+// Downsampled particle fields, vectors flattened particle-major.
+struct FieldFrameData {
+  std::int64_t step = 0;
+  double t = 0;
+  int dimension = 1;
+  std::uint32_t stride = 1;
+  std::vector<std::int64_t> ids;
+  std::vector<double> position, velocity, density, pressure;
+};
+
+struct RunHooks {
+  std::function<void(const ProgressInfo&)> onStep;  // every step; keep it cheap
+  // Called each step: return a stride > 0 to capture a field frame (passed to onFields).
+  std::function<std::uint32_t()> wantFields;
+  std::function<void(std::shared_ptr<const FieldFrameData>)> onFields;
+  std::function<void(const ProgressInfo&)> onCheckpoint;  // after a checkpoint file was written
+  std::chrono::duration<double> checkpointInterval{0};  // 0: no periodic checkpoints
+  std::chrono::duration<double> maxWallTime{0};         // 0: unlimited
+  int threads = 0;                                       // OpenMP threads; 0: the default
+};
+
+enum class RunEnd { Completed, Failed, Stopped, WallTimeExceeded };
+
+struct RunResult {
+  RunEnd end = RunEnd::Completed;
+  std::string message;
+  std::int64_t step = 0;
+  double time = 0;
+};
+
+// File names inside a result directory.
+std::string snapshotName(std::int64_t index);  // snapshot_000000.h5
+inline constexpr const char* kCheckpointName = "checkpoint.h5";
+
+// Runs spec into dir. With resume and a checkpoint in dir, continues from it; otherwise starts
+// fresh (removing old snapshots). On a stop request, writes a checkpoint and returns Stopped.
+// Throws gsph::InvalidArgument for a bad spec and std::runtime_error for an unusable checkpoint.
+RunResult runSpec(const RunSpec& spec, const std::filesystem::path& dir, bool resume, std::stop_token stop,
+                  const RunHooks& hooks);
+
+// The result files of a directory (snapshots and XDMF sidecars), sorted by name.
+std::vector<std::string> resultFiles(const std::filesystem::path& dir);
+
+}  // namespace gsph::server

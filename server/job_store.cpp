@@ -1,0 +1,153 @@
+// SQLite job table (see job_store.hpp).
+#include "job_store.hpp"
+
+#include <sqlite3.h>
+
+#include <stdexcept>
+
+namespace gsph::server {
+
+const char* toString(JobState s) {
+  switch (s) {
+    case JobState::Queued: return "QUEUED";
+    case JobState::Running: return "RUNNING";
+    case JobState::Succeeded: return "SUCCEEDED";
+    case JobState::Failed: return "FAILED";
+    case JobState::Cancelled: return "CANCELLED";
+  }
+  return "UNKNOWN";
+}
+
+namespace {
+class Stmt {
+ public:
+  Stmt(sqlite3* db, const char* sql) : db_(db) {
+    if (sqlite3_prepare_v2(db, sql, -1, &s_, nullptr) != SQLITE_OK)
+      throw std::runtime_error(std::string("sqlite prepare: ") + sqlite3_errmsg(db));
+  }
+  ~Stmt() { sqlite3_finalize(s_); }
+  Stmt& bind(int i, std::int64_t v) { return check(sqlite3_bind_int64(s_, i, v)); }
+  Stmt& bind(int i, double v) { return check(sqlite3_bind_double(s_, i, v)); }
+  Stmt& bind(int i, const std::string& v) { return check(sqlite3_bind_text(s_, i, v.c_str(), int(v.size()), SQLITE_TRANSIENT)); }
+  bool step() {
+    const int rc = sqlite3_step(s_);
+    if (rc == SQLITE_ROW) return true;
+    if (rc == SQLITE_DONE) return false;
+    throw std::runtime_error(std::string("sqlite step: ") + sqlite3_errmsg(db_));
+  }
+  std::int64_t i64(int c) const { return sqlite3_column_int64(s_, c); }
+  double f64(int c) const { return sqlite3_column_double(s_, c); }
+  std::string text(int c) const {
+    const auto* p = sqlite3_column_text(s_, c);
+    return p ? reinterpret_cast<const char*>(p) : "";
+  }
+
+ private:
+  Stmt& check(int rc) {
+    if (rc != SQLITE_OK) throw std::runtime_error(std::string("sqlite bind: ") + sqlite3_errmsg(db_));
+    return *this;
+  }
+  sqlite3* db_;
+  sqlite3_stmt* s_ = nullptr;
+};
+
+// Binds the mutable columns in the order of kColumns below, starting at index first.
+int bindRow(Stmt& s, const JobRecord& j, int first) {
+  int i = first;
+  s.bind(i++, std::int64_t(static_cast<int>(j.state)));
+  s.bind(i++, j.created).bind(i++, j.started).bind(i++, j.finished);
+  s.bind(i++, j.step).bind(i++, j.t).bind(i++, j.tEnd);
+  s.bind(i++, std::int64_t(j.particles)).bind(i++, std::int64_t(j.dimension));
+  s.bind(i++, j.message).bind(i++, j.failureStep).bind(i++, j.failureTime);
+  s.bind(i++, std::int64_t(j.resumes)).bind(i++, j.maxWallTime);
+  return i;
+}
+}  // namespace
+
+JobStore::JobStore(const std::filesystem::path& file) {
+  if (sqlite3_open_v2(file.c_str(), &db_, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE | SQLITE_OPEN_FULLMUTEX,
+                      nullptr) != SQLITE_OK) {
+    const std::string msg = db_ ? sqlite3_errmsg(db_) : "out of memory";
+    sqlite3_close(db_);
+    throw std::runtime_error("cannot open job database " + file.string() + ": " + msg);
+  }
+  sqlite3_busy_timeout(db_, 5000);
+  exec("PRAGMA journal_mode=WAL");
+  exec("PRAGMA synchronous=NORMAL");
+  exec(
+      "CREATE TABLE IF NOT EXISTS jobs ("
+      " num INTEGER PRIMARY KEY, id TEXT UNIQUE NOT NULL, request_id TEXT NOT NULL, spec_json TEXT NOT NULL,"
+      " state INTEGER NOT NULL, created REAL, started REAL, finished REAL, step INTEGER, t REAL, t_end REAL,"
+      " particles INTEGER, dimension INTEGER, message TEXT, failure_step INTEGER, failure_time REAL,"
+      " resumes INTEGER, max_wall_time REAL)");
+  exec("CREATE UNIQUE INDEX IF NOT EXISTS jobs_request_id ON jobs(request_id) WHERE request_id <> ''");
+}
+
+JobStore::~JobStore() { sqlite3_close(db_); }
+
+void JobStore::exec(const char* sql) {
+  char* err = nullptr;
+  if (sqlite3_exec(db_, sql, nullptr, nullptr, &err) != SQLITE_OK) {
+    const std::string msg = err ? err : "?";
+    sqlite3_free(err);
+    throw std::runtime_error(std::string("sqlite: ") + msg);
+  }
+}
+
+void JobStore::insert(JobRecord& job) {
+  std::lock_guard lock(mu_);
+  Stmt next(db_, "SELECT COALESCE(MAX(num), 0) + 1 FROM jobs");
+  next.step();
+  job.num = next.i64(0);
+  job.id = "job-" + std::to_string(job.num);
+  Stmt s(db_,
+         "INSERT INTO jobs (num, id, request_id, spec_json, state, created, started, finished, step, t, t_end,"
+         " particles, dimension, message, failure_step, failure_time, resumes, max_wall_time)"
+         " VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13, ?14, ?15, ?16, ?17, ?18)");
+  s.bind(1, job.num).bind(2, job.id).bind(3, job.requestId).bind(4, job.specJson);
+  bindRow(s, job, 5);
+  s.step();
+}
+
+void JobStore::update(const JobRecord& job) {
+  std::lock_guard lock(mu_);
+  Stmt s(db_,
+         "UPDATE jobs SET state=?1, created=?2, started=?3, finished=?4, step=?5, t=?6, t_end=?7, particles=?8,"
+         " dimension=?9, message=?10, failure_step=?11, failure_time=?12, resumes=?13, max_wall_time=?14 WHERE num=?15");
+  const int i = bindRow(s, job, 1);
+  s.bind(i, job.num);
+  s.step();
+}
+
+std::vector<JobRecord> JobStore::loadAll() {
+  std::lock_guard lock(mu_);
+  Stmt s(db_,
+         "SELECT num, id, request_id, spec_json, state, created, started, finished, step, t, t_end, particles,"
+         " dimension, message, failure_step, failure_time, resumes, max_wall_time FROM jobs ORDER BY num");
+  std::vector<JobRecord> out;
+  while (s.step()) {
+    JobRecord j;
+    j.num = s.i64(0);
+    j.id = s.text(1);
+    j.requestId = s.text(2);
+    j.specJson = s.text(3);
+    j.state = static_cast<JobState>(s.i64(4));
+    j.created = s.f64(5);
+    j.started = s.f64(6);
+    j.finished = s.f64(7);
+    j.step = s.i64(8);
+    j.t = s.f64(9);
+    j.tEnd = s.f64(10);
+    j.particles = std::uint64_t(s.i64(11));
+    j.dimension = int(s.i64(12));
+    j.message = s.text(13);
+    j.failureStep = s.i64(14);
+    j.failureTime = s.f64(15);
+    j.resumes = int(s.i64(16));
+    j.maxWallTime = s.f64(17);
+    out.push_back(std::move(j));
+  }
+  return out;
+}
+
+}  // namespace gsph::server

@@ -1,0 +1,115 @@
+// gsphd: the gsph job server, and `gsphd run SPEC.json -o DIR`, the same run without a server.
+#include <CLI/CLI.hpp>
+#include <spdlog/spdlog.h>
+
+#include <csignal>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+
+#include "convert.hpp"
+#include "gsph/errors.hpp"
+#include "gsph/scenes/scene.hpp"
+#include "server_app.hpp"
+
+namespace {
+
+int runOffline(const std::string& specFile, const std::string& outDir, int threads) {
+  using namespace gsph::server;
+  std::ifstream in(specFile);
+  if (!in) {
+    std::cerr << "gsphd run: cannot read " << specFile << "\n";
+    return 2;
+  }
+  std::stringstream ss;
+  ss << in.rdbuf();
+  gsph::RunSpec spec;
+  try {
+    spec = toRunSpec(specFromJson(ss.str()));
+    (void)gsph::buildSetup(spec);  // validate before touching the output directory
+  } catch (const std::exception& e) {
+    std::cerr << "gsphd run: invalid spec: " << e.what() << "\n";
+    return 3;
+  }
+  RunHooks hooks;
+  hooks.threads = threads;
+  const RunResult r = runSpec(spec, outDir, false, {}, hooks);
+  if (r.end != RunEnd::Completed) {
+    std::cerr << "gsphd run: failed: " << r.message << "\n";
+    return 4;
+  }
+  std::cout << "completed " << r.step << " steps to t = " << r.time << "; results in " << outDir << "\n";
+  for (const auto& f : resultFiles(outDir)) std::cout << "  " << f << "\n";
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  using namespace gsph::server;
+  CLI::App app{"gsphd: Godunov SPH job server (gRPC, package gsph.v1)"};
+  ServerOptions o;
+  std::string dataDir = "gsph-data";
+  std::string logLevel = "info";
+  app.add_option("--address", o.address, "listen address host:port (port 0: any free port)")->capture_default_str();
+  app.add_option("--data-dir", dataDir, "directory of the job database, results and checkpoints")->capture_default_str();
+  app.add_option("--workers", o.manager.workers, "jobs run at the same time")->capture_default_str()->check(CLI::Range(1, 256));
+  app.add_option("--threads-per-job", o.manager.threadsPerJob, "OpenMP threads of each job")
+      ->capture_default_str()->check(CLI::Range(1, 1024));
+  app.add_option("--queue-limit", o.manager.queueLimit, "queued jobs accepted before RESOURCE_EXHAUSTED")->capture_default_str();
+  app.add_option("--max-particles", o.manager.maxParticles, "particle limit per job")->capture_default_str();
+  app.add_option("--max-wall-time", o.manager.maxWallTime, "wall seconds per job, 0: unlimited")
+      ->capture_default_str()->check(CLI::NonNegativeNumber);
+  app.add_option("--checkpoint-interval", o.manager.checkpointInterval, "wall seconds between checkpoints, 0: only at shutdown")
+      ->capture_default_str()->check(CLI::NonNegativeNumber);
+  app.add_option("--progress-period", o.manager.progressPeriod, "wall seconds between progress events")
+      ->capture_default_str()->check(CLI::NonNegativeNumber);
+  app.add_option("--token", o.token, "require 'authorization: Bearer TOKEN' (default: $GSPH_TOKEN)")->envname("GSPH_TOKEN");
+  app.add_option("--tls-cert", o.tlsCert, "PEM certificate chain (TLS with --tls-key)")->check(CLI::ExistingFile);
+  app.add_option("--tls-key", o.tlsKey, "PEM private key")->check(CLI::ExistingFile);
+  app.add_option("--log-level", logLevel, "trace, debug, info, warn, error")->capture_default_str();
+
+  auto* run = app.add_subcommand("run", "run one spec offline (no server) into a directory, same files as a job");
+  std::string specFile, outDir = "gsph-out";
+  int offlineThreads = 1;
+  run->add_option("spec", specFile, "job spec, JSON (protobuf mapping of gsph.v1.JobSpec)")->required();
+  run->add_option("-o,--output", outDir, "output directory")->capture_default_str();
+  run->add_option("--threads", offlineThreads, "OpenMP threads (use the server's --threads-per-job for identical files)")
+      ->capture_default_str()->check(CLI::Range(1, 1024));
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+  spdlog::set_level(spdlog::level::from_str(logLevel));
+  if (*run) {
+    try {
+      return runOffline(specFile, outDir, offlineThreads);
+    } catch (const std::exception& e) {
+      std::cerr << "gsphd run: " << e.what() << "\n";
+      return 1;
+    }
+  }
+
+  // SIGINT / SIGTERM are taken by sigwait below: block them before any thread starts.
+  sigset_t sigs;
+  sigemptyset(&sigs);
+  sigaddset(&sigs, SIGINT);
+  sigaddset(&sigs, SIGTERM);
+  pthread_sigmask(SIG_BLOCK, &sigs, nullptr);
+
+  o.manager.dataDir = dataDir;
+  try {
+    ServerApp server(o);
+    std::cout << "gsphd listening on port " << server.port() << std::endl;
+    int sig = 0;
+    sigwait(&sigs, &sig);
+    spdlog::info("received signal {}", sig);
+    server.shutdown();
+  } catch (const std::exception& e) {
+    spdlog::error("{}", e.what());
+    return 1;
+  }
+  return 0;
+}

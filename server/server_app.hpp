@@ -1,0 +1,33 @@
+// A running gsphd: job manager plus gRPC server (health, reflection, optional TLS and token).
+// gRPC types stay behind the pimpl so that main and tests need not include gRPC headers.
+#pragma once
+#include <memory>
+#include <string>
+
+#include "job_manager.hpp"
+
+namespace gsph::server {
+
+struct ServerOptions {
+  std::string address = "127.0.0.1:50051";  // port 0: pick a free one (see port())
+  std::string token;                        // non-empty: require "authorization: Bearer <token>"
+  std::string tlsCert, tlsKey;              // PEM files; both set: TLS
+  ManagerConfig manager;
+};
+
+class ServerApp {
+ public:
+  explicit ServerApp(ServerOptions options);  // throws std::runtime_error if it cannot listen
+  ~ServerApp();                               // shutdown()
+  int port() const;
+  JobManager& manager();
+  // Stops accepting jobs, checkpoints running ones, ends open streams, stops the server. Idempotent.
+  void shutdown();
+  void wait();  // until the server stops
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace gsph::server
