@@ -246,8 +246,10 @@ JobRecord JobManager::cancel(const std::string& id) {
     queue_.erase(std::remove(queue_.begin(), queue_.end(), e), queue_.end());
     setState(*e, JobState::Cancelled, "cancelled before it started");
   } else if (e->rec.state == JobState::Running) {
+    const JobRecord before = snapshotRecord(*e);  // the last step published before the request
     e->why = Entry::StopWhy::Cancel;
     e->stop.request_stop();
+    return before;
   }
   return snapshotRecord(*e);
 }

@@ -1,0 +1,490 @@
+// The service end to end: an in-process gsphd on 127.0.0.1 with an ephemeral port, driven
+// through the generated gRPC stubs. The reference for every result is an offline run of the
+// same spec (runSpec, as `gsphd run`), compared bit for bit.
+#include <grpcpp/grpcpp.h>
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cmath>
+#include <thread>
+
+#include "convert.hpp"
+#include "grpc/health/v1/health.grpc.pb.h"
+#include "gsph/v1/gsph.grpc.pb.h"
+#include "server_app.hpp"
+#include "status.hpp"
+#include "test_util.hpp"
+
+namespace gsph::server {
+namespace {
+
+namespace fs = std::filesystem;
+using testing::TempDir;
+
+ServerOptions options(const fs::path& dataDir) {
+  ServerOptions o;
+  o.address = "127.0.0.1:0";
+  o.manager.dataDir = dataDir;
+  o.manager.workers = 1;
+  o.manager.threadsPerJob = 1;
+  o.manager.queueLimit = 16;
+  o.manager.maxParticles = 20000;
+  o.manager.checkpointInterval = 0.05;
+  o.manager.progressPeriod = 0.02;
+  return o;
+}
+
+struct Server {
+  explicit Server(ServerOptions o) : app(std::make_unique<ServerApp>(std::move(o))) {
+    channel = grpc::CreateChannel("127.0.0.1:" + std::to_string(app->port()), grpc::InsecureChannelCredentials());
+    stub = v1::Gsph::NewStub(channel);
+  }
+  std::unique_ptr<ServerApp> app;
+  std::shared_ptr<grpc::Channel> channel;
+  std::unique_ptr<v1::Gsph::Stub> stub;
+};
+
+v1::JobSpec soundSpec(int n, double tEnd, double outputInterval) {
+  v1::JobSpec s;
+  s.set_scene("sound_wave");
+  (*s.mutable_scene_parameters())["n"] = n;
+  s.mutable_scheme()->set_method("godunov");
+  s.mutable_scheme()->set_interpolation("auto");
+  s.set_t_end(tEnd);
+  s.set_output_interval(outputInterval);
+  return s;
+}
+
+v1::Job submit(v1::Gsph::Stub& stub, const v1::JobSpec& spec, grpc::Status* status = nullptr) {
+  grpc::ClientContext ctx;
+  v1::SubmitJobRequest req;
+  *req.mutable_spec() = spec;
+  v1::Job job;
+  const grpc::Status st = stub.SubmitJob(&ctx, req, &job);
+  if (status) *status = st;
+  else EXPECT_TRUE(st.ok()) << st.error_message();
+  return job;
+}
+
+v1::Job getJob(v1::Gsph::Stub& stub, const std::string& id) {
+  grpc::ClientContext ctx;
+  v1::GetJobRequest req;
+  req.set_job_id(id);
+  v1::Job job;
+  EXPECT_TRUE(stub.GetJob(&ctx, req, &job).ok());
+  return job;
+}
+
+// Reads the whole watch stream (onEvent may stop it early by returning false).
+std::vector<v1::JobEvent> watchAll(v1::Gsph::Stub& stub, const std::string& id,
+                                   const std::function<bool(const v1::JobEvent&)>& onEvent = {},
+                                   grpc::Status* status = nullptr, const v1::WatchJobRequest* request = nullptr) {
+  grpc::ClientContext ctx;
+  v1::WatchJobRequest req;
+  if (request) req = *request;
+  req.set_job_id(id);
+  auto reader = stub.WatchJob(&ctx, req);
+  std::vector<v1::JobEvent> events;
+  v1::JobEvent ev;
+  while (reader->Read(&ev)) {
+    events.push_back(ev);
+    if (onEvent && !onEvent(ev)) {
+      ctx.TryCancel();
+      while (reader->Read(&ev)) {
+      }
+      break;
+    }
+  }
+  const grpc::Status st = reader->Finish();
+  if (status) *status = st;
+  return events;
+}
+
+v1::Job waitDone(v1::Gsph::Stub& stub, const std::string& id) {
+  const auto events = watchAll(stub, id);
+  EXPECT_FALSE(events.empty());
+  return getJob(stub, id);
+}
+
+// Downloads every result file of a job into dir; returns the file names.
+std::vector<std::string> fetchAll(v1::Gsph::Stub& stub, const std::string& id, const fs::path& dir) {
+  fs::create_directories(dir);
+  grpc::ClientContext ctx;
+  v1::FetchResultRequest req;
+  req.set_job_id(id);
+  auto reader = stub.FetchResult(&ctx, req);
+  v1::ResultChunk c;
+  std::map<std::string, std::string> files;
+  while (reader->Read(&c)) {
+    EXPECT_LE(c.data().size(), 1u << 20);
+    std::string& f = files[c.file_name()];
+    EXPECT_EQ(c.offset(), f.size());
+    f += c.data();
+    if (c.last()) EXPECT_EQ(f.size(), c.file_size());
+  }
+  EXPECT_TRUE(reader->Finish().ok());
+  std::vector<std::string> names;
+  for (const auto& [name, bytes] : files) {
+    std::ofstream(dir / name, std::ios::binary) << bytes;
+    names.push_back(name);
+  }
+  return names;
+}
+
+RunResult offlineRun(const v1::JobSpec& spec, const fs::path& dir) {
+  RunHooks hooks;
+  hooks.threads = 1;
+  return runSpec(toRunSpec(spec), dir, false, {}, hooks);
+}
+
+TEST(ServiceIntegration, SubmitWatchFetchMatchesOfflineRun) {
+  TempDir tmp;
+  Server s(options(tmp.path() / "data"));
+  const v1::JobSpec spec = soundSpec(200, 0.2, 0.1);
+  const v1::Job job = submit(*s.stub, spec);
+  ASSERT_FALSE(job.id().empty());
+
+  const auto events = watchAll(*s.stub, job.id());
+  ASSERT_GE(events.size(), 3u);
+  ASSERT_TRUE(events.front().has_job());  // the current state first
+  EXPECT_EQ(events.front().job().id(), job.id());
+  ASSERT_TRUE(events.back().has_job());  // ... and the stream ends with the final state
+  EXPECT_EQ(events.back().job().state(), v1::JOB_STATE_SUCCEEDED);
+  std::int64_t lastStep = -1;
+  double lastT = -1;
+  int progress = 0;
+  for (std::size_t i = 1; i < events.size(); ++i) {
+    EXPECT_GT(events[i].seq(), events[i - 1].seq());
+    if (!events[i].has_progress()) continue;
+    ++progress;
+    EXPECT_GT(events[i].progress().step(), lastStep);
+    EXPECT_GE(events[i].progress().t(), lastT);
+    EXPECT_DOUBLE_EQ(events[i].progress().t_end(), 0.2);
+    lastStep = events[i].progress().step();
+    lastT = events[i].progress().t();
+  }
+  EXPECT_GE(progress, 1);
+
+  const v1::Job done = getJob(*s.stub, job.id());
+  EXPECT_EQ(done.state(), v1::JOB_STATE_SUCCEEDED);
+  EXPECT_EQ(done.step(), lastStep);  // the last progress event is the last step
+
+  const auto files = fetchAll(*s.stub, job.id(), tmp.path() / "fetched");
+  const RunResult ref = offlineRun(spec, tmp.path() / "offline");
+  ASSERT_EQ(ref.end, RunEnd::Completed);
+  EXPECT_EQ(ref.step, done.step());
+  EXPECT_EQ(files, resultFiles(tmp.path() / "offline"));
+  ASSERT_EQ(files.size(), 6u);  // t = 0, 0.1, 0.2, each .h5 + .xmf
+  for (const auto& f : files) {
+    if (fs::path(f).extension() != ".h5") continue;
+    const io::SnapshotHeader h = io::readHeader(tmp.path() / "fetched" / f);  // opens as HDF5
+    EXPECT_EQ(h.particleCount, 200);
+    testing::expectSameDatasets(tmp.path() / "fetched" / f, tmp.path() / "offline" / f);
+    EXPECT_EQ(testing::readBytes(tmp.path() / "fetched" / f), testing::readBytes(tmp.path() / "offline" / f)) << f;
+  }
+}
+
+TEST(ServiceIntegration, CancelStopsWithinOneStepAndKeepsSnapshots) {
+  TempDir tmp;
+  ServerOptions o = options(tmp.path() / "data");
+  o.manager.progressPeriod = 0;  // every step published, so the last step before cancel is known
+  Server s(o);
+  const v1::Job job = submit(*s.stub, soundSpec(1000, 10.0, 0.002));
+  v1::Job before;
+  const auto events = watchAll(*s.stub, job.id(), [&](const v1::JobEvent& e) {
+    if (e.has_progress() && e.progress().step() == 12 && before.id().empty()) {
+      grpc::ClientContext ctx;
+      v1::CancelJobRequest req;
+      req.set_job_id(job.id());
+      EXPECT_TRUE(s.stub->CancelJob(&ctx, req, &before).ok());
+    }
+    return true;
+  });
+  ASSERT_FALSE(before.id().empty());
+  ASSERT_TRUE(events.back().has_job());
+  EXPECT_EQ(events.back().job().state(), v1::JOB_STATE_CANCELLED);
+  const v1::Job done = getJob(*s.stub, job.id());
+  EXPECT_EQ(done.state(), v1::JOB_STATE_CANCELLED);
+  EXPECT_GE(done.step(), before.step());
+  EXPECT_LE(done.step(), before.step() + 1);  // at most the step in flight completes
+  const auto files = fetchAll(*s.stub, job.id(), tmp.path() / "fetched");
+  int h5 = 0;
+  for (const auto& f : files)
+    if (fs::path(f).extension() == ".h5") {
+      EXPECT_LE(io::readHeader(tmp.path() / "fetched" / f).step, done.step());
+      ++h5;
+    }
+  EXPECT_GE(h5, 2);  // the initial state and at least one output before the cancel
+}
+
+TEST(ServiceIntegration, RestartResumesFromCheckpointBitIdentically) {
+  TempDir tmp;
+  const fs::path data = tmp.path() / "data";
+  const v1::JobSpec quick = soundSpec(100, 0.05, 0);
+  const v1::JobSpec longer = soundSpec(1000, 0.3, 0.1);
+  std::string idA, idB, idC;
+  std::map<std::string, std::string> filesA;
+  {
+    Server s(options(data));
+    idA = submit(*s.stub, quick).id();
+    ASSERT_EQ(waitDone(*s.stub, idA).state(), v1::JOB_STATE_SUCCEEDED);
+    for (const auto& f : resultFiles(data / "jobs" / idA)) filesA[f] = testing::readBytes(data / "jobs" / idA / f);
+    idB = submit(*s.stub, longer).id();
+    idC = submit(*s.stub, quick).id();  // queued behind B (one worker)
+    watchAll(*s.stub, idB, [](const v1::JobEvent& e) { return !(e.has_progress() && e.progress().step() >= 40); });
+    ASSERT_EQ(getJob(*s.stub, idB).state(), v1::JOB_STATE_RUNNING);
+    ASSERT_EQ(getJob(*s.stub, idC).state(), v1::JOB_STATE_QUEUED);
+    s.app->shutdown();  // as on SIGTERM: B checkpoints and stays RUNNING, C stays QUEUED
+  }
+  EXPECT_TRUE(fs::exists(data / "jobs" / idB / kCheckpointName));
+
+  Server s(options(data));
+  grpc::ClientContext ctx;
+  v1::ListJobsResponse list;
+  ASSERT_TRUE(s.stub->ListJobs(&ctx, v1::ListJobsRequest(), &list).ok());
+  ASSERT_EQ(list.jobs_size(), 3);
+  std::map<std::string, v1::Job> byId;
+  for (const auto& j : list.jobs()) byId[j.id()] = j;
+  EXPECT_EQ(byId[idA].state(), v1::JOB_STATE_SUCCEEDED);
+  EXPECT_EQ(byId[idA].spec().scene_parameters().at("n"), 100);
+  EXPECT_EQ(byId[idB].spec().scene_parameters().at("n"), 1000);
+  EXPECT_EQ(byId[idB].spec().t_end(), 0.3);
+  EXPECT_EQ(byId[idC].spec().scene(), "sound_wave");
+  for (const auto& [f, bytes] : filesA) EXPECT_EQ(testing::readBytes(data / "jobs" / idA / f), bytes) << f;
+
+  const v1::Job b = waitDone(*s.stub, idB);
+  EXPECT_EQ(b.state(), v1::JOB_STATE_SUCCEEDED) << b.message();
+  EXPECT_EQ(b.resumes(), 1u);
+  EXPECT_EQ(waitDone(*s.stub, idC).state(), v1::JOB_STATE_SUCCEEDED);
+  EXPECT_FALSE(fs::exists(data / "jobs" / idB / kCheckpointName));
+
+  const RunResult ref = offlineRun(longer, tmp.path() / "offline");
+  EXPECT_EQ(ref.step, b.step());
+  EXPECT_EQ(resultFiles(data / "jobs" / idB), resultFiles(tmp.path() / "offline"));
+  for (const auto& f : resultFiles(tmp.path() / "offline"))
+    if (fs::path(f).extension() == ".h5")
+      testing::expectSameDatasets(data / "jobs" / idB / f, tmp.path() / "offline" / f);
+}
+
+TEST(ServiceIntegration, BadInputIsRejectedNamingTheField) {
+  TempDir tmp;
+  Server s(options(tmp.path() / "data"));
+  struct Case {
+    const char* what;
+    std::function<void(v1::JobSpec&)> edit;
+    grpc::StatusCode code;
+    const char* field;
+  };
+  const std::vector<Case> cases = {
+      {"unknown scene", [](v1::JobSpec& j) { j.set_scene("vortex"); }, grpc::StatusCode::INVALID_ARGUMENT, "scene"},
+      {"missing scene", [](v1::JobSpec& j) { j.clear_scene(); }, grpc::StatusCode::INVALID_ARGUMENT, "scene"},
+      {"unknown method", [](v1::JobSpec& j) { j.mutable_scheme()->set_method("sph2000"); },
+       grpc::StatusCode::INVALID_ARGUMENT, "scheme.method"},
+      {"unknown interpolation", [](v1::JobSpec& j) { j.mutable_scheme()->set_interpolation("septic"); },
+       grpc::StatusCode::INVALID_ARGUMENT, "scheme.interpolation"},
+      {"unknown parameter", [](v1::JobSpec& j) { (*j.mutable_scene_parameters())["zeta"] = 1; },
+       grpc::StatusCode::INVALID_ARGUMENT, "scene_parameters.zeta"},
+      {"out-of-range parameter", [](v1::JobSpec& j) { (*j.mutable_scene_parameters())["n"] = 4; },
+       grpc::StatusCode::INVALID_ARGUMENT, "scene_parameters.n"},
+      {"NaN", [](v1::JobSpec& j) { j.mutable_scheme()->set_cfl(std::nan("")); }, grpc::StatusCode::INVALID_ARGUMENT,
+       "cfl"},
+      {"negative t_end", [](v1::JobSpec& j) { j.set_t_end(-1); }, grpc::StatusCode::INVALID_ARGUMENT, "t_end"},
+      {"wrong dimension", [](v1::JobSpec& j) { j.set_dimension(3); }, grpc::StatusCode::INVALID_ARGUMENT, "dimension"},
+      {"too many particles", [](v1::JobSpec& j) { (*j.mutable_scene_parameters())["n"] = 100000; },
+       grpc::StatusCode::RESOURCE_EXHAUSTED, "scene_parameters"},
+  };
+  for (const Case& c : cases) {
+    v1::JobSpec spec = soundSpec(100, 0.01, 0);
+    c.edit(spec);
+    grpc::Status st;
+    submit(*s.stub, spec, &st);
+    EXPECT_EQ(st.error_code(), c.code) << c.what << ": " << st.error_message();
+    EXPECT_EQ(st.error_message().rfind(std::string(c.field) + ":", 0), 0u) << c.what << ": " << st.error_message();
+  }
+  // Malformed JSON (the spec files of `gsph submit` and `gsphd run`).
+  const grpc::Status js = guarded([] {
+    specFromJson(R"({"scene": "sound_wave", "tEnd": })");
+    return grpc::Status::OK;
+  });
+  EXPECT_EQ(js.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  EXPECT_EQ(js.error_message().rfind("spec:", 0), 0u) << js.error_message();
+  const grpc::Status nanJson = guarded([] {
+    toRunSpec(specFromJson(R"({"scene": "sound_wave", "sceneParameters": {"amplitude": "NaN"}})"));
+    return grpc::Status::OK;
+  });
+  EXPECT_EQ(nanJson.error_code(), grpc::StatusCode::OK);  // names are checked here, values by the server:
+  grpc::Status st;
+  submit(*s.stub, specFromJson(R"({"scene": "sound_wave", "sceneParameters": {"amplitude": "NaN"}})"), &st);
+  EXPECT_EQ(st.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  EXPECT_EQ(st.error_message().rfind("scene_parameters.amplitude:", 0), 0u) << st.error_message();
+
+  grpc::ClientContext ctx;
+  v1::GetJobRequest req;
+  req.set_job_id("job-999");
+  v1::Job none;
+  EXPECT_EQ(s.stub->GetJob(&ctx, req, &none).error_code(), grpc::StatusCode::NOT_FOUND);
+
+  // Still serving: a good spec runs.
+  const v1::Job ok = submit(*s.stub, soundSpec(100, 0.01, 0));
+  EXPECT_EQ(waitDone(*s.stub, ok.id()).state(), v1::JOB_STATE_SUCCEEDED);
+}
+
+TEST(ServiceIntegration, TokenIsRequiredExceptForHealth) {
+  TempDir tmp;
+  ServerOptions o = options(tmp.path() / "data");
+  o.token = "s3cret-token";
+  Server s(o);
+  auto scenes = [&](const std::string& auth) {
+    grpc::ClientContext ctx;
+    if (!auth.empty()) ctx.AddMetadata("authorization", auth);
+    v1::ListScenesResponse r;
+    return s.stub->ListScenes(&ctx, v1::ListScenesRequest(), &r).error_code();
+  };
+  EXPECT_EQ(scenes(""), grpc::StatusCode::UNAUTHENTICATED);
+  EXPECT_EQ(scenes("Bearer wrong-token!"), grpc::StatusCode::UNAUTHENTICATED);
+  EXPECT_EQ(scenes("Bearer s3cret-toke"), grpc::StatusCode::UNAUTHENTICATED);
+  EXPECT_EQ(scenes("s3cret-token"), grpc::StatusCode::UNAUTHENTICATED);
+  EXPECT_EQ(scenes("Bearer s3cret-token"), grpc::StatusCode::OK);
+  {
+    grpc::ClientContext ctx;
+    v1::SubmitJobRequest req;
+    *req.mutable_spec() = soundSpec(100, 0.01, 0);
+    v1::Job job;
+    EXPECT_EQ(s.stub->SubmitJob(&ctx, req, &job).error_code(), grpc::StatusCode::UNAUTHENTICATED);
+  }
+  auto health = grpc::health::v1::Health::NewStub(s.channel);
+  for (const char* service : {"", "gsph.v1.Gsph"}) {
+    grpc::ClientContext ctx;
+    grpc::health::v1::HealthCheckRequest req;
+    req.set_service(service);
+    grpc::health::v1::HealthCheckResponse resp;
+    ASSERT_TRUE(health->Check(&ctx, req, &resp).ok()) << service;
+    EXPECT_EQ(resp.status(), grpc::health::v1::HealthCheckResponse::SERVING);
+  }
+}
+
+TEST(ServiceIntegration, ConcurrentWatchersSeeTheSameEvents) {
+  TempDir tmp;
+  Server s(options(tmp.path() / "data"));
+  const v1::Job blocker = submit(*s.stub, soundSpec(1000, 10.0, 0));
+  const v1::Job job = submit(*s.stub, soundSpec(300, 0.1, 0.05));  // queued behind the blocker
+  std::vector<v1::JobEvent> a, b, early;
+  std::atomic<int> attached{0};
+  auto follow = [&](std::vector<v1::JobEvent>* out) {
+    *out = watchAll(*s.stub, job.id(), [&](const v1::JobEvent& e) {
+      if (e.has_job() && e.job().state() == v1::JOB_STATE_QUEUED) ++attached;
+      return true;
+    });
+  };
+  std::thread ta(follow, &a), tb(follow, &b);
+  std::thread tc([&] {  // disconnects after the first progress event
+    early = watchAll(*s.stub, job.id(), [&](const v1::JobEvent& e) {
+      if (e.has_job() && e.job().state() == v1::JOB_STATE_QUEUED) ++attached;
+      return !e.has_progress();
+    });
+  });
+  while (attached < 3) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  {
+    grpc::ClientContext ctx;
+    v1::CancelJobRequest req;
+    req.set_job_id(blocker.id());
+    v1::Job r;
+    ASSERT_TRUE(s.stub->CancelJob(&ctx, req, &r).ok());
+  }
+  ta.join();
+  tb.join();
+  tc.join();
+  ASSERT_EQ(a.size(), b.size());
+  ASSERT_GE(a.size(), 4u);  // queued, running, progress..., succeeded
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    EXPECT_EQ(a[i].seq(), b[i].seq());
+    EXPECT_EQ(a[i].event_case(), b[i].event_case());
+    if (a[i].has_progress()) EXPECT_EQ(a[i].progress().SerializeAsString(), b[i].progress().SerializeAsString());
+    if (a[i].has_job()) EXPECT_EQ(a[i].job().state(), b[i].job().state());
+  }
+  EXPECT_EQ(a.back().job().state(), v1::JOB_STATE_SUCCEEDED);
+  ASSERT_FALSE(early.empty());
+  EXPECT_TRUE(early.back().has_progress());
+  // The job itself was not disturbed: it ran to the end like an offline run.
+  const RunResult ref = offlineRun(soundSpec(300, 0.1, 0.05), tmp.path() / "offline");
+  EXPECT_EQ(getJob(*s.stub, job.id()).step(), ref.step);
+  for (const auto& f : resultFiles(tmp.path() / "offline"))
+    if (fs::path(f).extension() == ".h5")
+      testing::expectSameDatasets(tmp.path() / "data" / "jobs" / job.id() / f, tmp.path() / "offline" / f);
+}
+
+TEST(ServiceIntegration, ListingsPagingIdempotencyAndFieldFrames) {
+  TempDir tmp;
+  Server s(options(tmp.path() / "data"));
+  v1::SubmitJobRequest req;
+  *req.mutable_spec() = soundSpec(100, 0.01, 0);
+  req.set_request_id("retry-me");
+  v1::Job first, again;
+  {
+    grpc::ClientContext ctx;
+    ASSERT_TRUE(s.stub->SubmitJob(&ctx, req, &first).ok());
+  }
+  {
+    grpc::ClientContext ctx;
+    ASSERT_TRUE(s.stub->SubmitJob(&ctx, req, &again).ok());
+  }
+  EXPECT_EQ(first.id(), again.id());
+  const v1::Job second = submit(*s.stub, soundSpec(100, 0.01, 0));
+  // A watcher with fields: frames hold every 10th particle.
+  v1::WatchJobRequest wr;
+  wr.set_include_fields(true);
+  wr.set_field_stride(10);
+  wr.set_field_interval_s(1e-6);
+  const v1::Job third = submit(*s.stub, soundSpec(200, 0.05, 0));
+  int frames = 0;
+  watchAll(*s.stub, third.id(), [&](const v1::JobEvent& e) {
+    if (e.has_fields()) {
+      ++frames;
+      EXPECT_EQ(e.fields().ids_size(), 20);
+      EXPECT_EQ(e.fields().position_size(), 20);
+      EXPECT_EQ(e.fields().density_size(), 20);
+    }
+    return true;
+  }, nullptr, &wr);
+  EXPECT_GE(frames, 1);
+  waitDone(*s.stub, second.id());
+
+  v1::ListJobsRequest lr;
+  lr.set_page_size(2);
+  v1::ListJobsResponse page1, page2;
+  {
+    grpc::ClientContext ctx;
+    ASSERT_TRUE(s.stub->ListJobs(&ctx, lr, &page1).ok());
+  }
+  ASSERT_EQ(page1.jobs_size(), 2);
+  EXPECT_EQ(page1.jobs(0).id(), third.id());  // newest first
+  ASSERT_FALSE(page1.next_page_token().empty());
+  lr.set_page_token(page1.next_page_token());
+  {
+    grpc::ClientContext ctx;
+    ASSERT_TRUE(s.stub->ListJobs(&ctx, lr, &page2).ok());
+  }
+  ASSERT_EQ(page2.jobs_size(), 1);
+  EXPECT_EQ(page2.jobs(0).id(), first.id());
+  EXPECT_TRUE(page2.next_page_token().empty());
+  lr.set_page_token("garbage");
+  {
+    grpc::ClientContext ctx;
+    v1::ListJobsResponse r;
+    EXPECT_EQ(s.stub->ListJobs(&ctx, lr, &r).error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  }
+
+  grpc::ClientContext c1, c2;
+  v1::ListScenesResponse scenes;
+  ASSERT_TRUE(s.stub->ListScenes(&c1, {}, &scenes).ok());
+  ASSERT_EQ(static_cast<std::size_t>(scenes.scenes_size()), sceneTable().size());
+  EXPECT_EQ(scenes.scenes(0).name(), std::string(sceneTable()[0].info.name));
+  EXPECT_EQ(static_cast<std::size_t>(scenes.scenes(0).parameters_size()), sceneTable()[0].info.parameters.size());
+  v1::ListSchemesResponse schemes;
+  ASSERT_TRUE(s.stub->ListSchemes(&c2, {}, &schemes).ok());
+  EXPECT_EQ(static_cast<std::size_t>(schemes.methods_size()), methodTable().size());
+  EXPECT_EQ(static_cast<std::size_t>(schemes.interpolations_size()), interpolationTable().size());
+}
+
+}  // namespace
+}  // namespace gsph::server
