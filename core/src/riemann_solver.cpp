@@ -27,7 +27,7 @@ double twoShockDensity(const RiemannState& L, const RiemannState& R, double Cs) 
   return X * X;
 }
 
-LogRiemannSolution solveRiemannLog(double yL, double uL, double yR, double uR, double Cs) {
+double riemannLogDensity(double yL, double uL, double yR, double uR, double Cs, int* iterations) {
   const double du = (uL - uR) / Cs;
   // Two rarefactions are exact when y* <= min(yL, yR). F(y) = g(y-yL) + g(y-yR) - du is convex
   // and increasing with F >= 0 at this guess (g(z) >= z), so Newton decreases monotonically.
@@ -48,9 +48,17 @@ LogRiemannSolution solveRiemannLog(double yL, double uL, double yR, double uR, d
       }
       const double step = F / dF;
       y -= step;
-      if (std::abs(step) < 1e-15 * (1.0 + std::abs(y))) break;
+      // Quadratic convergence: the error after this step is O(step^2 F''/F') with F''/F' <= 1/2.
+      if (std::abs(step) < 1e-9) break;
     }
   }
+  if (iterations) *iterations = it;
+  return y;
+}
+
+LogRiemannSolution solveRiemannLog(double yL, double uL, double yR, double uR, double Cs) {
+  int it = 0;
+  const double y = riemannLogDensity(yL, uL, yR, uR, Cs, &it);
   const double u = 0.5 * (uL - Cs * g(y - yL) + uR + Cs * g(y - yR));
   return {y, u, it};
 }

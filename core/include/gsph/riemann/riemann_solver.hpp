@@ -29,6 +29,8 @@ struct LogRiemannSolution {
   int iterations;
 };
 LogRiemannSolution solveRiemannLog(double yL, double uL, double yR, double uR, double Cs);
+// ln rho* only (all the pair force needs: P* = Cs^2 (rho* - rho0)).
+double riemannLogDensity(double yL, double uL, double yR, double uR, double Cs, int* iterations = nullptr);
 
 // Closed forms used to check the iteration.
 double twoRarefactionDensity(const RiemannState& left, const RiemannState& right, double Cs);

@@ -34,8 +34,7 @@ template <int D>
 double interfacePressure(InterfacePressure kind, const PairParticle<D>& i, const PairParticle<D>& j,
                          const Vec<D>& e, const LinearEos& eos) {
   if (kind == InterfacePressure::Mean) return 0.5 * (i.P + j.P);
-  const LogRiemannSolution s = solveRiemannLog(j.logRho, j.v.dot(e), i.logRho, i.v.dot(e), eos.Cs);
-  return eos.pressure(std::exp(s.y));
+  return eos.pressure(std::exp(riemannLogDensity(j.logRho, j.v.dot(e), i.logRho, i.v.dot(e), eos.Cs)));
 }
 
 // Interpolation for a pair: fixed, or from the sign of the pair pressure for Auto (§3).
