@@ -56,9 +56,11 @@ std::string confirmJson(const std::vector<GrowthMeasurement>& ms) {
       << ", \"sign\": \"" << (m.spec.sign > 0 ? "P0>0" : "P0<0") << "\", \"interpolation\": \"" << m.interpolationUsed
       << "\", \"n\": " << m.spec.n << ", \"eta\": " << num(m.spec.eta) << ", \"kappa\": " << num(m.spec.kappa)
       << ", \"p0_abs\": " << num(m.spec.p0) << ", \"displacement\": " << num(m.spec.displacement)
-      << ", \"predicted_rate\": " << num(m.predictedRate) << ", \"predicted_branch\": \"" << m.predictedBranch
-      << "\", \"predicted_k\": " << num(m.predictedK) << ", \"measured_rate\": " << num(m.measuredRate)
-      << ", \"ln_growth\": " << num(m.lnGrowth) << ", \"t_end\": " << num(m.tEnd) << ", \"fit_start\": " << num(m.fitStart)
+      << ", \"predicted_rate\": " << num(m.predictedRate) << ", \"predicted_line_rate\": " << num(m.predictedLineRate)
+      << ", \"predicted_k\": [" << num(m.predictedK[0]) << ", " << num(m.predictedK[1]) << ", " << num(m.predictedK[2])
+      << "], \"predicted_omega2\": " << num(m.predictedOmega2) << ", \"measured_rate\": " << num(m.measuredRate)
+      << ", \"ln_growth\": " << num(m.lnGrowth) << ", \"ln_growth_rms\": " << num(m.lnGrowthRms)
+      << ", \"dominant_mode\": " << m.dominantMode << ", \"t_end\": " << num(m.tEnd) << ", \"fit_start\": " << num(m.fitStart)
       << ", \"fit_end\": " << num(m.fitEnd) << ", \"growing\": " << (m.growing ? "true" : "false")
       << ", \"pass\": " << (m.pass ? "true" : "false") << ", \"criterion\": \"" << m.criterion
       << "\", \"seconds\": " << num(m.seconds) << "}";
@@ -127,7 +129,7 @@ int main(int argc, char** argv) {
   std::vector<int> cdims{1, 2, 3};
   std::vector<std::string> cmethods;
   std::vector<int> nPerDim{64, 24, 12};
-  double tmax = 100, ceta = 1.0, ckappa = 4.0, cp0 = 0.5, cdisp = 1e-6;
+  double tmax = 100, ceta = 1.0, ckappa = 4.05, cp0 = 0.5, cdisp = 1e-6;
   auto* conf = app.add_subcommand("confirm", "perturbed_lattice simulations: measured vs predicted growth rates");
   conf->add_flag("--coarse", coarse, "the coarse CI version: 1-D and 2-D only, small boxes");
   conf->add_option("--dims", cdims, "dimensions")->capture_default_str();
@@ -210,8 +212,8 @@ int main(int argc, char** argv) {
         for (const auto& m : stabilityMethods()) rows.push_back(m.name);
       std::vector<GrowthMeasurement> ms;
       int failures = 0;
-      std::printf("%-16s %3s %5s %-8s %4s %10s %10s %9s %7s %s\n", "method", "dim", "sign", "interp", "n", "predicted",
-                  "measured", "lnGrowth", "t_end", "result");
+      std::printf("%-16s %3s %5s %-8s %4s %10s %10s %10s %9s %7s %s\n", "method", "dim", "sign", "interp", "n", "pred(box)",
+                  "pred(line)", "measured", "lnGrowth", "t_end", "result");
       for (int d : cdims) {
         for (const std::string& r : rows) {
           for (int sign : {1, -1}) {
@@ -227,8 +229,9 @@ int main(int argc, char** argv) {
             g.displacement = cdisp;
             GrowthMeasurement m = measureGrowth(g);
             failures += !m.pass;
-            std::printf("%-16s %3d %5s %-8s %4d %10.4f %10.4f %9.3f %7.2f %s (%.1f s)\n", r.c_str(), d, sign > 0 ? "P0>0" : "P0<0",
-                        m.interpolationUsed.c_str(), g.n, m.predictedRate, m.measuredRate, m.lnGrowth, m.tEnd,
+            std::printf("%-16s %3d %5s %-8s %4d %10.4f %10.4f %10.4f %9.3f %7.2f %s (%.1f s)\n", r.c_str(), d,
+                        sign > 0 ? "P0>0" : "P0<0", m.interpolationUsed.c_str(), g.n, m.predictedRate, m.predictedLineRate,
+                        m.measuredRate, m.lnGrowth, m.tEnd,
                         m.pass ? "pass" : "FAIL", m.seconds);
             std::fflush(stdout);
             m.t.clear();

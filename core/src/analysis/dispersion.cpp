@@ -50,10 +50,11 @@ int commensurateCells(double ka, int nMin) {
                                  " cells; use k_a = 2 pi p / (q Delta x) with small q, e.g. the default grid pi j / (M Delta x)");
 }
 
+// -delta a / epsilon for the mode delta x_j = epsilon e cos(k.x_j) (target at the origin), from
+// the engine's accelerations on a periodic slab of the given cells.
 template <int D>
-double omega2Numeric(const DispersionRelation& rel, const Branch& b, double k) {
+Vec<D> responseNumeric(const DispersionRelation& rel, const Vec<D>& kv, const Vec<D>& e, const std::array<int, 3>& cells) {
   const DispersionSpec& s = rel.spec();
-  const std::array<int, 3> cells = rel.slabCells(b, k);
   Box<D> box;
   std::size_t N = 1;
   for (int a = 0; a < D; ++a) {
@@ -62,7 +63,6 @@ double omega2Numeric(const DispersionRelation& rel, const Branch& b, double k) {
     box.periodic[a] = true;
     N *= static_cast<std::size_t>(cells[a]);
   }
-  const Vec<D> kv = k * unit<D>(b.direction), e = unit<D>(b.polarisation);
   ParticleSet<D> p;
   std::vector<Vec<D>> site(N);
   p.v.assign(N, Vec<D>::Zero());
@@ -81,19 +81,37 @@ double omega2Numeric(const DispersionRelation& rel, const Branch& b, double k) {
   // Central difference in the amplitude, D(eps) = (a(eps) - a(-eps)) / (2 eps) = a' + c eps^2 + ...,
   // Richardson-extrapolated from eps and 2 eps: (4 D(eps) - D(2 eps)) / 3 = a' + O(eps^4).
   auto central = [&](double eps) {
-    double ea[2];
+    Vec<D> ea[2];
     for (int side = 0; side < 2; ++side) {
       const double amp = side == 0 ? eps : -eps;
       p.x.resize(N);
       for (std::size_t q = 0; q < N; ++q) p.x[q] = site[q] + (amp * c[q]) * e;
       f.evaluateTargets(p, std::span<const std::uint32_t>(&target, 1));
-      ea[side] = e.dot(p.a[0]);
+      ea[side] = p.a[0];
     }
-    return (ea[0] - ea[1]) / (2.0 * eps);
+    return Vec<D>((ea[0] - ea[1]) / (2.0 * eps));
   };
   const double eps = s.amplitude;
-  if (!s.richardson) return -central(eps);  // omega^2 = -delta a . e / epsilon
+  if (!s.richardson) return -central(eps);
   return -(4.0 * central(eps) - central(2.0 * eps)) / 3.0;
+}
+
+template <int D>
+double omega2Numeric(const DispersionRelation& rel, const Branch& b, double k) {
+  const Vec<D> e = unit<D>(b.polarisation);
+  return e.dot(responseNumeric<D>(rel, k * unit<D>(b.direction), e, rel.slabCells(b, k)));  // omega^2 = -e.delta a / eps
+}
+
+template <int D>
+std::vector<double> matrixNumeric(const DispersionRelation& rel, const std::array<double, 3>& k, const std::array<int, 3>& cells) {
+  Vec<D> kv;
+  for (int a = 0; a < D; ++a) kv[a] = k[a];
+  std::vector<double> M(D * D);
+  for (int b = 0; b < D; ++b) {
+    const Vec<D> col = responseNumeric<D>(rel, kv, Vec<D>::Unit(b), cells);
+    for (int a = 0; a < D; ++a) M[a * D + b] = col[a];
+  }
+  return M;
 }
 
 // Lattice sums over n != 0 with |n| <= radius (the truncated kernels of both paths).
@@ -286,6 +304,29 @@ std::array<int, 3> DispersionRelation::slabCells(const Branch& b, double k) cons
     throw InvalidArgument("k", "k = " + std::to_string(k) + " along " + b.name + " needs a slab of " + std::to_string(total) +
                                    " particles (limit " + std::to_string(DispersionLimits::maxSlabParticles) + ")");
   return cells;
+}
+
+std::array<int, 3> DispersionRelation::slabCells(const std::array<double, 3>& k) const {
+  const int nMin = static_cast<int>(std::ceil(2.0 * cutoff() + 1e-9));
+  std::array<int, 3> cells{1, 1, 1};
+  long total = 1;
+  for (int a = 0; a < spec_.dimension; ++a) {
+    cells[a] = commensurateCells(k[a], nMin);
+    total *= cells[a];
+  }
+  if (total > DispersionLimits::maxSlabParticles)
+    throw InvalidArgument("k", "the wave vector needs a slab of " + std::to_string(total) + " particles (limit " +
+                                   std::to_string(DispersionLimits::maxSlabParticles) + ")");
+  return cells;
+}
+
+std::vector<double> DispersionRelation::dynamicalMatrix(const std::array<double, 3>& k) const {
+  const std::array<int, 3> cells = slabCells(k);
+  switch (spec_.dimension) {
+    case 1: return matrixNumeric<1>(*this, k, cells);
+    case 2: return matrixNumeric<2>(*this, k, cells);
+    default: return matrixNumeric<3>(*this, k, cells);
+  }
 }
 
 double DispersionRelation::omega2(const Branch& b, double k) const {

@@ -258,7 +258,7 @@ struct Probe {
 };
 
 // Scans the branches from the zone boundary inwards; stops as soon as the interpolation is
-// unacceptable (an unstable longitudinal k, or transverse growth above kWeakGrowthRate).
+// unacceptable (an unstable longitudinal k, or transverse growth above kRuleTransverseRate).
 Probe probe(int d, Interpolation interp, int sign, double eta, double kappa) {
   DispersionSpec s;
   s.dimension = d;
@@ -271,7 +271,7 @@ Probe probe(int d, Interpolation interp, int sign, double eta, double kappa) {
   const DispersionRelation rel(s);
   Probe worst;
   worst.omega2 = std::numeric_limits<double>::infinity();
-  const double weak2 = kWeakGrowthRate * kWeakGrowthRate;
+  const double weak2 = kRuleTransverseRate * kRuleTransverseRate;
   for (const Branch& b : dispersionBranches(d, true)) {
     const std::vector<double> ks = kGrid(b, kRuleNk);
     std::vector<double> w(ks.size(), std::numeric_limits<double>::infinity());
@@ -319,7 +319,7 @@ AutoRuleResult computeRule(int d, double eta, double kappa) {
       char b[200];
       std::snprintf(b, sizeof b, "%s%s: omega^2 = %.3g (Cs/dx)^2 at k = %.3f/dx on %s", tried.empty() ? "" : "; ",
                     std::string(toString(interp)).c_str(), p.omega2, p.k, p.branch.c_str());
-      // (an unstable longitudinal branch, or a transverse growth rate above kWeakGrowthRate)
+      // (an unstable longitudinal branch, or a transverse growth rate above kRuleTransverseRate)
       tried += b;
     }
     if (sign > 0) {
@@ -335,7 +335,9 @@ AutoRuleResult computeRule(int d, double eta, double kappa) {
       char b[200];
       std::snprintf(b, sizeof b, "no interpolation of Godunov SPH is linearly stable for %s pressure in %d-D at h/dx = %g, kappa = %g (",
                     sign > 0 ? "positive" : "negative", d, eta, kappa);
-      r.explanation += (r.explanation.empty() ? "" : "; ") + std::string(b) + tried + ")";
+      r.explanation += (r.explanation.empty() ? "" : "; ") + std::string(b) + tried +
+                       "; acceptable means stable longitudinal branches and transverse growth below " +
+                       fmt(kRuleTransverseRate) + " Cs/dx)";
     }
   }
   return r;

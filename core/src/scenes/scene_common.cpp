@@ -1,6 +1,7 @@
 // Spec validation shared by every scene and the scene table lookup.
 #include <cmath>
 
+#include "gsph/analysis/stability_table.hpp"
 #include "gsph/errors.hpp"
 #include "gsph/kernel/gaussian.hpp"
 #include "gsph/scenes/scene.hpp"
@@ -47,6 +48,29 @@ void checkBox(const SimulationSetup<D>& s) {
   if (!(s.kernel.h > 0)) throw InvalidArgument("h", "smoothing length must be > 0");
   if (!(s.eos.Cs > 0)) throw InvalidArgument("cs", "sound speed must be > 0");
 }
+
+// Interpolation::Auto: the sign rule comes from the stability table for the run's dimension,
+// h/dx and kappa (analysis/stability_table.hpp, physics.md §3 and §6), computed once per
+// process for each such triple. A run for which some pressure sign has no acceptable
+// interpolation is refused, unless allow_unstable (then that sign keeps the paper's choice).
+template <int D>
+void resolveAutoRule(SimulationSetup<D>& s, const RunSpec& spec) {
+  if (s.scheme.method != Method::GodunovSPH || s.scheme.interpolation != Interpolation::Auto) return;
+  const double eta = std::round(s.kernel.h / s.dx * 1e9) / 1e9, kappa = s.kernel.kappa;
+  if (eta < DispersionLimits::etaMin || eta > DispersionLimits::etaMax || kappa < DispersionLimits::kappaMin ||
+      kappa > DispersionLimits::kappaMax) {
+    if (spec.allowUnstable) return;
+    throw InvalidArgument("interpolation", "auto takes its sign rule from the stability table, which covers h/dx in [" +
+                                               std::to_string(DispersionLimits::etaMin) + ", " +
+                                               std::to_string(DispersionLimits::etaMax) + "]; got h/dx = " +
+                                               std::to_string(eta) + "; choose linear, cubic or quintic, or set allow_unstable");
+  }
+  const AutoRuleResult r = stableSignRule(D, eta, kappa);
+  if (!(r.positiveStable && r.nonPositiveStable) && !spec.allowUnstable)
+    throw InvalidArgument("interpolation", r.explanation + "; change h/dx (eta) or kappa, or set allow_unstable to run anyway");
+  if (r.positiveStable) s.scheme.autoRule.positive = r.rule.positive;
+  if (r.nonPositiveStable) s.scheme.autoRule.nonPositive = r.rule.nonPositive;
+}
 }  // namespace
 
 std::size_t particleCount(const RunSpec& spec) {
@@ -62,6 +86,7 @@ AnySetup buildSetup(const RunSpec& spec) {
   const ParameterValues params = resolveParameters(scene.info.parameters, spec.sceneParameters, "scene_parameters");
   AnySetup setup = scene.build(spec, params, d);
   std::visit([](const auto& s) { checkBox(s); }, setup);
+  std::visit([&](auto& s) { resolveAutoRule(s, spec); }, setup);
   return setup;
 }
 
@@ -72,6 +97,8 @@ SchemeOptions schemeFromSpec(const RunSpec& spec, double dx) {
   o.interpolation = spec.interpolation;
   o.interfacePressure = spec.interfacePressure;
   o.artificialViscosity = spec.artificialViscosity;
+  // Placeholder: buildSetup replaces the rule of Interpolation::Auto by the one found from the
+  // stability table, which needs h/dx and is known once the scene has set its kernel.
   o.autoRule = paperSignRule(D);
   o.initialSpacing = dx;
   return o;

@@ -74,6 +74,11 @@ class DispersionRelation {
   double omega2ClosedForm(const Branch& b, double k) const;
   // Cells of the periodic slab per axis for (b, k); InvalidArgument("k") if none fits.
   std::array<int, 3> slabCells(const Branch& b, double k) const;
+  std::array<int, 3> slabCells(const std::array<double, 3>& kVector) const;
+  // The full d x d dynamical matrix Omega_ab = -d a_a / d(epsilon e_b) for the wave vector k
+  // (row-major), from the same engine linearisation: its eigenvalues are omega^2 of every branch
+  // at k, also off the symmetry lines (where it need not be symmetric).
+  std::vector<double> dynamicalMatrix(const std::array<double, 3>& kVector) const;
 
   // The kernel truncation used by both paths: kappa widened by 2e-3 relative so that lattice
   // shells lying exactly on the cut-off (e.g. kappa = 4, h = Delta x) count as the engine's

@@ -3,6 +3,7 @@
 // the lattice, for comparison with the largest rate sqrt(-min omega^2) that the dispersion
 // relation predicts over every branch and every k the periodic box holds.
 #pragma once
+#include <array>
 #include <string>
 #include <vector>
 
@@ -17,7 +18,7 @@ struct GrowthRunSpec {
   double eta = 1.0, kappa = 4.0;
   double displacement = 1e-6;  // initial random displacement, Delta x
   double tMax = 100.0;         // Delta x / Cs
-  double saturation = 1e-3;    // stop when the RMS displacement reaches this (Delta x)
+  double saturation = 1e-2;    // stop when the RMS displacement reaches this (Delta x)
   double cfl = 0.3;
   unsigned seed = 1;
 };
@@ -25,22 +26,28 @@ struct GrowthRunSpec {
 struct GrowthMeasurement {
   GrowthRunSpec spec;
   std::string interpolationUsed;
-  double predictedRate = 0;    // max over branches and box k of sqrt(max(0, -omega^2)), Cs/Delta x
-  std::string predictedBranch;
-  double predictedK = 0;
-  double measuredRate = 0;     // slope of ln A(t) over the exponential window (0 if none)
-  double lnGrowth = 0;         // ln(max_t A(t) / A(0)) over the run
+  double predictedRate = 0;       // max over every k of the box and every eigenvalue of the dynamical matrix, Cs/Delta x
+  std::array<double, 3> predictedK{};  // where (k_a = 2 pi m_a / n, up to the lattice symmetry)
+  double predictedOmega2 = 0;     // Re of that eigenvalue omega^2
+  double predictedLineRate = 0;   // the same maximum along the table's branches only
+  // Measured from the lattice Fourier modes xi_k of the displacement (k = 2 pi m / n):
+  double measuredRate = 0;     // slope of ln |xi_k| of the dominant mode over its last 5 e-folds (0 if none grew)
+  long dominantMode = 0;       // flat index m of that mode
+  double lnGrowth = 0;         // max over k of ln(max_t |xi_k(t)| / |xi_k(0)|)
+  double lnGrowthRms = 0;      // ln(max_t A(t) / A(0)) of the RMS displacement A
   double tEnd = 0;             // time reached
   double fitStart = 0, fitEnd = 0;
   bool growing = false;        // the run reached the fit window
   bool pass = false;
   std::string criterion;
   double seconds = 0;
-  std::vector<double> t, amplitude;  // RMS displacement history (every step)
+  std::vector<double> t, amplitude;  // RMS displacement A(t) (every step)
 };
 
 // Pass criteria: where the predicted rate exceeds 0.05 Cs/Delta x, |measured/predicted - 1| <= 0.1;
-// otherwise ln(max A / A0) <= predicted rate * t_end + ln(kAmplitudeAllowance).
+// otherwise lnGrowth <= predicted rate * t_end + ln(kAmplitudeAllowance). (A stable linear mode
+// started from rest keeps |xi_k(t)| <= |xi_k(0)| exactly, also under the leapfrog; the allowance
+// covers round-off and the weakly non-linear terms.)
 inline constexpr double kAmplitudeAllowance = 1.5;
 
 GrowthMeasurement measureGrowth(const GrowthRunSpec& spec);

@@ -35,6 +35,10 @@ struct TableOptions {
 // below kWeakGrowthRate Cs/Delta x are called weak (they grow less than e^5 in 100 Delta x/Cs).
 inline constexpr double kUnstableOmega2 = 1e-9;
 inline constexpr double kWeakGrowthRate = 0.05;
+// The auto rule tolerates transverse-only growth below this rate (Cs/Delta x): the truncated
+// kernel leaves the lattice a small transverse stiffness of either sign (e.g. about 0.05 for
+// linear, P0 > 0, 3-D at kappa = 3, 5e-6 squared at kappa = 4).
+inline constexpr double kRuleTransverseRate = 0.1;
 
 struct BranchCurve {
   std::string branch;
@@ -73,7 +77,7 @@ std::string stabilityTableText(const StabilityTable& table);
 
 // Sign rule of Interpolation::Auto for a dimension, h/Delta x and kappa: for each sign of the pair
 // pressure the first of linear, cubic, quintic whose longitudinal branches are stable and whose
-// transverse branches grow, if at all, slower than kWeakGrowthRate (|P0| = 0.5 rho Cs^2, P* = mean,
+// transverse branches grow, if at all, slower than kRuleTransverseRate (|P0| = 0.5 rho Cs^2, P* = mean,
 // 16 k per branch, every branch of the dimension). Cached per (dimension, eta, kappa).
 struct AutoRuleResult {
   SignRule rule;
