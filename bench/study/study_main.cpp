@@ -1,0 +1,260 @@
+// gsph_study: the speed-against-accuracy study (docs/speed_accuracy.md).
+//   gsph_study preset NAME --out DIR [--threads N] [--scene S] [--check]
+//       runs a preset (tiny | quick | full), appending one CSV row per run to DIR/runs.csv
+//   gsph_study run --scene S --method M --n N [--kappa K] [--tend T] [--threads N] [--vf V]
+//                  [--p0 P] [--amplitude A] [--noise X] [--cfl C] [--tip FILE]
+//       one run, its CSV header and row on stdout (--tip: the plate's tip history as CSV)
+//   gsph_study methods      the method labels
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "gsph/errors.hpp"
+#include "gsph/scenes/scenes.hpp"
+#include "study_runs.hpp"
+
+using namespace gsph;
+using namespace gsph::study;
+
+namespace {
+
+struct Block {
+  SceneKind scene;
+  std::vector<std::string> methods;  // empty: all
+  std::vector<int> resolutions;
+  std::vector<double> kappas;
+  double tEnd = 0;        // 0: scene default (wave t = 5; plate 1.1 thin-plate periods)
+  double tEndPeriods = 0; // plate: end time in thin-plate periods (overrides tEnd when > 0)
+  double cpuBudget = 0;
+};
+
+struct Preset {
+  std::vector<Block> blocks;
+  // Thread scaling: this case is rerun with 1 and 2 threads.
+  RunRequest scaling;
+  bool hasScaling = false;
+};
+
+const std::vector<std::string> kGodunovAll = {"godunov_linear_mean",  "godunov_linear_riemann", "godunov_cubic_mean",
+                                              "godunov_cubic_riemann", "godunov_quintic_mean",  "godunov_quintic_riemann",
+                                              "godunov_auto_mean",     "godunov_auto_riemann"};
+
+std::vector<std::string> allLabels() {
+  std::vector<std::string> v;
+  for (const Variant& x : allVariants()) v.push_back(x.label);
+  return v;
+}
+
+// Presets. Costs measured on the development machine are in docs/speed_accuracy.md.
+Preset makePreset(const std::string& name) {
+  Preset p;
+  const std::vector<std::string> all = allLabels();
+  const std::vector<std::string> riemannOnly = {"standard", "artificial_stress", "godunov_linear_riemann",
+                                                "godunov_cubic_riemann", "godunov_quintic_riemann", "godunov_auto_riemann"};
+  if (name == "tiny") {
+    // One resolution per method, seconds in all: keeps the driver from rotting (CI).
+    p.blocks.push_back({SceneKind::Wave, all, {32}, {3.0}, 0.5, 0, 0});
+    p.blocks.push_back({SceneKind::Plate2D, all, {3}, {3.0}, 0.004, 0, 0});
+    p.blocks.push_back({SceneKind::Plate3D, {"standard", "godunov_auto_riemann"}, {2}, {3.0}, 0.002, 0, 0});
+    return p;
+  }
+  if (name == "quick") {
+    p.blocks.push_back({SceneKind::Wave, all, {50, 100, 200, 400}, {3.0, 4.0}, 5.0, 0, 30});
+    p.blocks.push_back({SceneKind::Plate2D, all, {3, 4, 5, 6}, {3.0}, 0, 0.6, 30});
+    p.blocks.push_back({SceneKind::Plate2D, {"godunov_auto_riemann"}, {3, 4, 5, 6}, {4.0}, 0, 0.6, 30});
+    p.blocks.push_back({SceneKind::Plate3D, riemannOnly, {2, 3, 4}, {3.0}, 0, 0.6, 40});
+    p.scaling.scene = SceneKind::Plate2D;
+    p.scaling.variant = findVariant("godunov_auto_riemann");
+    p.scaling.resolution = 6;
+    p.scaling.tEnd = 0.02;
+    p.hasScaling = true;
+    return p;
+  }
+  if (name == "full") {
+    p.blocks.push_back({SceneKind::Wave, all, {50, 100, 200, 400, 800, 1600}, {3.0, 4.0}, 5.0, 0, 0});
+    p.blocks.push_back({SceneKind::Plate2D, all, {4, 6, 8, 10}, {3.0, 4.0}, 0, 1.1, 0});
+    p.blocks.push_back({SceneKind::Plate3D, all, {3, 4, 5, 6}, {3.0}, 0, 1.1, 0});
+    p.scaling.scene = SceneKind::Plate3D;
+    p.scaling.variant = findVariant("godunov_auto_riemann");
+    p.scaling.resolution = 6;
+    p.scaling.tEnd = 0.01;
+    p.hasScaling = true;
+    return p;
+  }
+  throw InvalidArgument("preset", "unknown preset '" + name + "'; allowed: tiny, quick, full");
+}
+
+// Thin-plate period of the study's plate (the plate scene's defaults; vf does not enter it).
+double thinPlatePeriod() {
+  return platePeriodPlaneStrain(resolveParameters(findScene("plate").info.parameters, {}, "scene_parameters"));
+}
+
+std::map<std::string, std::string> parseFlags(int argc, char** argv, int first) {
+  std::map<std::string, std::string> f;
+  for (int i = first; i < argc; ++i) {
+    std::string a = argv[i];
+    if (a.rfind("--", 0) != 0) throw InvalidArgument("arguments", "expected --flag, got '" + a + "'");
+    a = a.substr(2);
+    if (a == "check") {
+      f[a] = "1";
+      continue;
+    }
+    if (i + 1 >= argc) throw InvalidArgument(a, "missing value");
+    f[a] = argv[++i];
+  }
+  return f;
+}
+
+double numberFlag(const std::map<std::string, std::string>& f, const std::string& k, double def) {
+  auto it = f.find(k);
+  if (it == f.end()) return def;
+  try {
+    std::size_t pos = 0;
+    const double v = std::stod(it->second, &pos);
+    if (pos != it->second.size()) throw std::invalid_argument("");
+    return v;
+  } catch (const std::exception&) {
+    throw InvalidArgument(k, "not a number: '" + it->second + "'");
+  }
+}
+
+int positiveInt(const std::map<std::string, std::string>& f, const std::string& k, int def, int max) {
+  const double v = numberFlag(f, k, def);
+  if (!(v >= 1 && v <= max) || v != std::floor(v))
+    throw InvalidArgument(k, "must be an integer in [1, " + std::to_string(max) + "]");
+  return static_cast<int>(v);
+}
+
+// CI check of a preset's rows: every run reached a measured outcome, and runs that completed
+// carry their cost and accuracy measures.
+bool checkRow(const RunResult& r, std::string& why) {
+  if (r.outcome == "crashed") return why = "crashed: " + r.message, false;
+  if (r.particles == 0 || r.steps <= 0 || r.pairEvaluations == 0) return why = "no particles, steps or pairs", false;
+  if (!(r.cpuSeconds > 0) || !(r.wallSeconds > 0)) return why = "no CPU or wall time", false;
+  if (r.outcome == "completed") {
+    if (r.request.scene == SceneKind::Wave && !(std::isfinite(r.l2Error) && r.l2Error >= 0 && r.phaseSpeedError >= 0))
+      return why = "wave run without its error measures", false;
+    if (r.request.scene != SceneKind::Wave && !(r.bondStretch > 0 && r.periodAnalytic > 0))
+      return why = "plate run without its measures", false;
+  } else if (!(r.failTime >= 0)) {
+    return why = "failed run without its failure time", false;
+  }
+  return true;
+}
+
+int runPreset(const std::string& name, const std::map<std::string, std::string>& f) {
+  const Preset p = makePreset(name);
+  auto it = f.find("out");
+  if (it == f.end()) throw InvalidArgument("out", "output directory required");
+  const std::filesystem::path dir = it->second;
+  std::filesystem::create_directories(dir);
+  const int threads = positiveInt(f, "threads", 1, 256);
+  const std::string onlyScene = f.count("scene") ? f.at("scene") : "";
+  if (!onlyScene.empty()) parseSceneKind(onlyScene);
+  const bool check = f.count("check") != 0;
+  std::ofstream csv(dir / "runs.csv");
+  csv << csvHeader() << "\n";
+  int bad = 0, count = 0;
+  auto record = [&](const RunResult& r) {
+    csv << csvRow(r) << "\n" << std::flush;
+    ++count;
+    std::cerr << sceneName(r.request.scene) << " " << r.request.variant.label << " kappa=" << r.request.kappa
+              << " res=" << r.request.resolution << " threads=" << r.request.threads << ": " << r.outcome << " cpu "
+              << r.cpuSeconds << " s, steps " << r.steps << "\n";
+    std::string why;
+    if (check && !checkRow(r, why)) {
+      ++bad;
+      std::cerr << "  CHECK FAILED: " << why << "\n";
+    }
+  };
+  for (const Block& b : p.blocks) {
+    if (!onlyScene.empty() && sceneName(b.scene) != onlyScene) continue;
+    for (double kappa : b.kappas)
+      for (int res : b.resolutions)
+        for (const std::string& m : b.methods) {
+          RunRequest r;
+          r.scene = b.scene;
+          r.variant = findVariant(m);
+          r.resolution = res;
+          r.kappa = kappa;
+          r.tEnd = b.tEndPeriods > 0 ? b.tEndPeriods * thinPlatePeriod() : b.tEnd;
+          r.threads = threads;
+          r.cpuBudget = b.cpuBudget;
+          record(runOne(r));
+        }
+  }
+  if (p.hasScaling && (onlyScene.empty() || sceneName(p.scaling.scene) == onlyScene)) {
+    // The largest case's OpenMP scaling, in its own file (its end time differs from the study's).
+    std::ofstream tcsv(dir / "threads.csv");
+    tcsv << csvHeader() << "\n";
+    for (int t : {1, 2}) {
+      RunRequest r = p.scaling;
+      r.threads = t;
+      const RunResult res = runOne(r);
+      tcsv << csvRow(res) << "\n" << std::flush;
+      std::cerr << "threads=" << t << ": cpu " << res.cpuSeconds << " s, wall " << res.wallSeconds << " s\n";
+    }
+  }
+  std::cerr << "wrote " << (dir / "runs.csv").string() << " (" << count << " runs)\n";
+  if (check && bad) {
+    std::cerr << bad << " run(s) failed the check\n";
+    return 1;
+  }
+  return 0;
+}
+
+int runSingle(const std::map<std::string, std::string>& f) {
+  RunRequest r;
+  if (!f.count("scene")) throw InvalidArgument("scene", "required: wave, plate2d or plate3d");
+  if (!f.count("method")) throw InvalidArgument("method", "required (see `gsph_study methods`)");
+  r.scene = parseSceneKind(f.at("scene"));
+  r.variant = findVariant(f.at("method"));
+  r.resolution = positiveInt(f, "n", r.scene == SceneKind::Wave ? 100 : 10, 100000000);
+  r.kappa = numberFlag(f, "kappa", 3.0);
+  r.tEnd = numberFlag(f, "tend", 0.0);
+  r.threads = positiveInt(f, "threads", 1, 256);
+  r.vf = numberFlag(f, "vf", r.vf);
+  r.p0 = numberFlag(f, "p0", r.p0);
+  r.amplitude = numberFlag(f, "amplitude", r.amplitude);
+  r.noise = numberFlag(f, "noise", r.noise);
+  r.cfl = numberFlag(f, "cfl", r.cfl);
+  r.cpuBudget = numberFlag(f, "budget", 0.0);
+  const bool tip = f.count("tip") != 0;
+  const RunResult res = runOne(r, tip);
+  std::cout << csvHeader() << "\n" << csvRow(res) << "\n";
+  if (tip) {
+    std::ofstream o(f.at("tip"));
+    o << "t,tip\n";
+    o.precision(10);
+    for (std::size_t i = 0; i < res.tipTime.size(); ++i) o << res.tipTime[i] << ',' << res.tipDisplacement[i] << "\n";
+  }
+  return res.outcome == "crashed" ? 1 : 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    const std::string cmd = argc > 1 ? argv[1] : "";
+    if (cmd == "methods") {
+      for (const Variant& v : allVariants()) std::cout << v.label << "\n";
+      return 0;
+    }
+    if (cmd == "preset" && argc > 2) return runPreset(argv[2], parseFlags(argc, argv, 3));
+    if (cmd == "run") return runSingle(parseFlags(argc, argv, 2));
+    std::cerr << "usage: gsph_study preset tiny|quick|full --out DIR [--threads N] [--scene S] [--check]\n"
+                 "       gsph_study run --scene wave|plate2d|plate3d --method M [--n N] [--kappa K] [--tend T]\n"
+                 "                      [--threads N] [--vf V] [--p0 P] [--amplitude A] [--noise X] [--cfl C]\n"
+                 "                      [--budget CPU_S] [--tip FILE]\n"
+                 "       gsph_study methods\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return 2;
+  }
+}

@@ -1,0 +1,81 @@
+// Speed-against-accuracy study: one run of a scene with one method at one resolution, with its
+// cost (CPU and wall seconds, steps, pair evaluations), its accuracy measure and its stability
+// outcome (docs/speed_accuracy.md). Scenes: the 1-D sound wave (physics.md §9), the plate as a
+// 3-D periodic strip and the plate in 2-D plane strain (physics.md §9, seed §4.2).
+#pragma once
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "gsph/run_spec.hpp"
+
+namespace gsph::study {
+
+// A method variant of the study: the scheme and its options, with a short label.
+struct Variant {
+  std::string label;  // e.g. "godunov_quintic_riemann"
+  Method method = Method::GodunovSPH;
+  Interpolation interpolation = Interpolation::Auto;
+  InterfacePressure interfacePressure = InterfacePressure::Riemann;
+};
+
+// Every variant the study knows: standard, artificial_stress, godunov_{linear,cubic,quintic,auto}_{mean,riemann}.
+const std::vector<Variant>& allVariants();
+const Variant& findVariant(const std::string& label);  // throws InvalidArgument("method", ...)
+
+enum class SceneKind { Wave, Plate2D, Plate3D };
+SceneKind parseSceneKind(const std::string& name);  // "wave", "plate2d", "plate3d"
+std::string sceneName(SceneKind s);
+
+struct RunRequest {
+  SceneKind scene = SceneKind::Wave;
+  Variant variant;
+  int resolution = 100;   // wave: particles n; plate: particles across the thickness
+  double kappa = 3.0;
+  double tEnd = 0;        // wave: time; plate: in seconds; 0 = the scene's study default
+  int threads = 1;
+  double cpuBudget = 0;   // stop a run after this many CPU seconds (0: no limit); outcome "budget"
+  // Wave parameters.
+  double p0 = -0.5, amplitude = 1e-3, noise = 1e-6;
+  double accuracyTime = 1.0;  // the wave's L2 error is measured at this time (one period at Cs = 1)
+  // Plate parameter: tip velocity V_f / c0 (1e-3: small amplitude, comparable with thin-plate theory).
+  double vf = 1e-3;
+  double cfl = 0.3;
+};
+
+struct RunResult {
+  RunRequest request;
+  std::string outcome = "completed";  // completed | unstable | crashed | budget
+  std::string message;
+  double failTime = -1;     // simulated time when the run was declared unstable or crashed
+  double tReached = 0;
+  std::size_t particles = 0;
+  double dx = 0;
+  std::int64_t steps = 0;
+  std::uint64_t pairEvaluations = 0;  // summed over steps (Diagnostics::pairEvaluations)
+  double cpuSeconds = 0;    // CLOCK_PROCESS_CPUTIME_ID over construction + time loop (all threads)
+  double wallSeconds = 0;
+  double diagCpuSeconds = 0;   // the study's own measurements in the loop, excluded from cpuSeconds
+  double setupCpuSeconds = 0;  // buildSetup (includes the stability table of `auto`, once per process)
+  // Wave: L2 error of rho/rho_bar - 1 against the linear solution at tReached over the amplitude;
+  // phase-speed error |c/Cs - 1|; high-band noise over the amplitude.
+  // l2Error at accuracyTime (RunRequest::accuracyTime, or when the run stopped before it),
+  // l2ErrorEnd at tReached.
+  double l2Error = -1, l2ErrorEnd = -1, accuracyTime = -1, phaseSpeedError = -1, noise = -1;
+  // Plate: measured period, the thin-plate value and |T/T_thin - 1|; largest bond stretch.
+  double period = -1, periodAnalytic = -1, periodError = -1, bondStretch = -1, tipAmplitude = -1;
+  std::vector<double> tipTime, tipDisplacement;  // plate only, when requested
+};
+
+// Runs one case; never throws for failures of the run itself (outcome "crashed" with the message).
+RunResult runOne(const RunRequest& r, bool keepTipHistory = false);
+
+// Instability criteria (docs/speed_accuracy.md): wave: high-band noise above this fraction of
+// the amplitude; plate: a bond stretched beyond this many Delta x (a crack).
+inline constexpr double kWaveNoiseLimit = 0.5;
+inline constexpr double kCrackStretch = 1.5;
+
+std::string csvHeader();
+std::string csvRow(const RunResult& r);
+
+}  // namespace gsph::study

@@ -1,0 +1,15 @@
+# The study driver's tiny preset (one resolution per method, seconds): keeps it from rotting.
+if(NOT TARGET gsph_study)
+  add_subdirectory(${PROJECT_SOURCE_DIR}/bench/study ${CMAKE_BINARY_DIR}/bench/study)
+endif()
+add_test(NAME gsph_study.tiny
+         COMMAND gsph_study preset tiny --out ${CMAKE_CURRENT_BINARY_DIR}/study_tiny --check)
+set_tests_properties(gsph_study.tiny PROPERTIES LABELS integration FIXTURES_SETUP study_tiny TIMEOUT 120)
+# Charts and summary from the tiny run (Debian python3-numpy / python3-matplotlib).
+find_program(GSPH_SYSTEM_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(GSPH_SYSTEM_PYTHON)
+  add_test(NAME gsph_study.tiny_plots
+           COMMAND ${GSPH_SYSTEM_PYTHON} ${PROJECT_SOURCE_DIR}/bench/study/plot_study.py
+                   --csv ${CMAKE_CURRENT_BINARY_DIR}/study_tiny/runs.csv --out ${CMAKE_CURRENT_BINARY_DIR}/study_tiny --check)
+  set_tests_properties(gsph_study.tiny_plots PROPERTIES LABELS integration FIXTURES_REQUIRED study_tiny TIMEOUT 120)
+endif()
