@@ -8,7 +8,7 @@ come from the zero crossings of the tip displacement (the same rule as gsph's
 periodFromZeroCrossings), the error against the thin-plate value of physics.md §9.
 
 Wave: PySPH's 1-D acoustic wave (pysph.examples.gas_dynamics.acoustic_wave, GSPH scheme, ideal
-gas gamma = 1.4, P0 = 1, rho0 = 1.4, c = 1; its relative amplitude 1e-6/1.4 raised to 1e-4) against gsph's sound wave
+gas gamma = 1.4, P0 = 1, rho0 = 1.4, c = 1, relative amplitude 1e-6/1.4) against gsph's sound wave
 at the same P0/(rho c^2) = 1/1.4 > 0, N, relative amplitude and end time: L2 error of
 rho/rho_bar - 1 against the linear travelling wave, over the amplitude.
 
@@ -158,8 +158,8 @@ def main():
     ap.add_argument("--gsph-methods", default="godunov_auto_riemann,artificial_stress")
     ap.add_argument("--wave-n", type=int, default=256)
     ap.add_argument("--wave-tf", type=float, default=5.0)
-    ap.add_argument("--wave-amplitude", type=float, default=1e-4,
-                    help="relative amplitude of both waves (PySPH's example uses 1e-6/1.4)")
+    ap.add_argument("--wave-amplitude", type=float, default=1e-6 / 1.4,
+                    help="relative amplitude of both waves (PySPH's example: 1e-6/1.4; its GSPH run turns noisy at 1e-4)")
     ap.add_argument("--wave-kappa", type=float, default=4.0,
                     help="gsph truncation (kappa = 3 with h = dx puts lattice neighbours on the cut-off)")
     ap.add_argument("--skip-plate", action="store_true")
@@ -167,7 +167,12 @@ def main():
     a = ap.parse_args()
     os.makedirs(a.out, exist_ok=True)
     work = tempfile.mkdtemp(prefix="gsph_peers_")
-    res = {"python": sys.version.split()[0]}
+    path = os.path.join(a.out, "pysph_compare.json")
+    res = {}
+    if os.path.exists(path):  # a part skipped now keeps its last result
+        with open(path) as f:
+            res = json.load(f)
+    res["python"] = sys.version.split()[0]
     import pysph
     res["pysph_version"] = pysph.__version__
 
@@ -220,9 +225,9 @@ def main():
                 ent["cpu_ratio_same_dx"] = s[0]["cpu_s"] / pp["cpu_s"]
             ratios[m] = ent
         res["plate"] = {"pysph": pp, "gsph": runs, "ratios": ratios}
-    with open(os.path.join(a.out, "pysph_compare.json"), "w") as f:
+    with open(path, "w") as f:
         json.dump(res, f, indent=1)
-    print("wrote", os.path.join(a.out, "pysph_compare.json"))
+    print("wrote", path)
 
 
 if __name__ == "__main__":

@@ -64,7 +64,7 @@ Preset makePreset(const std::string& name) {
     return p;
   }
   if (name == "quick") {
-    p.blocks.push_back({SceneKind::Wave, all, {50, 100, 200, 400}, {3.0, 4.0}, 5.0, 0, 30});
+    p.blocks.push_back({SceneKind::Wave, all, {50, 100, 200, 400}, {3.0, 4.0, 5.0}, 5.0, 0, 30});
     p.blocks.push_back({SceneKind::Plate2D, all, {3, 4, 5, 6}, {3.0}, 0, 0.6, 30});
     p.blocks.push_back({SceneKind::Plate2D, {"godunov_auto_riemann"}, {3, 4, 5, 6}, {4.0}, 0, 0.6, 30});
     p.blocks.push_back({SceneKind::Plate3D, riemannOnly, {2, 3, 4}, {3.0}, 0, 0.6, 40});
@@ -76,7 +76,7 @@ Preset makePreset(const std::string& name) {
     return p;
   }
   if (name == "full") {
-    p.blocks.push_back({SceneKind::Wave, all, {50, 100, 200, 400, 800, 1600}, {3.0, 4.0}, 5.0, 0, 0});
+    p.blocks.push_back({SceneKind::Wave, all, {50, 100, 200, 400, 800, 1600}, {3.0, 4.0, 5.0}, 5.0, 0, 0});
     p.blocks.push_back({SceneKind::Plate2D, all, {4, 6, 8, 10}, {3.0, 4.0}, 0, 1.1, 0});
     p.blocks.push_back({SceneKind::Plate3D, all, {3, 4, 5, 6}, {3.0}, 0, 1.1, 0});
     p.scaling.scene = SceneKind::Plate3D;

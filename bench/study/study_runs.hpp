@@ -36,7 +36,10 @@ struct RunRequest {
   int threads = 1;
   double cpuBudget = 0;   // stop a run after this many CPU seconds (0: no limit); outcome "budget"
   // Wave parameters.
-  double p0 = -0.5, amplitude = 1e-3, noise = 1e-6;
+  // Amplitude 1e-4 (the scene's default is 1e-3): at 1e-3 the non-linear term of the wave
+  // itself, about A k Cs t = 0.6 % at t = 1, would floor the error against the linear solution.
+  // The noise keeps the scene's ratio noise / amplitude (1e-6 Delta x per 1e-3).
+  double p0 = -0.5, amplitude = 1e-4, noise = 1e-7;
   double accuracyTime = 1.0;  // the wave's L2 error is measured at this time (one period at Cs = 1)
   // Plate parameter: tip velocity V_f / c0 (1e-3: small amplitude, comparable with thin-plate theory).
   double vf = 1e-3;

@@ -1,0 +1,23 @@
+#!/bin/sh
+# Regenerates the speed-against-accuracy study (docs/speed_accuracy.md):
+#   bench/study/run_study.sh [tiny|quick|full] [BUILD_DIR] [OUT_DIR]
+# builds gsph_study in BUILD_DIR (default build-study), runs the preset single-threaded under
+# nice, and writes OUT_DIR/runs.csv, threads.csv, the PNG charts and summary.md
+# (default OUT_DIR: bench/study/results/PRESET). GSPH_GROWTH_JSON may name the JSON of
+# `gsph-stability confirm` for the measured-versus-predicted growth-rate chart.
+set -eu
+preset=${1:-quick}
+build=${2:-build-study}
+out=${3:-bench/study/results/$preset}
+root=$(cd "$(dirname "$0")/../.." && pwd)
+cd "$root"
+if [ ! -f "$build/CMakeCache.txt" ]; then
+  cmake -S . -B "$build" -DGSPH_BUILD_BENCH=OFF -DGSPH_BUILD_SERVICE=OFF
+fi
+cmake --build "$build" -j2 --target gsph_study
+mkdir -p "$out"
+nice "$build/bench/study/gsph_study" preset "$preset" --out "$out" --threads 1
+growth=""
+if [ -n "${GSPH_GROWTH_JSON:-}" ]; then growth="--growth $GSPH_GROWTH_JSON"; fi
+# shellcheck disable=SC2086
+nice /usr/bin/python3 bench/study/plot_study.py --csv "$out/runs.csv" --out "$out" $growth
