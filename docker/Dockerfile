@@ -15,13 +15,15 @@ RUN apt-get update \
  && rm -rf /var/lib/apt/lists/*
 WORKDIR /src
 COPY . .
-# Only what the image ships (gsphd, gsph) and the unit tests of the engine, server and client.
+# Only what the image ships (gsphd, gsph) and the unit tests of the engine, server and client
+# (those of the three test binaries that the tree defines).
 ARG JOBS=2
 RUN cmake -S . -B /build -DCMAKE_BUILD_TYPE=Release -DGSPH_BUILD_BENCH=OFF \
- && nice -n 10 cmake --build /build -j"${JOBS}" \
-      --target gsphd gsph gsph_core_tests gsph_server_tests gsph_client_tests \
+ && tests=$(cmake --build /build --target help | sed -n 's/^\.\.\. \(gsph_\(core\|server\|client\)_tests\)$/\1/p') \
+ && echo "unit test binaries: ${tests}" \
+ && nice -n 10 cmake --build /build -j"${JOBS}" --target gsphd gsph ${tests} \
  && cd /build \
- && OMP_NUM_THREADS=2 ctest -L unit -R '^gsph_(core|server|client)_tests\.' --output-on-failure -j"${JOBS}" \
+ && OMP_NUM_THREADS=2 ctest -L unit -R "^($(echo ${tests} | tr ' ' '|'))\." --output-on-failure -j"${JOBS}" \
  && strip /build/server/gsphd /build/client/gsph
 
 # --- runtime: runtime libraries, the two binaries, a non-root user --------------------------
