@@ -6,3 +6,9 @@ target_link_libraries(gsph_force_bench PRIVATE gsph_core benchmark::benchmark)
 if(NOT TARGET gsph_study)
   add_subdirectory(study)
 endif()
+
+# Service benchmark: submit-to-running latency and streaming overhead (docs/service.md).
+if(GSPH_BUILD_SERVICE)
+  add_executable(gsph_service_bench service_bench.cpp)
+  target_link_libraries(gsph_service_bench PRIVATE gsph_server_lib)
+endif()

@@ -3,6 +3,10 @@
 
 #include <google/protobuf/util/json_util.h>
 
+#include <algorithm>
+#include <cmath>
+
+#include "gsph/analysis/stability_table.hpp"
 #include "gsph/errors.hpp"
 #include "gsph/scenes/scene.hpp"
 
@@ -30,6 +34,7 @@ RunSpec toRunSpec(const v1::JobSpec& in) {
   if (sc.has_cfl()) s.cfl = sc.cfl();
   s.tEnd = in.has_t_end() ? in.t_end() : scene.info.defaultTEnd;
   s.outputInterval = in.output_interval();
+  s.inputFile = in.input_file();
   return s;
 }
 
@@ -132,6 +137,62 @@ void addOptions(const Table& table, google::protobuf::RepeatedPtrField<v1::Named
   }
 }
 }  // namespace
+
+void analyzeStability(const v1::AnalyzeStabilityRequest& req, v1::AnalyzeStabilityResponse* out) {
+  TableOptions o;
+  if (req.eta() != 0) o.eta = req.eta();
+  if (req.p0() != 0) o.p0 = std::abs(req.p0());
+  if (req.samples() != 0) o.nk = static_cast<int>(req.samples());
+  if (o.nk > 4096) throw InvalidArgument("samples", "got " + std::to_string(o.nk) + ", allowed range [1, 4096]");
+  if (req.scheme().has_kappa()) o.kappa = req.scheme().kappa();
+  if (!std::isfinite(req.eta()) || !std::isfinite(req.p0())) throw InvalidArgument(!std::isfinite(req.eta()) ? "eta" : "p0", "must be finite");
+  if (req.dimension() > 3) throw InvalidArgument("dimension", "got " + std::to_string(req.dimension()) + ", allowed 0 (all), 1, 2, 3");
+  if (req.dimension() != 0) o.dimensions = {static_cast<int>(req.dimension())};
+  o.allBranches = req.all_branches();
+  o.keepCurves = req.include_curves();
+  if (!req.scheme().interface_pressure().empty())
+    o.interfacePressure = parseInterfacePressure(req.scheme().interface_pressure(), "scheme.interface_pressure");
+  const std::string& m = req.scheme().method();
+  const std::string& interp = req.scheme().interpolation();
+  if (!m.empty()) {
+    const std::string row = m == "godunov" ? "godunov_" + (interp.empty() ? std::string("auto") : interp) : m;
+    std::string allowed;
+    for (const auto& sm : stabilityMethods()) allowed += (allowed.empty() ? "" : ", ") + sm.name;
+    const auto& rows = stabilityMethods();
+    if (std::none_of(rows.begin(), rows.end(), [&](const auto& sm) { return sm.name == row; }))
+      throw InvalidArgument("scheme.method", "no stability row '" + row + "'; rows: " + allowed +
+                                                 " (method godunov + interpolation selects godunov_<interpolation>)");
+    o.methods = {row};
+  } else if (!interp.empty()) {
+    (void)parseInterpolation(interp, "scheme.interpolation");
+    o.methods = {"godunov_" + interp};
+  }
+  const StabilityTable t = computeStabilityTable(o);
+  for (const StabilityCell& c : t.cells) {
+    auto* r = out->add_table();
+    r->set_method(c.method);
+    r->set_interpolation(c.interpolationUsed);
+    r->set_stable(c.stable);
+    r->set_max_growth_rate(c.growthRate);
+    r->set_dimension(static_cast<std::uint32_t>(c.dimension));
+    r->set_sign(c.sign);
+    r->set_min_omega2(c.minOmega2);
+    r->set_k_at_min(c.kAtMin);
+    r->set_branch_at_min(c.branchAtMin);
+    r->set_note(c.note);
+    for (const BranchCurve& b : c.curves) {
+      auto* cv = out->add_curves();
+      cv->set_method(c.method);
+      cv->set_interpolation(c.interpolationUsed);
+      cv->mutable_k()->Add(b.k.begin(), b.k.end());
+      cv->mutable_omega2()->Add(b.omega2.begin(), b.omega2.end());
+      cv->set_dimension(static_cast<std::uint32_t>(c.dimension));
+      cv->set_sign(c.sign);
+      cv->set_branch(b.branch);
+    }
+  }
+  out->set_seconds(t.seconds);
+}
 
 void listScenes(v1::ListScenesResponse* out) {
   for (const SceneEntry& s : sceneTable()) {

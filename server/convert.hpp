@@ -24,6 +24,9 @@ void toProto(const FieldFrameData& f, v1::FieldFrame* out);
 v1::JobState toProto(JobState s);
 JobState fromProto(v1::JobState s);  // throws InvalidArgument("states", ...) for UNSPECIFIED
 
+// AnalyzeStability: request -> the engine's stability table -> response.
+void analyzeStability(const v1::AnalyzeStabilityRequest& req, v1::AnalyzeStabilityResponse* out);
+
 void listScenes(v1::ListScenesResponse* out);
 void listSchemes(v1::ListSchemesResponse* out);
 

@@ -11,6 +11,20 @@
 namespace gsph::server {
 
 namespace {
+// Server-side input files live in DATA/inputs; a spec names them relative to it.
+RunSpec resolveInput(RunSpec spec, const std::filesystem::path& dataDir) {
+  if (spec.inputFile.empty()) return spec;
+  const std::filesystem::path rel(spec.inputFile);
+  bool ok = rel.is_relative();
+  for (const auto& part : rel) ok = ok && part != "..";
+  if (!ok)
+    throw InvalidArgument("input_file", "'" + spec.inputFile +
+                                            "' must be a relative path inside the server's input directory "
+                                            "(DATA/inputs), without '..'");
+  spec.inputFile = (dataDir / "inputs" / rel).string();
+  return spec;
+}
+
 double unixNow() {
   return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
 }
@@ -95,7 +109,7 @@ JobManager::JobManager(ManagerConfig config)
     e->rec = std::move(r);
     if (!isTerminal(stored)) {
       try {
-        e->rec.spec = cfg_.decodeSpec(e->rec.specJson);
+        e->rec.spec = resolveInput(cfg_.decodeSpec(e->rec.specJson), cfg_.dataDir);
       } catch (const std::exception& ex) {
         e->rec.state = JobState::Failed;
         e->rec.finished = unixNow();
@@ -160,8 +174,9 @@ void JobManager::setState(Entry& e, JobState s, const std::string& message) {
   }
 }
 
-JobRecord JobManager::submit(const RunSpec& spec, const std::string& specJson, const std::string& requestId,
+JobRecord JobManager::submit(const RunSpec& given, const std::string& specJson, const std::string& requestId,
                              double maxWallTime) {
+  const RunSpec spec = resolveInput(given, cfg_.dataDir);
   {
     std::lock_guard lock(mu_);
     if (!requestId.empty())
@@ -397,6 +412,8 @@ void JobManager::runOne(const std::shared_ptr<Entry>& e) {
         store_.update(e->rec);  // stays RUNNING with its checkpoint; resumes on the next start
         ch.close();
       } else {
+        std::error_code ec;  // a cancelled job never resumes: its snapshots stay, its checkpoint goes
+        std::filesystem::remove(resultDir(id) / kCheckpointName, ec);
         setState(*e, JobState::Cancelled, "cancelled at step " + std::to_string(r.step));
       }
       break;

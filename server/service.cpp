@@ -124,10 +124,11 @@ class GsphService final : public v1::Gsph::Service {
     });
   }
 
-  grpc::Status AnalyzeStability(grpc::ServerContext* ctx, const v1::AnalyzeStabilityRequest*,
-                                v1::AnalyzeStabilityResponse*) override {
+  grpc::Status AnalyzeStability(grpc::ServerContext* ctx, const v1::AnalyzeStabilityRequest* req,
+                                v1::AnalyzeStabilityResponse* out) override {
     return call(ctx, "AnalyzeStability", [&] {
-      return grpc::Status(grpc::StatusCode::UNIMPLEMENTED, "this server's engine has no stability analyser yet");
+      analyzeStability(*req, out);
+      return grpc::Status::OK;
     });
   }
 

@@ -9,6 +9,7 @@
 #include <thread>
 
 #include "convert.hpp"
+#include "gsph/analysis/stability_table.hpp"
 #include "grpc/health/v1/health.grpc.pb.h"
 #include "gsph/v1/gsph.grpc.pb.h"
 #include "server_app.hpp"
@@ -484,6 +485,75 @@ TEST(ServiceIntegration, ListingsPagingIdempotencyAndFieldFrames) {
   ASSERT_TRUE(s.stub->ListSchemes(&c2, {}, &schemes).ok());
   EXPECT_EQ(static_cast<std::size_t>(schemes.methods_size()), methodTable().size());
   EXPECT_EQ(static_cast<std::size_t>(schemes.interpolations_size()), interpolationTable().size());
+}
+
+}  // namespace
+}  // namespace gsph::server
+
+namespace gsph::server {
+namespace {
+
+TEST(ServiceIntegration, AnalyzeStabilityServesTheEngineTable) {
+  TempDir tmp;
+  Server s(options(tmp.path() / "data"));
+  v1::AnalyzeStabilityRequest req;
+  req.set_dimension(1);
+  req.set_p0(0.5);
+  req.set_samples(16);
+  req.set_include_curves(true);
+  req.mutable_scheme()->set_method("godunov");
+  req.mutable_scheme()->set_interpolation("cubic");
+  v1::AnalyzeStabilityResponse resp;
+  {
+    grpc::ClientContext ctx;
+    const grpc::Status st = s.stub->AnalyzeStability(&ctx, req, &resp);
+    ASSERT_TRUE(st.ok()) << st.error_message();
+  }
+  TableOptions o;
+  o.p0 = 0.5;
+  o.nk = 16;
+  o.dimensions = {1};
+  o.methods = {"godunov_cubic"};
+  const StabilityTable ref = computeStabilityTable(o);
+  ASSERT_EQ(static_cast<std::size_t>(resp.table_size()), ref.cells.size());
+  ASSERT_EQ(resp.table_size(), 2);  // P0 > 0 and P0 < 0
+  for (int i = 0; i < resp.table_size(); ++i) {
+    EXPECT_EQ(resp.table(i).method(), "godunov_cubic");
+    EXPECT_EQ(resp.table(i).sign(), ref.cells[i].sign);
+    EXPECT_EQ(resp.table(i).stable(), ref.cells[i].stable);
+    EXPECT_EQ(resp.table(i).min_omega2(), ref.cells[i].minOmega2);
+  }
+  ASSERT_GE(resp.curves_size(), 2);
+  EXPECT_EQ(resp.curves(0).k_size(), 16);
+  EXPECT_EQ(resp.curves(0).omega2_size(), 16);
+
+  req.mutable_scheme()->set_interpolation("septic");
+  grpc::ClientContext ctx;
+  const grpc::Status bad = s.stub->AnalyzeStability(&ctx, req, &resp);
+  EXPECT_EQ(bad.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  EXPECT_EQ(bad.error_message().rfind("scheme.method:", 0), 0u) << bad.error_message();
+}
+
+}  // namespace
+}  // namespace gsph::server
+
+namespace gsph::server {
+namespace {
+
+TEST(ServiceIntegration, WallTimeLimitEndsTheJobFailedWithItsReason) {
+  TempDir tmp;
+  Server s(options(tmp.path() / "data"));
+  v1::JobSpec spec = soundSpec(1000, 50.0, 0.01);
+  spec.mutable_limits()->set_max_wall_time_s(0.3);
+  const v1::Job job = submit(*s.stub, spec);
+  const v1::Job done = waitDone(*s.stub, job.id());
+  EXPECT_EQ(done.state(), v1::JOB_STATE_FAILED);
+  EXPECT_NE(done.message().find("wall time limit"), std::string::npos) << done.message();
+  EXPECT_GT(done.failure_step(), 0);
+  EXPECT_GT(done.failure_time(), 0);
+  EXPECT_LT(done.finished_unix_s() - done.started_unix_s(), 5.0);
+  const auto files = fetchAll(*s.stub, job.id(), tmp.path() / "fetched");
+  EXPECT_GE(files.size(), 2u);  // the snapshots before the limit stay
 }
 
 }  // namespace

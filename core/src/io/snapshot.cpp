@@ -223,6 +223,7 @@ void writeRunAttributes(hid_t file, const Simulation<D>& sim, const RunSpec& spe
   Hid gcpl = noTimes(H5P_GROUP_CREATE);
   Hid run(H5Gcreate2(file, "run", H5P_DEFAULT, gcpl, H5P_DEFAULT), H5Gclose, "group run");
   writeStringAttr(run, "scene", spec.scene);
+  if (!spec.inputFile.empty()) writeStringAttr(run, "input_file", spec.inputFile);
   const SceneEntry& scene = findScene(spec.scene);
   const ParameterValues params = resolveParameters(scene.info.parameters, spec.sceneParameters, "scene_parameters");
   for (const ParameterInfo& info : scene.info.parameters) {
