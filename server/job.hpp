@@ -3,6 +3,7 @@
 #include <cstdint>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 
 #include "gsph/run_spec.hpp"
 
@@ -15,7 +16,7 @@ const char* toString(JobState s);
 
 struct JobRecord {
   std::int64_t num = 0;    // store order (1, 2, ...)
-  std::string id;          // "job-<num>"
+  std::string id;          // "job-" + 32 random hex digits (isValidJobId)
   std::string requestId;   // client-chosen idempotency key, may be empty
   std::string specJson;    // the submitted spec (proto JSON), as stored
   RunSpec spec;            // decoded and validated
@@ -31,6 +32,16 @@ struct JobRecord {
   int resumes = 0;
   double maxWallTime = 0;  // seconds, 0: unlimited
 };
+
+// Job ids name result directories, so only "job-" followed by 1 to 32 lower-case hex digits is a
+// job id (new ids have 32 random ones); anything else (a path, "..", a separator) is refused
+// before it is used.
+inline bool isValidJobId(std::string_view id) {
+  if (id.size() < 5 || id.size() > 36 || id.substr(0, 4) != "job-") return false;
+  for (char c : id.substr(4))
+    if (!((c >= '0' && c <= '9') || (c >= 'a' && c <= 'f'))) return false;
+  return true;
+}
 
 // Errors of the job API that are not spec errors (see status.cpp for the mapping).
 class NotFound : public std::runtime_error {

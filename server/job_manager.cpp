@@ -5,6 +5,8 @@
 #include <limits>
 #include <set>
 
+#include <spdlog/spdlog.h>
+
 #include "gsph/errors.hpp"
 #include "gsph/scenes/scene.hpp"
 
@@ -27,6 +29,17 @@ RunSpec resolveInput(RunSpec spec, const std::filesystem::path& dataDir) {
 
 double unixNow() {
   return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
+}
+
+// A state change that cannot be stored (disk full, data directory gone) is logged and kept in
+// memory; the store keeps its last committed row (SQLite commits are atomic), so a restart
+// sees an older but consistent state and resumes the job from its checkpoint.
+void persist(JobStore& store, const JobRecord& r) {
+  try {
+    store.update(r);
+  } catch (const std::exception& e) {
+    spdlog::error("cannot store the state of {} ({}): {}", r.id, toString(r.state), e.what());
+  }
 }
 }  // namespace
 
@@ -137,9 +150,13 @@ JobManager::JobManager(ManagerConfig config)
 
 JobManager::~JobManager() { shutdown(); }
 
-std::filesystem::path JobManager::resultDir(const std::string& id) const { return cfg_.dataDir / "jobs" / id; }
+std::filesystem::path JobManager::resultDir(const std::string& id) const {
+  if (!isValidJobId(id)) throw NotFound("job_id: malformed job id");  // never a path outside dataDir/jobs
+  return cfg_.dataDir / "jobs" / id;
+}
 
 std::shared_ptr<JobManager::Entry> JobManager::find(const std::string& id) const {
+  if (!isValidJobId(id)) throw NotFound("job_id: malformed job id (job- and 32 hex digits), no such job");
   auto it = jobs_.find(id);
   if (it == jobs_.end()) throw NotFound("job_id: no job '" + id + "'");
   return it->second;
@@ -162,7 +179,7 @@ void JobManager::setState(Entry& e, JobState s, const std::string& message) {
   if (s == JobState::Running) e.rec.started = unixNow();
   if (isTerminal(s)) e.rec.finished = unixNow();
   if (!message.empty()) e.rec.message = message;
-  store_.update(e.rec);
+  persist(store_, e.rec);
   std::lock_guard l(e.ch->m);
   JobEvent ev;
   ev.kind = JobEvent::Kind::State;
@@ -213,7 +230,11 @@ JobRecord JobManager::submit(const RunSpec& given, const std::string& specJson, 
   r.dimension = int(setup.index()) + 1;
   const double limit = cfg_.maxWallTime;
   r.maxWallTime = maxWallTime > 0 && limit > 0 ? std::min(maxWallTime, limit) : std::max(maxWallTime, limit);
-  store_.insert(r);
+  try {
+    store_.insert(r);
+  } catch (const std::exception& ex) {
+    throw Unavailable(std::string("data directory: cannot store the new job: ") + ex.what());
+  }
   jobs_[r.id] = e;
   byNum_[r.num] = e;
   queue_.push_back(e);
@@ -381,7 +402,7 @@ void JobManager::runOne(const std::shared_ptr<Entry>& e) {
     std::lock_guard lock(mu_);
     e->rec.step = p.step;
     e->rec.t = p.t;
-    store_.update(e->rec);
+    persist(store_, e->rec);
   };
 
   RunResult r;
@@ -409,7 +430,7 @@ void JobManager::runOne(const std::shared_ptr<Entry>& e) {
       break;
     case RunEnd::Stopped:
       if (e->why == Entry::StopWhy::Shutdown) {
-        store_.update(e->rec);  // stays RUNNING with its checkpoint; resumes on the next start
+        persist(store_, e->rec);  // stays RUNNING with its checkpoint; resumes on the next start
         ch.close();
       } else {
         std::error_code ec;  // a cancelled job never resumes: its snapshots stay, its checkpoint goes

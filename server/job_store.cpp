@@ -3,6 +3,7 @@
 
 #include <sqlite3.h>
 
+#include <random>
 #include <stdexcept>
 
 namespace gsph::server {
@@ -99,7 +100,14 @@ void JobStore::insert(JobRecord& job) {
   Stmt next(db_, "SELECT COALESCE(MAX(num), 0) + 1 FROM jobs");
   next.step();
   job.num = next.i64(0);
-  job.id = "job-" + std::to_string(job.num);
+  // Random ids: a client cannot guess the ids of other clients' jobs.
+  std::random_device rd;
+  static constexpr char kHex[] = "0123456789abcdef";
+  job.id = "job-";
+  for (int i = 0; i < 4; ++i) {  // 4 words of 4 bytes: 32 hex digits
+    const std::uint32_t w = rd();
+    for (int k = 0; k < 4; ++k) job.id += kHex[(w >> (8 * k + 4)) & 15], job.id += kHex[(w >> (8 * k)) & 15];
+  }
   Stmt s(db_,
          "INSERT INTO jobs (num, id, request_id, spec_json, state, created, started, finished, step, t, t_end,"
          " particles, dimension, message, failure_step, failure_time, resumes, max_wall_time)"

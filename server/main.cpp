@@ -67,6 +67,13 @@ int main(int argc, char** argv) {
   app.add_option("--token", o.token, "require 'authorization: Bearer TOKEN' (default: $GSPH_TOKEN)")->envname("GSPH_TOKEN");
   app.add_option("--tls-cert", o.tlsCert, "PEM certificate chain (TLS with --tls-key)")->check(CLI::ExistingFile);
   app.add_option("--tls-key", o.tlsKey, "PEM private key")->check(CLI::ExistingFile);
+  app.add_flag("--insecure", o.insecure, "allow a non-loopback --address without a token (anyone who reaches the port may submit)");
+  app.add_option("--max-message-bytes", o.maxMessageBytes, "largest request message accepted")
+      ->capture_default_str()->check(CLI::Range(1024, 64 << 20));
+  app.add_option("--max-streams-per-client", o.maxStreamsPerClient, "open watch / fetch streams per client host")
+      ->capture_default_str()->check(CLI::Range(1, 100000));
+  app.add_option("--max-threads", o.maxThreads, "RPC threads; calls beyond get RESOURCE_EXHAUSTED")
+      ->capture_default_str()->check(CLI::Range(4, 100000));
   app.add_option("--log-level", logLevel, "trace, debug, info, warn, error")->capture_default_str();
 
   auto* run = app.add_subcommand("run", "run one spec offline (no server) into a directory, same files as a job");

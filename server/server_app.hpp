@@ -12,8 +12,15 @@ struct ServerOptions {
   std::string address = "127.0.0.1:50051";  // port 0: pick a free one (see port())
   std::string token;                        // non-empty: require "authorization: Bearer <token>"
   std::string tlsCert, tlsKey;              // PEM files; both set: TLS
+  bool insecure = false;                    // allow a non-loopback address without a token
+  int maxMessageBytes = 1 << 20;            // largest request message accepted
+  int maxStreamsPerClient = 64;             // open WatchJob / FetchResult streams per client host
+  int maxThreads = 512;                     // RPC threads (gRPC resource quota); beyond: RESOURCE_EXHAUSTED
   ManagerConfig manager;
 };
+
+// True for 127.0.0.0/8, ::1 and localhost (host:port, [v6]:port or unix: addresses).
+bool isLoopbackAddress(const std::string& address);
 
 class ServerApp {
  public:

@@ -5,7 +5,15 @@
 #include <grpcpp/health_check_service_interface.h>
 #include <spdlog/spdlog.h>
 
+#include <grpcpp/resource_quota.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 
 #include "convert.hpp"
@@ -22,7 +30,8 @@ constexpr std::size_t kChunkBytes = 1 << 20;  // FetchResult chunks: at most 1 M
 
 class GsphService final : public v1::Gsph::Service {
  public:
-  GsphService(JobManager& jobs, std::string token) : jobs_(jobs), token_(std::move(token)) {}
+  GsphService(JobManager& jobs, std::string token, int maxStreamsPerClient)
+      : jobs_(jobs), token_(std::move(token)), maxStreams_(maxStreamsPerClient) {}
 
   grpc::Status SubmitJob(grpc::ServerContext* ctx, const v1::SubmitJobRequest* req, v1::Job* out) override {
     return call(ctx, "SubmitJob", [&] {
@@ -65,6 +74,7 @@ class GsphService final : public v1::Gsph::Service {
   grpc::Status WatchJob(grpc::ServerContext* ctx, const v1::WatchJobRequest* req,
                         grpc::ServerWriter<v1::JobEvent>* writer) override {
     return call(ctx, "WatchJob", [&] {
+      const StreamSlot slot(*this, ctx->peer());
       WatchOptions opts;
       opts.includeFields = req->include_fields();
       opts.fieldStride = req->field_stride();
@@ -91,6 +101,7 @@ class GsphService final : public v1::Gsph::Service {
   grpc::Status FetchResult(grpc::ServerContext* ctx, const v1::FetchResultRequest* req,
                            grpc::ServerWriter<v1::ResultChunk>* writer) override {
     return call(ctx, "FetchResult", [&] {
+      const StreamSlot slot(*this, ctx->peer());
       const JobRecord job = jobs_.get(req->job_id());
       if (job.state == JobState::Queued)
         throw FailedPrecondition("job_id: job " + job.id + " is queued and has no results yet");
@@ -154,12 +165,7 @@ class GsphService final : public v1::Gsph::Service {
       const auto& md = ctx->client_metadata();
       auto it = md.find("authorization");
       const std::string expected = "Bearer " + token_;
-      bool ok = it != md.end() && it->second.size() == expected.size();
-      if (ok) {
-        unsigned char diff = 0;  // constant-time compare
-        for (std::size_t i = 0; i < expected.size(); ++i) diff |= static_cast<unsigned char>(it->second.data()[i] ^ expected[i]);
-        ok = diff == 0;
-      }
+      const bool ok = it != md.end() && constantTimeEqual(std::string_view(it->second.data(), it->second.size()), expected);
       if (!ok) {
         spdlog::warn("{}: rejected call from {} without a valid token", name, ctx->peer());
         return {grpc::StatusCode::UNAUTHENTICATED, "missing or wrong bearer token (metadata 'authorization')"};
@@ -171,9 +177,67 @@ class GsphService final : public v1::Gsph::Service {
     return st;
   }
 
+  // Time independent of where the strings differ; only the length of the expected value leaks.
+  static bool constantTimeEqual(std::string_view given, std::string_view expected) {
+    unsigned char diff = given.size() == expected.size() ? 0 : 1;
+    for (std::size_t i = 0; i < expected.size(); ++i)
+      diff |= static_cast<unsigned char>((i < given.size() ? given[i] : 0) ^ expected[i]);
+    return diff == 0;
+  }
+
+  // One open server stream of a client host (the peer address without its port); more than
+  // maxStreams_ at once gives RESOURCE_EXHAUSTED.
+  class StreamSlot {
+   public:
+    StreamSlot(GsphService& s, const std::string& peer) : s_(s), host_(peer.substr(0, peer.rfind(':'))) {
+      std::lock_guard l(s_.streamsMu_);
+      int& n = s_.streams_[host_];
+      if (n >= s_.maxStreams_) {
+        if (n == 0) s_.streams_.erase(host_);
+        throw ResourceExhausted("streams", "this client has " + std::to_string(n) +
+                                               " open WatchJob / FetchResult streams, the limit is " +
+                                               std::to_string(s_.maxStreams_));
+      }
+      ++n;
+    }
+    ~StreamSlot() {
+      std::lock_guard l(s_.streamsMu_);
+      if (--s_.streams_[host_] <= 0) s_.streams_.erase(host_);
+    }
+    StreamSlot(const StreamSlot&) = delete;
+    StreamSlot& operator=(const StreamSlot&) = delete;
+
+   private:
+    GsphService& s_;
+    std::string host_;
+  };
+
   JobManager& jobs_;
   std::string token_;
+  int maxStreams_;
+  std::mutex streamsMu_;
+  std::map<std::string, int> streams_;
 };
+
+// A clear error before anything is opened: the data directory must exist (or be creatable) and
+// take a new file.
+void checkDataDir(const std::filesystem::path& dir) {
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec) throw std::runtime_error("data directory '" + dir.string() + "' cannot be created: " + ec.message());
+  const std::filesystem::path probe = dir / ".gsphd-write-test";
+  {
+    std::ofstream out(probe, std::ios::trunc);
+    out << "gsphd";
+    out.flush();
+    if (!out) {
+      const std::string why = std::strerror(errno);
+      std::filesystem::remove(probe, ec);
+      throw std::runtime_error("data directory '" + dir.string() + "' is not writable: " + why);
+    }
+  }
+  std::filesystem::remove(probe, ec);
+}
 
 std::string readFile(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
@@ -186,7 +250,8 @@ std::string readFile(const std::string& path) {
 }  // namespace
 
 struct ServerApp::Impl {
-  explicit Impl(ServerOptions o) : opts(std::move(o)), manager(opts.manager), service(manager, opts.token) {}
+  explicit Impl(ServerOptions o)
+      : opts(std::move(o)), manager(opts.manager), service(manager, opts.token, opts.maxStreamsPerClient) {}
   ServerOptions opts;
   JobManager manager;
   GsphService service;
@@ -196,7 +261,31 @@ struct ServerApp::Impl {
   bool stopped = false;
 };
 
+bool isLoopbackAddress(const std::string& address) {
+  if (address.rfind("unix:", 0) == 0) return true;  // a local socket file
+  std::string host = address;
+  if (!host.empty() && host.front() == '[') {
+    host = host.substr(1, host.find(']') == std::string::npos ? std::string::npos : host.find(']') - 1);
+  } else if (std::count(host.begin(), host.end(), ':') == 1) {
+    host = host.substr(0, host.find(':'));
+  }
+  if (host == "localhost" || host == "::1") return true;
+  unsigned a = 0, b = 0, c = 0, d = 0;
+  char tail = 0;
+  return std::sscanf(host.c_str(), "%u.%u.%u.%u%c", &a, &b, &c, &d, &tail) == 4 && a == 127 && b < 256 && c < 256 && d < 256;
+}
+
 ServerApp::ServerApp(ServerOptions options) {
+  // A token travels in every call; without one, anyone who reaches the port may submit jobs.
+  if (!isLoopbackAddress(options.address) && options.token.empty() && !options.insecure)
+    throw std::runtime_error("refusing to listen on the non-loopback address " + options.address +
+                             " without a token: set --token (or GSPH_TOKEN), or pass --insecure to allow anyone "
+                             "who can reach the port");
+  if (!isLoopbackAddress(options.address) && !options.token.empty() && options.tlsCert.empty())
+    spdlog::warn("the token travels in plain text on {}: add --tls-cert and --tls-key", options.address);
+  if (options.maxMessageBytes < 1024 || options.maxStreamsPerClient < 1 || options.maxThreads < 4)
+    throw std::runtime_error("limits: max message size >= 1024 bytes, streams per client >= 1, threads >= 4");
+  checkDataDir(options.manager.dataDir);
   if (!options.manager.decodeSpec) options.manager.decodeSpec = decodeStoredSpec;
   impl_ = std::make_unique<Impl>(std::move(options));
   grpc::EnableDefaultHealthCheckService(true);
@@ -215,6 +304,11 @@ ServerApp::ServerApp(ServerOptions options) {
   builder.AddListeningPort(impl_->opts.address, creds, &impl_->port);
   builder.RegisterService(&impl_->service);
   builder.SetMaxSendMessageSize(8 << 20);
+  builder.SetMaxReceiveMessageSize(impl_->opts.maxMessageBytes);
+  builder.AddChannelArgument(GRPC_ARG_MAX_CONCURRENT_STREAMS, 2 * impl_->opts.maxStreamsPerClient);
+  grpc::ResourceQuota quota("gsphd");
+  quota.SetMaxThreads(impl_->opts.maxThreads);
+  builder.SetResourceQuota(quota);
   impl_->server = builder.BuildAndStart();
   if (!impl_->server || impl_->port == 0) {
     impl_->manager.shutdown();

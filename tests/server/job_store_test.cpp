@@ -20,8 +20,11 @@ TEST(JobStore, RowsSurviveReopening) {
     JobStore store(dir.path() / "jobs.db");
     store.insert(a);
     store.insert(b);
-    EXPECT_EQ(a.id, "job-1");
-    EXPECT_EQ(b.id, "job-2");
+    EXPECT_TRUE(isValidJobId(a.id) && a.id.size() == 36) << a.id;
+    EXPECT_TRUE(isValidJobId(b.id) && b.id.size() == 36) << b.id;
+    EXPECT_NE(a.id, b.id);
+    EXPECT_EQ(a.num, 1);
+    EXPECT_EQ(b.num, 2);
     b.state = JobState::Failed;
     b.message = "step 3, t = 0.1: non-finite particle state";
     b.failureStep = 3;
@@ -32,7 +35,7 @@ TEST(JobStore, RowsSurviveReopening) {
   JobStore store(dir.path() / "jobs.db");
   const auto all = store.loadAll();
   ASSERT_EQ(all.size(), 2u);
-  EXPECT_EQ(all[0].id, "job-1");
+  EXPECT_EQ(all[0].id, a.id);
   EXPECT_EQ(all[0].requestId, "r-1");
   EXPECT_EQ(all[0].specJson, a.specJson);
   EXPECT_EQ(all[0].created, 12.5);
