@@ -164,6 +164,8 @@ def main():
                     help="gsph truncation (kappa = 3 with h = dx puts lattice neighbours on the cut-off)")
     ap.add_argument("--skip-plate", action="store_true")
     ap.add_argument("--skip-wave", action="store_true")
+    ap.add_argument("--reuse-pysph-plate", action="store_true",
+                    help="take PySPH's plate result from the existing JSON instead of rerunning it (about 4 CPU minutes)")
     a = ap.parse_args()
     os.makedirs(a.out, exist_ok=True)
     work = tempfile.mkdtemp(prefix="gsph_peers_")
@@ -193,9 +195,13 @@ def main():
         print(json.dumps(res["wave"], indent=1), flush=True)
 
     if not a.skip_plate:
-        pp, tip = run_pysph_plate(a.plate_tf, a.vf, work)
+        if a.reuse_pysph_plate and "plate" in res:
+            pp = res["plate"]["pysph"]  # measured by an earlier invocation (noted in the output)
+            pp["reused_from_earlier_invocation"] = True
+        else:
+            pp, tip = run_pysph_plate(a.plate_tf, a.vf, work)
+            np.savetxt(os.path.join(a.out, "pysph_plate_tip.csv"), tip, delimiter=",", header="t,tip", comments="")
         print(json.dumps(pp, indent=1), flush=True)
-        np.savetxt(os.path.join(a.out, "pysph_plate_tip.csv"), tip, delimiter=",", header="t,tip", comments="")
         runs = []
         for m in a.gsph_methods.split(","):
             for n in [int(v) for v in a.gsph_plate_n.split(",")]:

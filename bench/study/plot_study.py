@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """Charts and summary of a gsph_study run (docs/speed_accuracy.md).
 
-Reads DIR/runs.csv (and DIR/threads.csv, the OpenMP scaling of the largest case, if present)
+Reads one or more runs.csv (and the threads.csv beside each, the OpenMP scaling of the largest case, if present)
 and writes into --out:
   accuracy_vs_cpu_<scene>.png         accuracy against CPU seconds, log-log, one line per method
                                       and kappa; unstable / crashed / over-budget runs marked 'x'
@@ -238,15 +238,17 @@ def summary(rows, threads, orders, charts, growth_note, out):
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--csv", required=True)
+    ap.add_argument("--csv", required=True, nargs="+", help="runs.csv of one or more gsph_study invocations")
     ap.add_argument("--out", required=True)
     ap.add_argument("--growth", help="JSON of `gsph-stability confirm` (measured and predicted growth rates)")
     ap.add_argument("--check", action="store_true", help="fail unless every chart and the summary were written")
     a = ap.parse_args()
     os.makedirs(a.out, exist_ok=True)
-    rows = load(a.csv)
-    tpath = os.path.join(os.path.dirname(a.csv), "threads.csv")
-    threads = load(tpath) if os.path.exists(tpath) else []
+    rows, threads = [], []
+    for c in a.csv:
+        rows += load(c)
+        tpath = os.path.join(os.path.dirname(c), "threads.csv")
+        threads += load(tpath) if os.path.exists(tpath) else []
     charts, orders = [], {}
     for scene in ["wave", "plate2d", "plate3d"]:
         rs = [r for r in rows if r["scene"] == scene]

@@ -54,8 +54,6 @@ std::vector<std::string> allLabels() {
 Preset makePreset(const std::string& name) {
   Preset p;
   const std::vector<std::string> all = allLabels();
-  const std::vector<std::string> riemannOnly = {"standard", "artificial_stress", "godunov_linear_riemann",
-                                                "godunov_cubic_riemann", "godunov_quintic_riemann", "godunov_auto_riemann"};
   if (name == "tiny") {
     // One resolution per method, seconds in all: keeps the driver from rotting (CI).
     p.blocks.push_back({SceneKind::Wave, all, {32}, {3.0}, 0.5, 0, 0});
@@ -67,7 +65,8 @@ Preset makePreset(const std::string& name) {
     p.blocks.push_back({SceneKind::Wave, all, {50, 100, 200, 400}, {3.0, 4.0, 5.0}, 5.0, 0, 30});
     p.blocks.push_back({SceneKind::Plate2D, all, {3, 4, 5, 6}, {3.0}, 0, 0.6, 30});
     p.blocks.push_back({SceneKind::Plate2D, {"godunov_auto_riemann"}, {3, 4, 5, 6}, {4.0}, 0, 0.6, 30});
-    p.blocks.push_back({SceneKind::Plate3D, riemannOnly, {2, 3, 4}, {3.0}, 0, 0.6, 40});
+    p.blocks.push_back({SceneKind::Plate3D, {"standard", "artificial_stress", "godunov_linear_riemann", "godunov_auto_riemann"},
+                        {2, 3}, {3.0}, 0, 0.6, 60});
     p.scaling.scene = SceneKind::Plate2D;
     p.scaling.variant = findVariant("godunov_auto_riemann");
     p.scaling.resolution = 6;
@@ -224,6 +223,7 @@ int runSingle(const std::map<std::string, std::string>& f) {
   r.noise = numberFlag(f, "noise", r.noise);
   r.cfl = numberFlag(f, "cfl", r.cfl);
   r.cpuBudget = numberFlag(f, "budget", 0.0);
+  r.crackStretch = numberFlag(f, "crack", r.crackStretch);
   const bool tip = f.count("tip") != 0;
   const RunResult res = runOne(r, tip);
   std::cout << csvHeader() << "\n" << csvRow(res) << "\n";
@@ -250,7 +250,7 @@ int main(int argc, char** argv) {
     std::cerr << "usage: gsph_study preset tiny|quick|full --out DIR [--threads N] [--scene S] [--check]\n"
                  "       gsph_study run --scene wave|plate2d|plate3d --method M [--n N] [--kappa K] [--tend T]\n"
                  "                      [--threads N] [--vf V] [--p0 P] [--amplitude A] [--noise X] [--cfl C]\n"
-                 "                      [--budget CPU_S] [--tip FILE]\n"
+                 "                      [--budget CPU_S] [--crack STRETCH (0: off)] [--tip FILE]\n"
                  "       gsph_study methods\n";
     return 2;
   } catch (const std::exception& e) {

@@ -64,6 +64,9 @@ RunSpec makeSpec(const RunRequest& r) {
       s.scene = "plate";
       s.dimension = r.scene == SceneKind::Plate2D ? 2 : 3;
       s.sceneParameters = {{"n_thickness", r.resolution}, {"vf", r.vf}};
+      // The standard schemes carry Monaghan viscosity on the plate, as the peers' plate runs do
+      // (physics.md §7); Godunov SPH relies on the Riemann solver instead.
+      s.artificialViscosity = r.variant.method != Method::GodunovSPH;
       break;
   }
   return s;
@@ -177,10 +180,10 @@ void runPlate(RunResult& out, const RunSpec& spec, SimulationSetup<D> setup, con
     amp = std::max(amp, std::abs(ys.back()));
     if (rep.step % 20 == 0 || rep.t >= tEnd - 1e-12) {
       stretch = std::max(stretch, probe.bondStretch(sim.particles()));
-      if (!(stretch <= kCrackStretch)) {
+      if (r.crackStretch > 0 && !(stretch <= r.crackStretch)) {
         out.outcome = "unstable";
         out.failTime = rep.t;
-        out.message = "crack: a bond stretched beyond " + std::to_string(kCrackStretch) + " dx";
+        out.message = "crack: a bond stretched beyond " + std::to_string(r.crackStretch) + " dx";
         stop.request_stop();
       }
     }

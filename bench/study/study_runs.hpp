@@ -43,6 +43,7 @@ struct RunRequest {
   double accuracyTime = 1.0;  // the wave's L2 error is measured at this time (one period at Cs = 1)
   // Plate parameter: tip velocity V_f / c0 (1e-3: small amplitude, comparable with thin-plate theory).
   double vf = 1e-3;
+  double crackStretch = 1.5;  // plate: bond stretch (in Delta x) declared a crack; 0 = never stop
   double cfl = 0.3;
 };
 
@@ -74,9 +75,9 @@ struct RunResult {
 RunResult runOne(const RunRequest& r, bool keepTipHistory = false);
 
 // Instability criteria (docs/speed_accuracy.md): wave: high-band noise above this fraction of
-// the amplitude; plate: a bond stretched beyond this many Delta x (a crack).
+// the amplitude; plate: a bond stretched beyond RunRequest::crackStretch Delta x (a crack)
 inline constexpr double kWaveNoiseLimit = 0.5;
-inline constexpr double kCrackStretch = 1.5;
+// (RunRequest::crackStretch, default 1.5).
 
 std::string csvHeader();
 std::string csvRow(const RunResult& r);
