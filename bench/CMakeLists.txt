@@ -12,3 +12,7 @@ if(GSPH_BUILD_SERVICE)
   add_executable(gsph_service_bench service_bench.cpp)
   target_link_libraries(gsph_service_bench PRIVATE gsph_server_lib)
 endif()
+
+# Linear stability analyser: omega^2, auto rule and table timings (docs/stability.md).
+add_executable(gsph_stability_bench stability_bench.cpp)
+target_link_libraries(gsph_stability_bench PRIVATE gsph_core benchmark::benchmark)

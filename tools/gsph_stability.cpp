@@ -148,8 +148,11 @@ int main(int argc, char** argv) {
   study->add_option("--etas", etas, "h / dx values")->capture_default_str();
   study->add_option("--kappas", kappas, "kappa values")->capture_default_str();
   study->add_option("--nk", topt.nk, "k values per branch")->capture_default_str();
+  study->add_option("--dims", topt.dimensions, "dimensions")->capture_default_str();
+  study->add_option("--methods", topt.methods, "rows (default: all)");
   study->add_option("--branches", branches, "longitudinal or all")->check(CLI::IsMember({"longitudinal", "all"}))->capture_default_str();
   study->add_option("--out", outDir, "directory for study.csv");
+  study->add_option("--prefix", prefix, "file name (without .csv)");
 
   CLI11_PARSE(app, argc, argv);
   try {
@@ -177,7 +180,7 @@ int main(int argc, char** argv) {
         ds.p0 = 1.0 - rho0eos / probe.rhoBar();
       }
       const DispersionRelation rel(ds);
-      const Branch& b = branch.empty() ? dispersionBranches(ds.dimension, false).front() : findBranch(ds.dimension, branch);
+      const Branch b = branch.empty() ? dispersionBranches(ds.dimension, false).front() : findBranch(ds.dimension, branch);
       if (ks.empty()) ks = kGrid(b, nk);
       std::ostringstream o;
       o << "{\"dimension\": " << ds.dimension << ", \"method\": \"" << method << "\", \"interpolation\": \"" << interp
@@ -200,7 +203,9 @@ int main(int argc, char** argv) {
       std::cout << "{\"dimension\": " << rdim << ", \"eta\": " << num(reta) << ", \"kappa\": " << num(rkappa)
                 << ", \"positive\": \"" << toString(r.rule.positive) << "\", \"positive_stable\": " << (r.positiveStable ? "true" : "false")
                 << ", \"non_positive\": \"" << toString(r.rule.nonPositive) << "\", \"non_positive_stable\": "
-                << (r.nonPositiveStable ? "true" : "false") << ", \"explanation\": \"" << r.explanation << "\"}\n";
+                << (r.nonPositiveStable ? "true" : "false") << ", \"positive_growth_rate\": " << num(r.positiveRate)
+                << ", \"non_positive_growth_rate\": " << num(r.nonPositiveRate) << ", \"explanation\": \"" << r.explanation
+                << "\"}\n";
     } else if (*conf) {
       if (coarse) {
         cdims = {1, 2};
@@ -265,7 +270,8 @@ int main(int argc, char** argv) {
       }
       std::cout << csv.str();
       if (!outDir.empty())
-        writeFile(std::filesystem::path(outDir) / (branches == "all" ? "study_all.csv" : "study.csv"), csv.str());
+        writeFile(std::filesystem::path(outDir) / (prefix.empty() ? (branches == "all" ? "study_all.csv" : "study.csv") : prefix + ".csv"),
+                  csv.str());
     }
   } catch (const InvalidArgument& e) {
     std::cerr << "invalid argument: " << e.what() << "\n";

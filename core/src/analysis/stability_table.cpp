@@ -251,14 +251,14 @@ constexpr int kRuleNk = 16;
 constexpr double kRuleP0 = 0.5;
 
 struct Probe {
-  bool acceptable = true;   // longitudinal branches stable, transverse growth (if any) weak
+  bool acceptable = true;   // growth rate below kRuleTolerableRate on every branch
   bool stable = true;       // every branch stable
   double omega2 = 0, k = 0; // worst value seen and where
   std::string branch;
 };
 
-// Scans the branches from the zone boundary inwards; stops as soon as the interpolation is
-// unacceptable (an unstable longitudinal k, or transverse growth above kRuleTransverseRate).
+// Scans the branches from the zone boundary inwards; stops as soon as the growth rate exceeds
+// kRuleTolerableRate.
 Probe probe(int d, Interpolation interp, int sign, double eta, double kappa) {
   DispersionSpec s;
   s.dimension = d;
@@ -271,11 +271,10 @@ Probe probe(int d, Interpolation interp, int sign, double eta, double kappa) {
   const DispersionRelation rel(s);
   Probe worst;
   worst.omega2 = std::numeric_limits<double>::infinity();
-  const double weak2 = kRuleTransverseRate * kRuleTransverseRate;
+  const double limit = -kRuleTolerableRate * kRuleTolerableRate;
   for (const Branch& b : dispersionBranches(d, true)) {
     const std::vector<double> ks = kGrid(b, kRuleNk);
     std::vector<double> w(ks.size(), std::numeric_limits<double>::infinity());
-    const double limit = b.longitudinal ? -kUnstableOmega2 : -weak2;
     bool found = false;
 #pragma omp parallel for schedule(dynamic, 1)
     for (int j = static_cast<int>(ks.size()) - 1; j >= 0; --j) {
@@ -305,39 +304,42 @@ AutoRuleResult computeRule(int d, double eta, double kappa) {
   const SignRule paper = paperSignRule(d);
   for (int sign : {1, -1}) {
     std::string tried;
-    bool ok = false;
-    Interpolation chosen = sign > 0 ? paper.positive : paper.nonPositive;
-    double minW = 0;
-    for (Interpolation interp : {Interpolation::Linear, Interpolation::Cubic, Interpolation::Quintic}) {
-      const Probe p = probe(d, interp, sign, eta, kappa);
-      if (p.acceptable) {
-        ok = true;
-        chosen = interp;
-        minW = p.omega2;
+    int chosen = -1;
+    std::vector<Probe> probes;
+    const Interpolation order[] = {Interpolation::Linear, Interpolation::Cubic, Interpolation::Quintic};
+    for (int q = 0; q < 3; ++q) {
+      probes.push_back(probe(d, order[q], sign, eta, kappa));
+      const Probe& p = probes.back();
+      if (p.acceptable && chosen < 0) chosen = q;
+      if (p.acceptable && p.stable) {
+        chosen = q;  // stable on every branch beats an earlier, merely tolerable choice
         break;
       }
       char b[200];
       std::snprintf(b, sizeof b, "%s%s: omega^2 = %.3g (Cs/dx)^2 at k = %.3f/dx on %s", tried.empty() ? "" : "; ",
-                    std::string(toString(interp)).c_str(), p.omega2, p.k, p.branch.c_str());
-      // (an unstable longitudinal branch, or a transverse growth rate above kRuleTransverseRate)
+                    std::string(toString(order[q])).c_str(), p.omega2, p.k, p.branch.c_str());
       tried += b;
     }
+    const bool ok = chosen >= 0;
+    const Interpolation pick = ok ? order[chosen] : (sign > 0 ? paper.positive : paper.nonPositive);
+    const double rate = ok ? std::sqrt(std::max(0.0, -probes[chosen].omega2)) : 0.0;
     if (sign > 0) {
-      r.rule.positive = chosen;
+      r.rule.positive = pick;
       r.positiveStable = ok;
-      r.positiveMinOmega2 = minW;
+      r.positiveMinOmega2 = ok ? probes[chosen].omega2 : 0;
+      r.positiveRate = rate;
     } else {
-      r.rule.nonPositive = chosen;
+      r.rule.nonPositive = pick;
       r.nonPositiveStable = ok;
-      r.nonPositiveMinOmega2 = minW;
+      r.nonPositiveMinOmega2 = ok ? probes[chosen].omega2 : 0;
+      r.nonPositiveRate = rate;
     }
     if (!ok) {
       char b[200];
       std::snprintf(b, sizeof b, "no interpolation of Godunov SPH is linearly stable for %s pressure in %d-D at h/dx = %g, kappa = %g (",
                     sign > 0 ? "positive" : "negative", d, eta, kappa);
       r.explanation += (r.explanation.empty() ? "" : "; ") + std::string(b) + tried +
-                       "; acceptable means stable longitudinal branches and transverse growth below " +
-                       fmt(kRuleTransverseRate) + " Cs/dx)";
+                       "; tolerated: growth below " + fmt(kRuleTolerableRate) + " Cs/dx on every branch)";
     }
   }
   return r;

@@ -42,7 +42,8 @@ TEST(StabilityTableIntegration, LongitudinalTableReproducesTheSeed) {
   EXPECT_EQ(c.branchAtMin, "L[100]");
 }
 
-// The rule is the first of linear, cubic, quintic that the all-branch table finds acceptable.
+// The rule is the first of linear, cubic, quintic that the all-branch table finds stable, else
+// the first whose growth stays below kRuleTolerableRate on every branch.
 TEST(StabilityTableIntegration, AutoRuleFollowsTheAllBranchTable) {
   TableOptions o;
   o.nk = 16;
@@ -53,16 +54,15 @@ TEST(StabilityTableIntegration, AutoRuleFollowsTheAllBranchTable) {
   for (int d : {1, 2}) {
     const AutoRuleResult r = stableSignRule(d, o.eta, o.kappa);
     for (int sign : {1, -1}) {
-      std::string first;
+      std::string stable, tolerable;
       for (const char* m : {"godunov_linear", "godunov_cubic", "godunov_quintic"}) {
         const StabilityCell& c = cell(t, m, d, sign);
-        double transverse = 0;
-        for (const auto& b : c.curves)
-          if (!b.longitudinal) transverse = std::max(transverse, std::sqrt(std::max(0.0, -b.minOmega2)));
-        if (first.empty() && c.longitudinalStable && transverse < kRuleTransverseRate) first = c.interpolationUsed;
+        if (stable.empty() && c.stable) stable = c.interpolationUsed;
+        if (tolerable.empty() && c.growthRate < kRuleTolerableRate) tolerable = c.interpolationUsed;
       }
-      ASSERT_FALSE(first.empty()) << d << "-D sign " << sign;
-      EXPECT_EQ(std::string(toString(sign > 0 ? r.rule.positive : r.rule.nonPositive)), first) << d << "-D sign " << sign;
+      const std::string expected = stable.empty() ? tolerable : stable;
+      ASSERT_FALSE(expected.empty()) << d << "-D sign " << sign;
+      EXPECT_EQ(std::string(toString(sign > 0 ? r.rule.positive : r.rule.nonPositive)), expected) << d << "-D sign " << sign;
       EXPECT_TRUE(sign > 0 ? r.positiveStable : r.nonPositiveStable);
     }
   }

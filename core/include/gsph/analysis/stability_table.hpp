@@ -35,10 +35,11 @@ struct TableOptions {
 // below kWeakGrowthRate Cs/Delta x are called weak (they grow less than e^5 in 100 Delta x/Cs).
 inline constexpr double kUnstableOmega2 = 1e-9;
 inline constexpr double kWeakGrowthRate = 0.05;
-// The auto rule tolerates transverse-only growth below this rate (Cs/Delta x): the truncated
-// kernel leaves the lattice a small transverse stiffness of either sign (e.g. about 0.05 for
-// linear, P0 > 0, 3-D at kappa = 3, 5e-6 squared at kappa = 4).
-inline constexpr double kRuleTransverseRate = 0.1;
+// The auto rule tolerates growth slower than this (Cs/Delta x; e-folding over 10 Delta x/Cs)
+// when no interpolation is stable on every branch: the truncated kernel leaves the lattice small
+// stiffnesses of either sign off the axis mode (e.g. 0.049 for linear, P0 > 0, 3-D at kappa = 3
+// on L[111] and T2[110]; 0.0023 on T[100] at kappa = 4).
+inline constexpr double kRuleTolerableRate = 0.1;
 
 struct BranchCurve {
   std::string branch;
@@ -76,12 +77,13 @@ std::string stabilityTableCsv(const StabilityTable& table);
 std::string stabilityTableText(const StabilityTable& table);
 
 // Sign rule of Interpolation::Auto for a dimension, h/Delta x and kappa: for each sign of the pair
-// pressure the first of linear, cubic, quintic whose longitudinal branches are stable and whose
-// transverse branches grow, if at all, slower than kRuleTransverseRate (|P0| = 0.5 rho Cs^2, P* = mean,
-// 16 k per branch, every branch of the dimension). Cached per (dimension, eta, kappa).
+// pressure the first of linear, cubic, quintic that is stable on every branch; if none is, the
+// first whose growth rate on every branch stays below kRuleTolerableRate (|P0| = 0.5 rho Cs^2,
+// P* = mean, 16 k per branch, every branch of the dimension). Cached per (dimension, eta, kappa).
 struct AutoRuleResult {
   SignRule rule;
   bool positiveStable = false, nonPositiveStable = false;  // an acceptable interpolation exists
+  double positiveRate = 0, nonPositiveRate = 0;             // largest growth rate of the chosen ones
   double positiveMinOmega2 = 0, nonPositiveMinOmega2 = 0;  // of the chosen interpolations
   std::string explanation;  // what was tried and why it failed, when a sign has no stable choice
 };
