@@ -9,6 +9,7 @@
 #include <chrono>
 #include <cstdio>
 #include <cstring>
+#include <ctime>
 #include <filesystem>
 #include <random>
 #include <string>
@@ -27,6 +28,14 @@ namespace fs = std::filesystem;
 
 double unixNow() {
   return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
+}
+
+// CPU seconds of the whole process (server, client and engine threads): the cost of streaming
+// shows up here even when other load on the machine makes wall times noisy.
+double cpuNow() {
+  timespec ts{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return ts.tv_sec + 1e-9 * ts.tv_nsec;
 }
 
 double quantile(std::vector<double> v, double q) {
@@ -111,17 +120,21 @@ int main(int argc, char** argv) {
   // (2) Streaming overhead: the same spec offline (runSpec, as `gsphd run`) and as a job.
   const v1::JobSpec spec = soundSpec(n, tEnd);
   std::vector<double> offline, quiet, progress, fields;
+  std::vector<double> cpuOffline, cpuQuiet, cpuProgress, cpuFields;
   std::int64_t steps = 0;
   for (int r = 0; r < reps; ++r) {
     {
       RunHooks hooks;
       hooks.threads = 1;
       const auto a = std::chrono::steady_clock::now();
+      const double c0 = cpuNow();
       const RunResult res = runSpec(toRunSpec(spec), tmp / ("offline" + std::to_string(r)), false, {}, hooks);
       offline.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - a).count());
+      cpuOffline.push_back(cpuNow() - c0);
       steps = res.step;
     }
     for (int mode = 0; mode < 3; ++mode) {
+      const double c0 = cpuNow();
       grpc::ClientContext ctx;
       v1::SubmitJobRequest req;
       *req.mutable_spec() = spec;
@@ -140,6 +153,7 @@ int main(int argc, char** argv) {
       const v1::Job done = get(*stub, job.id());
       const double run = done.finished_unix_s() - done.started_unix_s();
       (mode == 0 ? quiet : mode == 1 ? progress : fields).push_back(run);
+      (mode == 0 ? cpuQuiet : mode == 1 ? cpuProgress : cpuFields).push_back(cpuNow() - c0);
     }
   }
   const double off = quantile(offline, 0.5);
@@ -155,6 +169,16 @@ int main(int argc, char** argv) {
   report("service, no watcher", quiet);
   report("service, progress watcher", progress);
   report("service, progress + fields 10/s", fields);
+  const double cpuOff = quantile(cpuOffline, 0.5);
+  std::printf("process CPU time per job (server + watcher + engine threads):\n  %-34s median %.3f s\n",
+              "offline (gsphd run)", cpuOff);
+  auto reportCpu = [&](const char* what, const std::vector<double>& v) {
+    const double m = quantile(v, 0.5);
+    std::printf("  %-34s median %.3f s  %+.2f %% vs offline\n", what, m, 100 * (m - cpuOff) / cpuOff);
+  };
+  reportCpu("service, no watcher (polling)", cpuQuiet);
+  reportCpu("service, progress watcher", cpuProgress);
+  reportCpu("service, progress + fields 10/s", cpuFields);
   app.shutdown();
   std::error_code ec;
   fs::remove_all(tmp, ec);
