@@ -10,7 +10,7 @@ template <int D>
 Simulation<D>::Simulation(SimulationSetup<D> setup)
     : setup_(std::move(setup)), p_(setup_.particles),
       forces_(setup_.box, setup_.kernel, setup_.eos, setup_.scheme,
-              setup_.material ? setup_.material->shearModulus() : 0.0),
+              setup_.material ? setup_.material->shearModulus() : 0.0, setup_.correctVelocityGradient),
       time_(setup_.time), step_(setup_.step) {
   p_.resizeDerived();
   for (auto& x : p_.x) setup_.box.wrap(x);

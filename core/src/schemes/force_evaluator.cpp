@@ -18,8 +18,9 @@ ForceEvaluator<D>::ForceEvaluator(const Box<D>& box, KernelParams kernel, Linear
 
 template <int D>
 ForceEvaluator<D>::ForceEvaluator(const Box<D>& box, KernelParams kernel, LinearEos eos, SchemeOptions scheme,
-                                  double shearModulus)
-    : box_(box), kernel_(kernel), eos_(eos), scheme_(scheme), shearModulus_(shearModulus) {}
+                                  double shearModulus, bool correctGradient)
+    : box_(box), kernel_(kernel), eos_(eos), scheme_(scheme), shearModulus_(shearModulus),
+      correctGradient_(correctGradient) {}
 
 template <int D>
 double ForceEvaluator<D>::cutoff() const {
@@ -216,7 +217,7 @@ ForceStats ForceEvaluator<D>::computeSolid(ParticleSet<D>& p) const {
 #pragma omp parallel for schedule(static) reduction(+ : pairs)
   for (std::size_t i = 0; i < N; ++i) {
     Vec<D> acc = Vec<D>::Zero();
-    Mat<D> L = Mat<D>::Zero();
+    Mat<D> L = Mat<D>::Zero(), B = Mat<D>::Zero();
     double div = 0.0, drho = 0.0, dmin2 = std::numeric_limits<double>::infinity();
     for (std::uint32_t j : neighbors_.of(i)) {
       const Vec<D> r = box_.minimumImage(p.x[i] - p.x[j]);
@@ -234,6 +235,7 @@ ForceStats ForceEvaluator<D>::computeSolid(ParticleSet<D>& p) const {
       }
       acc += p.m[j] * t.acceleration;
       L += p.m[j] * (p.v[j] - p.v[i]) * t.gradientWeight.transpose();
+      if (correctGradient_) B -= p.m[j] * r * t.gradientWeight.transpose();
       if (r2 <= Wh.cutoff2()) {
         const double F = Wh.gradFactor(r2);
         div += p.m[j] / p.rho[j] * F * (p.v[j] - p.v[i]).dot(r);
@@ -244,6 +246,16 @@ ForceStats ForceEvaluator<D>::computeSolid(ParticleSet<D>& p) const {
     p.divV[i] = div;
     // L_i = rho_i sum m_j (v_j - v_i) g^T (Godunov, §5) or (1/rho_i) sum ... (standard, GMS01).
     p.gradVel[i] = godunov ? Mat<D>(p.rho[i] * L) : Mat<D>(L / p.rho[i]);
+    if (correctGradient_) {
+      // Same sum applied to v = x gives B (= I in the bulk up to the lattice-sum error); a
+      // linear field v = A x gives L = A B, hence A = L B^-1. Skipped where B is degenerate
+      // (a particle with too few neighbours).
+      const Mat<D> Bc = godunov ? Mat<D>(p.rho[i] * B) : Mat<D>(B / p.rho[i]);
+      if (std::abs(Bc.determinant()) > 1e-2) {
+        p.gradVel[i] = p.gradVel[i] * Bc.inverse();
+        if (cont) drho = -p.rho[i] * p.gradVel[i].trace();  // continuity with the corrected div v
+      }
+    }
     p.dSdt[i] = jaumannStressRate<D>(p.gradVel[i], p.S[i], shearModulus_);
     if (cont) p.drhodt[i] = drho;
     minDist[i] = std::sqrt(dmin2);

@@ -25,7 +25,11 @@ class ForceEvaluator {
   // Elastic solids (physics.md §5): shear modulus mu of Hooke's law. Particle sets with a
   // non-empty S then get the solid equation of motion, the velocity gradient and dS/dt;
   // sets with a non-empty rhoEvolved get rho from it and drho/dt by continuity.
-  ForceEvaluator(const Box<D>& box, KernelParams kernel, LinearEos eos, SchemeOptions scheme, double shearModulus);
+  // correctGradient: multiply the velocity gradient by the inverse of the same sum applied to
+  // x (L_i B_i^-1), so that linear velocity fields give the exact gradient also where the
+  // kernel support is cut by a free surface; drho/dt is then -rho tr(L) (see computeSolid).
+  ForceEvaluator(const Box<D>& box, KernelParams kernel, LinearEos eos, SchemeOptions scheme, double shearModulus,
+                 bool correctGradient = false);
 
   // Fills rho, P, gradV, hessV, divV and a for the current positions and velocities
   // (and gradVel, dSdt for solids, drhodt for an evolved density).
@@ -65,6 +69,7 @@ class ForceEvaluator {
   SchemeOptions scheme_;
   NeighborList<D> neighbors_;
   double shearModulus_ = 0.0;
+  bool correctGradient_ = false;
 };
 
 }  // namespace gsph
