@@ -7,9 +7,11 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 ROOT=$(pwd)
 
+BUILD="${GSPH_BUILD_DIR:-build/release}"  # the build directory (default that of scripts/build.sh)
+
 bash scripts/install_deps.sh
-cmake -S . -B build/release -DCMAKE_BUILD_TYPE=Release >/dev/null
-cmake --build build/release -j"$(nproc)" --target gsphd gsph
+cmake -S . -B "$BUILD" -DCMAKE_BUILD_TYPE=Release >/dev/null
+cmake --build "$BUILD" -j"$(nproc)" --target gsphd gsph
 
 OUT="$ROOT/out/quickstart"
 DATA="$OUT/server-data"
@@ -17,8 +19,8 @@ RESULTS="$OUT/results"
 PLOT="$OUT/density_profile.png"
 mkdir -p "$OUT"
 rm -rf "$RESULTS"
-GSPHD="$ROOT/build/release/server/gsphd"
-GSPH="$ROOT/build/release/client/gsph"
+GSPHD="$(cd "$BUILD" && pwd)/server/gsphd"
+GSPH="$(cd "$BUILD" && pwd)/client/gsph"
 
 # Port 0: the server takes a free port and prints it.
 "$GSPHD" --address 127.0.0.1:0 --data-dir "$DATA" >"$OUT/gsphd.stdout" 2>"$OUT/gsphd.log" &
