@@ -160,8 +160,9 @@ def main():
     ap.add_argument("--wave-tf", type=float, default=5.0)
     ap.add_argument("--wave-amplitude", type=float, default=1e-6 / 1.4,
                     help="relative amplitude of both waves (PySPH's example: 1e-6/1.4; its GSPH run turns noisy at 1e-4)")
-    ap.add_argument("--wave-kappa", type=float, default=4.0,
-                    help="gsph truncation (kappa = 3 with h = dx puts lattice neighbours on the cut-off)")
+    ap.add_argument("--wave-kappa", type=float, default=5.0,
+                    help="gsph truncation (kappa = 3 or 4 with h = dx puts lattice neighbours on the cut-off)")
+    ap.add_argument("--wave-methods", default="godunov_auto_mean,godunov_auto_riemann")
     ap.add_argument("--skip-plate", action="store_true")
     ap.add_argument("--skip-wave", action="store_true")
     ap.add_argument("--reuse-pysph-plate", action="store_true",
@@ -181,17 +182,19 @@ def main():
     if not a.skip_wave:
         A = a.wave_amplitude
         pw = run_pysph_wave(a.wave_n, a.wave_tf, A, work)
-        gw = run_gsph(a.study, ["--scene", "wave", "--method", "godunov_auto_riemann", "--n", str(a.wave_n),
-                                "--kappa", repr(a.wave_kappa),
-                                "--p0", repr(1 / 1.4), "--amplitude", repr(A), "--noise", "0", "--tend", repr(a.wave_tf)])
-        g = {"code": "gsph", "method": gw["method"], "particles": int(gw["particles"]), "steps": int(gw["steps"]),
-             "t_end": float(gw["t_reached"]), "cpu_s": float(gw["cpu_s"]), "wall_s": float(gw["wall_s"]),
-             "outcome": gw["outcome"], "l2_error": float(gw["l2_error"]),
-             "particle_steps_per_cpu_s": float(gw["particle_steps_per_cpu_s"])}
-        res["wave"] = {"pysph": pw, "gsph": g,
-                       "cpu_ratio_gsph_over_pysph": g["cpu_s"] / pw["cpu_s"],
-                       "particle_steps_per_cpu_s_ratio_gsph_over_pysph":
-                           g["particle_steps_per_cpu_s"] / pw["particle_steps_per_cpu_s"]}
+        gs = []
+        for m in a.wave_methods.split(","):
+            gw = run_gsph(a.study, ["--scene", "wave", "--method", m, "--n", str(a.wave_n), "--kappa", repr(a.wave_kappa),
+                                    "--p0", repr(1 / 1.4), "--amplitude", repr(A), "--noise", "0", "--tend", repr(a.wave_tf)])
+            # l2_error_end: at the end time, where PySPH's error is taken.
+            g = {"code": "gsph", "method": gw["method"], "kappa": a.wave_kappa, "particles": int(gw["particles"]),
+                 "steps": int(gw["steps"]), "t_end": float(gw["t_reached"]), "cpu_s": float(gw["cpu_s"]),
+                 "wall_s": float(gw["wall_s"]), "outcome": gw["outcome"], "l2_error": float(gw["l2_error_end"]),
+                 "particle_steps_per_cpu_s": float(gw["particle_steps_per_cpu_s"])}
+            g["cpu_ratio_gsph_over_pysph"] = g["cpu_s"] / pw["cpu_s"]
+            g["particle_steps_per_cpu_s_ratio_gsph_over_pysph"] = g["particle_steps_per_cpu_s"] / pw["particle_steps_per_cpu_s"]
+            gs.append(g)
+        res["wave"] = {"pysph": pw, "gsph": gs}
         print(json.dumps(res["wave"], indent=1), flush=True)
 
     if not a.skip_plate:
