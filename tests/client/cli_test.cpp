@@ -1,0 +1,147 @@
+// The gsph CLI against an in-process server: subcommands, output and exit codes.
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <sstream>
+
+#include "cli.hpp"
+#include "server_app.hpp"
+#include "test_util.hpp"
+
+namespace gsph::client {
+namespace {
+
+namespace fs = std::filesystem;
+using gsph::testing::TempDir;
+
+struct Cli {
+  int code;
+  std::string out, err;
+};
+
+Cli run(const std::vector<std::string>& args) {
+  std::ostringstream out, err;
+  const int code = runCli(args, out, err);
+  return {code, out.str(), err.str()};
+}
+
+std::unique_ptr<server::ServerApp> startServer(const fs::path& data, const std::string& token = "") {
+  server::ServerOptions o;
+  o.address = "127.0.0.1:0";
+  o.token = token;
+  o.manager.dataDir = data;
+  o.manager.workers = 1;
+  o.manager.maxParticles = 20000;
+  o.manager.progressPeriod = 0.02;
+  return std::make_unique<server::ServerApp>(o);
+}
+
+std::string writeSpec(const fs::path& dir, const std::string& json) {
+  const fs::path p = dir / "spec.json";
+  std::ofstream(p) << json;
+  return p.string();
+}
+
+std::string firstLine(const std::string& s) { return s.substr(0, s.find('\n')); }
+
+class ClientIntegration : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    unsetenv("GSPH_SERVER");
+    unsetenv("GSPH_TOKEN");
+  }
+  TempDir tmp;
+};
+
+TEST_F(ClientIntegration, SubmitWatchStatusFetchList) {
+  auto server = startServer(tmp.path() / "data");
+  const std::string addr = "127.0.0.1:" + std::to_string(server->port());
+  const std::string spec = writeSpec(
+      tmp.path(), R"({"scene": "sound_wave", "sceneParameters": {"n": 100}, "tEnd": 0.05, "outputInterval": 0.025})");
+  const Cli sub = run({"--server", addr, "submit", spec, "--watch"});
+  ASSERT_EQ(sub.code, kOk) << sub.err;
+  const std::string id = firstLine(sub.out);
+  EXPECT_EQ(id.rfind("job-", 0), 0u) << sub.out;
+  EXPECT_NE(sub.out.find("SUCCEEDED"), std::string::npos) << sub.out;
+  EXPECT_NE(sub.out.find("100.0%"), std::string::npos) << sub.out;  // the bar reached the end
+
+  setenv("GSPH_SERVER", addr.c_str(), 1);  // the environment works like --server
+  const Cli st = run({"status", id, "--json"});
+  ASSERT_EQ(st.code, kOk) << st.err;
+  EXPECT_NE(st.out.find("\"state\":\"JOB_STATE_SUCCEEDED\""), std::string::npos) << st.out;
+  EXPECT_NE(st.out.find("snapshot_000002.h5"), std::string::npos) << st.out;
+
+  const Cli fe = run({"fetch", id, "-o", (tmp.path() / "got").string()});
+  ASSERT_EQ(fe.code, kOk) << fe.err;
+  for (const auto& f : server::resultFiles(tmp.path() / "data" / "jobs" / id))
+    EXPECT_EQ(gsph::testing::readBytes(tmp.path() / "got" / f),
+              gsph::testing::readBytes(tmp.path() / "data" / "jobs" / id / f))
+        << f;
+
+  const Cli w = run({"watch", id, "--json"});  // an ended job: its state, then the stream closes
+  EXPECT_EQ(w.code, kOk);
+  EXPECT_EQ(firstLine(w.out).find("\"job\":"), firstLine(w.out).find("\"job\":"));
+  EXPECT_NE(firstLine(w.out).find("JOB_STATE_SUCCEEDED"), std::string::npos) << w.out;
+
+  const Cli ls = run({"list", "--state", "succeeded"});
+  EXPECT_EQ(ls.code, kOk);
+  EXPECT_NE(ls.out.find(id), std::string::npos);
+  const Cli lsq = run({"list", "--state", "queued"});
+  EXPECT_EQ(lsq.out.find(id), std::string::npos);
+
+  const Cli sc = run({"scenes"});
+  EXPECT_EQ(sc.code, kOk);
+  for (const auto& s : sceneTable()) EXPECT_NE(sc.out.find(std::string(s.info.name) + ":"), std::string::npos);
+  const Cli sh = run({"schemes", "--json"});
+  EXPECT_EQ(sh.code, kOk);
+  for (const auto& m : methodTable()) EXPECT_NE(sh.out.find("\"" + std::string(m.name) + "\""), std::string::npos);
+  const Cli he = run({"health"});
+  EXPECT_EQ(he.code, kOk);
+  EXPECT_EQ(firstLine(he.out), "SERVING");
+  const Cli stab = run({"stability", "--dim", "1", "--method", "godunov", "--interpolation", "cubic", "--samples", "16"});
+  EXPECT_EQ(stab.code, kOk) << stab.err;
+  EXPECT_NE(stab.out.find("godunov_cubic"), std::string::npos) << stab.out;
+}
+
+TEST_F(ClientIntegration, ExitCodesSeparateUsageRejectionFailureAndUnreachable) {
+  auto server = startServer(tmp.path() / "data");
+  const std::string addr = "127.0.0.1:" + std::to_string(server->port());
+  EXPECT_EQ(run({}).code, kUsage);
+  EXPECT_EQ(run({"frobnicate"}).code, kUsage);
+  EXPECT_EQ(run({"--server", addr, "submit"}).code, kUsage);  // neither spec nor --scene
+  EXPECT_EQ(run({"--server", addr, "submit", writeSpec(tmp.path(), "{\"scene\": ")}).code, kUsage);
+  EXPECT_EQ(run({"--server", addr, "submit", "--scene", "sound_wave", "-p", "n"}).code, kUsage);
+  EXPECT_EQ(run({"--help"}).code, kOk);
+  EXPECT_EQ(run({"submit", "--help"}).code, kOk);
+
+  const Cli bad = run({"--server", addr, "submit", "--scene", "sound_wave", "-p", "n=3"});
+  EXPECT_EQ(bad.code, kRejected);
+  EXPECT_NE(bad.err.find("scene_parameters.n"), std::string::npos) << bad.err;
+  EXPECT_EQ(run({"--server", addr, "status", "job-404"}).code, kRejected);
+
+  const Cli longJob = run({"--server", addr, "submit", "--scene", "sound_wave", "-p", "n=1000", "--t-end", "50"});
+  ASSERT_EQ(longJob.code, kOk) << longJob.err;
+  const std::string id = firstLine(longJob.out);
+  EXPECT_EQ(run({"--server", addr, "cancel", id}).code, kOk);
+  const Cli w = run({"--server", addr, "watch", id});
+  EXPECT_EQ(w.code, kJobFailed) << w.out;
+  EXPECT_NE(w.out.find("CANCELLED"), std::string::npos) << w.out;
+
+  server.reset();
+  EXPECT_EQ(run({"--server", addr, "--timeout", "2", "health"}).code, kUnreachable);
+}
+
+TEST_F(ClientIntegration, TokenFromFlagOrEnvironment) {
+  auto server = startServer(tmp.path() / "data", "tok-123");
+  const std::string addr = "127.0.0.1:" + std::to_string(server->port());
+  EXPECT_EQ(run({"--server", addr, "scenes"}).code, kRejected);
+  EXPECT_EQ(run({"--server", addr, "--token", "nope", "scenes"}).code, kRejected);
+  EXPECT_EQ(run({"--server", addr, "--token", "tok-123", "scenes"}).code, kOk);
+  setenv("GSPH_TOKEN", "tok-123", 1);
+  EXPECT_EQ(run({"--server", addr, "scenes"}).code, kOk);
+  unsetenv("GSPH_TOKEN");
+  EXPECT_EQ(run({"--server", addr, "health"}).code, kOk);  // health needs no token
+}
+
+}  // namespace
+}  // namespace gsph::client
