@@ -558,3 +558,48 @@ TEST(ServiceIntegration, WallTimeLimitEndsTheJobFailedWithItsReason) {
 
 }  // namespace
 }  // namespace gsph::server
+
+namespace gsph::server {
+namespace {
+
+TEST(ServiceIntegration, StalledWatcherNeverHoldsTheJobBack) {
+  TempDir tmp;
+  ServerOptions o = options(tmp.path() / "data");
+  o.manager.progressPeriod = 0;  // an event every step
+  o.manager.eventBuffer = 16;    // a reader more than 16 events behind skips to the newest
+  Server s(o);
+  const v1::Job job = submit(*s.stub, soundSpec(500, 0.2, 0));
+  grpc::ClientContext ctx;
+  v1::WatchJobRequest req;
+  req.set_job_id(job.id());
+  req.set_include_fields(true);  // ~20 kB frames every step: more than gRPC's flow-control window
+  req.set_field_interval_s(1e-9);
+  auto reader = s.stub->WatchJob(&ctx, req);
+  v1::JobEvent ev;
+  ASSERT_TRUE(reader->Read(&ev));  // then stop reading while the job runs
+  v1::Job now;
+  for (int i = 0; i < 2000 && now.state() != v1::JOB_STATE_SUCCEEDED; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    now = getJob(*s.stub, job.id());
+  }
+  ASSERT_EQ(now.state(), v1::JOB_STATE_SUCCEEDED);  // finished with its watcher stalled
+  std::vector<v1::JobEvent> rest;
+  while (reader->Read(&ev)) rest.push_back(ev);
+  EXPECT_TRUE(reader->Finish().ok());
+  ASSERT_FALSE(rest.empty());
+  ASSERT_TRUE(rest.back().has_job());
+  EXPECT_EQ(rest.back().job().state(), v1::JOB_STATE_SUCCEEDED);  // state changes are never dropped
+  int progress = 0, frames = 0;
+  std::int64_t lastStep = 0;
+  for (const auto& e : rest) {
+    progress += e.has_progress();
+    frames += e.has_fields();
+    if (e.has_progress()) lastStep = e.progress().step();
+  }
+  EXPECT_GT(frames, 0);
+  EXPECT_LT(progress, now.step());  // progress was coalesced ...
+  EXPECT_EQ(lastStep, now.step());  // ... up to the newest
+}
+
+}  // namespace
+}  // namespace gsph::server
