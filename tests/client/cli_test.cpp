@@ -143,5 +143,25 @@ TEST_F(ClientIntegration, TokenFromFlagOrEnvironment) {
   EXPECT_EQ(run({"--server", addr, "health"}).code, kOk);  // health needs no token
 }
 
+TEST_F(ClientIntegration, TlsWithCertificateAndCa) {
+  const fs::path key = tmp.path() / "key.pem", cert = tmp.path() / "cert.pem";
+  const std::string cmd = "openssl req -x509 -newkey rsa:2048 -nodes -days 1 -subj /CN=localhost -addext "
+                          "subjectAltName=IP:127.0.0.1,DNS:localhost -keyout " + key.string() + " -out " +
+                          cert.string() + " >/dev/null 2>&1";
+  if (std::system(cmd.c_str()) != 0) GTEST_SKIP() << "openssl cannot make a test certificate here";
+  server::ServerOptions o;
+  o.address = "127.0.0.1:0";
+  o.tlsCert = cert.string();
+  o.tlsKey = key.string();
+  o.manager.dataDir = tmp.path() / "data";
+  server::ServerApp app(o);
+  const std::string addr = "127.0.0.1:" + std::to_string(app.port());
+  const Cli ok = run({"--server", addr, "--ca-cert", cert.string(), "scenes"});
+  EXPECT_EQ(ok.code, kOk) << ok.err;
+  EXPECT_NE(ok.out.find("sound_wave"), std::string::npos);
+  // A plaintext client gets no answer from a TLS server.
+  EXPECT_EQ(run({"--server", addr, "--timeout", "2", "scenes"}).code, kUnreachable);
+}
+
 }  // namespace
 }  // namespace gsph::client
