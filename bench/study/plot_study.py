@@ -33,7 +33,7 @@ TITLES = {"wave": "1-D sound wave, P0 = -0.5 rho Cs^2",
           "plate2d": "plate, 2-D plane strain",
           "plate3d": "plate, 3-D periodic strip"}
 # Thresholds for "fastest method to reach this accuracy".
-THRESHOLDS = {"wave": [0.3, 0.1, 0.03], "plate2d": [0.1, 0.05, 0.02], "plate3d": [0.1, 0.05, 0.02]}
+THRESHOLDS = {"wave": [0.1, 0.03, 0.01, 0.003], "plate2d": [0.5, 0.3, 0.1, 0.03], "plate3d": [0.5, 0.3, 0.1, 0.03]}
 
 
 def fnum(v):
@@ -70,10 +70,12 @@ def label(key):
 def styles(keys):
     cmap = plt.get_cmap("tab10")
     methods = sorted({k[0] for k in keys})
+    kappas = sorted({k[1] for k in keys})
+    dashes = ["-", "--", ":", "-."]
     out = {}
     for k in keys:
         c = cmap(methods.index(k[0]) % 10)
-        out[k] = dict(color=c, linestyle="-" if k[1] == min(x[1] for x in keys) else "--")
+        out[k] = dict(color=c, linestyle=dashes[kappas.index(k[1]) % len(dashes)])
     return out
 
 
@@ -90,7 +92,7 @@ def fit_order(rows):
 def chart_cpu(scene, rows, out):
     keys = sorted({series_key(r) for r in rows})
     st = styles(keys)
-    fig, ax = plt.subplots(figsize=(8, 5.5))
+    fig, ax = plt.subplots(figsize=(11, 6))
     finite = [accuracy(r) for r in rows if good(r)]
     top = max(finite) * 3 if finite else 1.0
     for k in keys:
@@ -109,7 +111,7 @@ def chart_cpu(scene, rows, out):
     ax.set_ylabel(ACCURACY[scene][1])
     ax.set_title(TITLES[scene] + ": accuracy against cost\n(x: unstable, crashed or over budget, at the CPU time used)")
     ax.grid(True, which="both", alpha=0.3)
-    ax.legend(fontsize=7, ncol=2)
+    ax.legend(fontsize=6, ncol=1, loc="center left", bbox_to_anchor=(1.01, 0.5))
     fig.tight_layout()
     p = os.path.join(out, f"accuracy_vs_cpu_{scene}.png")
     fig.savefig(p, dpi=110)
@@ -121,7 +123,7 @@ def chart_resolution(scene, rows, out):
     keys = sorted({series_key(r) for r in rows})
     st = styles(keys)
     orders = {}
-    fig, ax = plt.subplots(figsize=(8, 5.5))
+    fig, ax = plt.subplots(figsize=(11, 6))
     for k in keys:
         rs = [r for r in rows if series_key(r) == k and good(r)]
         if not rs:
@@ -138,7 +140,7 @@ def chart_resolution(scene, rows, out):
     ax.set_title(TITLES[scene] + ": accuracy against resolution (completed runs)\n"
                  "order: least-squares slope of log error against log Delta x")
     ax.grid(True, which="both", alpha=0.3)
-    ax.legend(fontsize=7, ncol=2)
+    ax.legend(fontsize=6, ncol=1, loc="center left", bbox_to_anchor=(1.01, 0.5))
     fig.tight_layout()
     p = os.path.join(out, f"accuracy_vs_resolution_{scene}.png")
     fig.savefig(p, dpi=110)
