@@ -603,3 +603,24 @@ TEST(ServiceIntegration, StalledWatcherNeverHoldsTheJobBack) {
 
 }  // namespace
 }  // namespace gsph::server
+
+namespace gsph::server {
+namespace {
+
+TEST(ServiceIntegration, FetchSendsLargeFilesInChunksOfAtMostOneMiB) {
+  TempDir tmp;
+  ServerOptions o = options(tmp.path() / "data");
+  o.manager.maxParticles = 200000;
+  Server s(o);
+  const v1::Job job = submit(*s.stub, soundSpec(100000, 1e-7, 0));  // a few MiB per snapshot
+  ASSERT_EQ(waitDone(*s.stub, job.id()).state(), v1::JOB_STATE_SUCCEEDED);
+  const auto files = fetchAll(*s.stub, job.id(), tmp.path() / "fetched");  // checks chunk size and order
+  ASSERT_EQ(files.size(), 4u);
+  const fs::path dir = tmp.path() / "data" / "jobs" / job.id();
+  EXPECT_GT(fs::file_size(dir / files[0]), 3u << 20);
+  for (const auto& f : files)
+    EXPECT_EQ(testing::readBytes(tmp.path() / "fetched" / f), testing::readBytes(dir / f)) << f;
+}
+
+}  // namespace
+}  // namespace gsph::server
