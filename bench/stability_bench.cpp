@@ -1,6 +1,6 @@
 // Cost of the stability analyser (docs/stability.md): one omega^2 from the engine linearisation
 // per dimension and scheme, the closed form, the auto rule at job start (uncached), and the
-// longitudinal and all-branch tables at kappa = 4 with 64 k per branch.
+// longitudinal (64 k per branch) and all-branch (32 k) tables at kappa = 4.
 #include <benchmark/benchmark.h>
 
 #include <numbers>
@@ -54,15 +54,16 @@ BENCHMARK(BM_AutoRuleColdStart)->DenseRange(1, 3)->Unit(benchmark::kMillisecond)
 void BM_Table(benchmark::State& st) {
   TableOptions o;
   o.kappa = 4.0;
-  o.nk = 64;
   o.allBranches = st.range(0) != 0;
+  o.nk = static_cast<int>(st.range(1));
   o.keepCurves = false;
   long n = 0;
   for (auto _ : st) n = computeStabilityTable(o).omega2Evaluations;
   st.counters["omega2"] = static_cast<double>(n);
   st.SetLabel(o.allBranches ? "all branches" : "longitudinal");
 }
-BENCHMARK(BM_Table)->Arg(0)->Arg(1)->Unit(benchmark::kSecond)->Iterations(1)->UseRealTime();
+// All branches at 32 k: 64 k would need 128^3-particle slabs along [111].
+BENCHMARK(BM_Table)->Args({0, 64})->Args({1, 32})->Unit(benchmark::kSecond)->Iterations(1)->UseRealTime();
 
 }  // namespace
 
