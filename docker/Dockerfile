@@ -32,7 +32,7 @@ ARG DEBIAN_FRONTEND=noninteractive
 RUN apt-get update \
  && apt-get install -y --no-install-recommends \
       libgrpc++1.51 libprotobuf32 libhdf5-103-1 libspdlog1.10 libsqlite3-0 libgomp1 \
- && rm -rf /var/lib/apt/lists/* \
+ && apt-get clean && rm -rf /var/lib/apt/lists/* \
  && useradd --system --uid 10001 --user-group --home-dir /data --no-create-home --shell /usr/sbin/nologin gsph \
  && install -d -o gsph -g gsph -m 0750 /data
 COPY --from=builder /build/server/gsphd /build/client/gsph /usr/local/bin/

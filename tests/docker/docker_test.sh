@@ -12,6 +12,7 @@
 # Usage: tests/docker/docker_test.sh [--client PATH] [--source REV] [--keep-image] [--summary LOG]
 #   --client PATH  the host's gsph (default: $GSPH_CLIENT, else build/release/client/gsph)
 #   --source REV   build the image from git revision REV (git archive), not the working tree
+#   --image TAG    test the existing image TAG instead of building one (it is kept)
 #   --keep-image   keep the image gsph:docker-test
 #   --summary LOG  write the full output to LOG and print only the closing result line
 # Exit codes: 0 passed, 1 failed, 77 skipped (no Docker daemon can run here). The last line is
@@ -23,14 +24,16 @@ root=$(cd "$(dirname "$0")/../.." && pwd)
 client=${GSPH_CLIENT:-$root/build/release/client/gsph}
 keep_image=0
 source_rev=""
+image=""
 summary=""
 while [ $# -gt 0 ]; do
   case "$1" in
     --client) client=$2; shift 2 ;;
     --keep-image) keep_image=1; shift ;;
     --source) source_rev=$2; shift 2 ;;
+    --image) image=$2; keep_image=1; shift 2 ;;
     --summary) summary=$2; shift 2 ;;
-    -h|--help) sed -n '2,19p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,20p' "$0"; exit 0 ;;
     *) echo "docker_test: unknown argument '$1' (see --help)" >&2; exit 1 ;;
   esac
 done
@@ -41,7 +44,7 @@ if [ -n "$summary" ]; then
   exec >"$summary" 2>&1
 fi
 
-tag=gsph:docker-test
+tag=${image:-gsph:docker-test}
 name=gsph-docker-test-$$
 volume=gsph-docker-test-$$
 work=$(mktemp -d /tmp/gsph-docker-test.XXXXXX)
@@ -123,22 +126,30 @@ probe=$("$docker" run --rm --network host debian:bookworm-slim echo ok 2>&1) ||
   skip "the Docker daemon runs but cannot start containers here: $(echo "$probe" | tail -n 1 | cut -c1-300)"
 
 # --- Build ---------------------------------------------------------------------------------
-context=$root
-if [ -n "$source_rev" ]; then
-  context=$work/src
-  mkdir -p "$context"
-  git -C "$root" archive --format=tar "$source_rev" | tar -x -C "$context" || fail "git archive $source_rev failed"
-fi
-log "building $tag from ${source_rev:-the working tree} (docker/Dockerfile)"
+build_image() {  # from the working tree, or from git revision $source_rev
+  local context=$root
+  if [ -n "$source_rev" ]; then
+    context=$work/src
+    mkdir -p "$context"
+    git -C "$root" archive --format=tar "$source_rev" | tar -x -C "$context" || fail "git archive $source_rev failed"
+  fi
+  log "building $tag from ${source_rev:-the working tree} (docker/Dockerfile)"
+  if ! nice "$docker" build --network host --force-rm -f "$context/docker/Dockerfile" -t "$tag" \
+        --build-arg JOBS="$(nproc)" "$context" >"$work/build.log" 2>&1; then
+    tail -n 60 "$work/build.log" >&2
+    fail "docker build failed"
+  fi
+}
 t0=$(date +%s)
-if ! nice "$docker" build --network host --force-rm -f "$context/docker/Dockerfile" -t "$tag" \
-      --build-arg JOBS="$(nproc)" "$context" >"$work/build.log" 2>&1; then
-  tail -n 60 "$work/build.log" >&2
-  fail "docker build failed"
+if [ -n "$image" ]; then
+  "$docker" image inspect "$tag" >/dev/null 2>&1 || fail "no image $tag"
+  log "testing the existing image $tag"
+else
+  build_image
 fi
 t1=$(date +%s)
 size=$("$docker" image inspect -f '{{.Size}}' "$tag")
-log "image built in $((t1 - t0)) s; runtime image size $size bytes ($((size / 1000000)) MB)"
+log "image ${image:+$image }built in $((t1 - t0)) s; runtime image size $size bytes ($((size / 1000000)) MB)"
 
 # Image metadata the deployment relies on.
 cfg=$("$docker" image inspect -f '{{.Config.User}}|{{json .Config.ExposedPorts}}|{{json .Config.Volumes}}|{{json .Config.Healthcheck.Test}}' "$tag")
