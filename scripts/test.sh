@@ -5,4 +5,9 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install_deps.sh
 bash scripts/build.sh
+# Container test (label docker): one line "docker test: passed | skipped (reason) | FAILED (...)";
+# a skip (exit 77: no Docker daemon can run here) is reported, not counted as a pass.
+docker_rc=0
+bash tests/docker/docker_test.sh --client build/release/client/gsph --summary build/release/docker_test.log || docker_rc=$?
 ctest --test-dir build/release -L 'unit|integration' --output-on-failure -j2
+[ "$docker_rc" = 0 ] || [ "$docker_rc" = 77 ]
