@@ -37,6 +37,7 @@ inline RunSpec latticeSpec(int dimension, const SchemeCase& s, double p0, double
   spec.interpolation = s.interpolation;
   spec.interfacePressure = s.pstar;
   spec.artificialViscosity = s.viscosity;
+  spec.kappa = 3.0;
   spec.allowUnstable = true;
   return spec;
 }

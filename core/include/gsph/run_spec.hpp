@@ -16,7 +16,8 @@ struct RunSpec {
   Interpolation interpolation = Interpolation::Auto;
   InterfacePressure interfacePressure = InterfacePressure::Riemann;
   bool artificialViscosity = false;
-  double kappa = 3.0;            // kernel truncation, in h
+  // Kernel truncation in h; 0: the scene's default (SceneInfo::defaultKappa).
+  double kappa = 0.0;
   double cfl = 0.3;              // C_cfl
   double tEnd = 1.0;             // end time
   double outputInterval = 0.0;   // 0: only the final state

@@ -5,6 +5,7 @@
 
 #include <hdf5.h>
 
+#include <cerrno>
 #include <cstring>
 #include <fstream>
 #include <iomanip>
@@ -236,7 +237,7 @@ void writeRunAttributes(hid_t file, const Simulation<D>& sim, const RunSpec& spe
   writeStringAttr(run, "interface_pressure", std::string(toString(spec.interfacePressure)));
   writeAttr<std::int64_t>(run, "artificial_viscosity", spec.artificialViscosity ? 1 : 0);
   writeAttr<std::int64_t>(run, "allow_unstable", spec.allowUnstable ? 1 : 0);
-  writeAttr(run, "kappa", spec.kappa);
+  writeAttr(run, "kappa", sim.setup().kernel.kappa);  // effective (spec 0 = scene default)
   writeAttr(run, "cfl", spec.cfl);
   writeAttr(run, "t_end", spec.tEnd);
   writeStringAttr(run, "t_end.unit", "time");
@@ -299,9 +300,15 @@ void writeSnapshot(const std::filesystem::path& path, const Simulation<D>& sim, 
   const std::size_t n = p.size();
   const std::filesystem::path tmp = std::filesystem::path(path).concat(".tmp");
   bool hasStress = false, hasEvolved = false;
+  std::vector<char> image;
   {
     Hid fcpl = noTimes(H5P_FILE_CREATE);
-    Hid file(H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, fcpl, H5P_DEFAULT), H5Fclose, "create " + tmp.string());
+    // Built in memory (core driver, no backing store) and written below by us: a full or
+    // failing disk then fails our write, never an HDF5 flush or close (HDF5 1.10 keeps a file
+    // whose close failed and crashes at exit closing it again).
+    Hid fapl(H5Pcreate(H5P_FILE_ACCESS), H5Pclose, "file access list");
+    check(H5Pset_fapl_core(fapl, 1 << 20, 0), "set_fapl_core");
+    Hid file(H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, fcpl, fapl), H5Fclose, "create " + tmp.string());
     writeStringAttr(file, "format", "gsph-snapshot");
     writeAttr<std::int64_t>(file, "format_version", 1);
     writeStringAttr(file, "kind", kind == SnapshotKind::Checkpoint ? "checkpoint" : "snapshot");
@@ -339,6 +346,22 @@ void writeSnapshot(const std::filesystem::path& path, const Simulation<D>& sim, 
     }
     writeRunAttributes(file, sim, spec);
     check(H5Fflush(file, H5F_SCOPE_GLOBAL), "flush");
+    const ssize_t size = H5Fget_file_image(file, nullptr, 0);
+    if (size < 0) throw std::runtime_error("HDF5: file image of " + tmp.string() + " failed");
+    image.resize(static_cast<std::size_t>(size));
+    if (H5Fget_file_image(file, image.data(), image.size()) != size)
+      throw std::runtime_error("HDF5: file image of " + tmp.string() + " failed");
+  }
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    out.write(image.data(), static_cast<std::streamsize>(image.size()));
+    out.close();
+    if (!out) {
+      const std::string why = std::strerror(errno);
+      std::error_code ec;
+      std::filesystem::remove(tmp, ec);
+      throw std::runtime_error("cannot write " + tmp.string() + " (" + std::to_string(image.size()) + " bytes): " + why);
+    }
   }
   std::filesystem::rename(tmp, path);
   if (kind == SnapshotKind::Snapshot) writeXdmf(path, D, n, sim.time(), hasStress, hasEvolved);

@@ -79,7 +79,14 @@ std::size_t particleCount(const RunSpec& spec) {
   return scene.particleCount(resolveParameters(scene.info.parameters, spec.sceneParameters, "scene_parameters"), d);
 }
 
-AnySetup buildSetup(const RunSpec& spec) {
+RunSpec withSceneDefaults(const RunSpec& given) {
+  RunSpec spec = given;
+  if (spec.kappa == 0.0) spec.kappa = findScene(spec.scene).info.defaultKappa;
+  return spec;
+}
+
+AnySetup buildSetup(const RunSpec& given) {
+  const RunSpec spec = withSceneDefaults(given);
   const SceneEntry& scene = findScene(spec.scene);
   const int d = resolveDimension(scene, spec.dimension);
   checkNumerics(spec);

@@ -20,6 +20,12 @@ struct SceneInfo {
   std::vector<int> dimensions;  // allowed; the first is the default
   std::vector<ParameterInfo> parameters;
   double defaultTEnd;
+  // Kernel truncation used when the spec leaves kappa at 0. 3 (physics.md §1) except where the
+  // scene's accuracy needs more: on an h = dx lattice the cut-off 3h lies on a lattice shell, and
+  // neighbours crossing it make the kernel sums of rho, grad rho and grad grad rho jump by
+  // m W(3h) times (1, 6/h, 36/h^2): for grad grad rho that is far above the signal of a 1e-3
+  // sound wave, which the quintic interpolation then follows (scene test SoundWaveKappa).
+  double defaultKappa = 3.0;
 };
 
 struct SceneEntry {
@@ -33,6 +39,8 @@ struct SceneEntry {
 const std::vector<SceneEntry>& sceneTable();
 const SceneEntry& findScene(std::string_view name);  // throws InvalidArgument("scene", ...)
 
+// The spec with the scene's defaults filled in (kappa = 0 -> SceneInfo::defaultKappa).
+RunSpec withSceneDefaults(const RunSpec& spec);
 // Validates every field of the spec (naming field and range) and builds the setup.
 AnySetup buildSetup(const RunSpec& spec);
 // Particle count the spec would create, after validation of the scene fields.
