@@ -41,7 +41,9 @@ TEST(PlateScene, DefaultIsAPeriodicStripWithTheFirstModeVelocity) {
     EXPECT_EQ(s.particles.fixed[i] != 0, x[0] < 0);
     EXPECT_EQ(s.particles.v[i][0], 0.0);
     EXPECT_EQ(s.particles.v[i][1], 0.0);
-    if (x[0] < 0) EXPECT_EQ(s.particles.v[i][2], 0.0);
+    if (x[0] < 0) {
+      EXPECT_EQ(s.particles.v[i][2], 0.0);
+    }
     vtip = std::max(vtip, s.particles.v[i][2]);
     EXPECT_EQ(s.particles.S[i].norm(), 0.0);
     EXPECT_EQ(s.particles.rhoEvolved[i], 1000.0);
