@@ -208,6 +208,11 @@ JobRecord JobManager::submit(const RunSpec& given, const std::string& specJson, 
                                                     std::to_string(cfg_.maxParticles));
   if (!(maxWallTime >= 0)) throw InvalidArgument("limits.max_wall_time_s", "must be >= 0");
   const AnySetup setup = buildSetup(spec);
+  // Scenes that know their size only once built (initial_conditions) are checked here.
+  const std::size_t built = std::visit([](const auto& st) { return st.particles.size(); }, setup);
+  if (built > cfg_.maxParticles)
+    throw ResourceExhausted("input_file", "the initial conditions hold " + std::to_string(built) +
+                                              " particles; this server allows at most " + std::to_string(cfg_.maxParticles));
 
   std::lock_guard lock(mu_);
   if (!accepting_) throw Unavailable("the server is shutting down");
@@ -226,7 +231,7 @@ JobRecord JobManager::submit(const RunSpec& given, const std::string& specJson, 
   r.state = JobState::Queued;
   r.created = unixNow();
   r.tEnd = spec.tEnd;
-  r.particles = n;
+  r.particles = built;
   r.dimension = int(setup.index()) + 1;
   const double limit = cfg_.maxWallTime;
   r.maxWallTime = maxWallTime > 0 && limit > 0 ? std::min(maxWallTime, limit) : std::max(maxWallTime, limit);

@@ -64,7 +64,9 @@ class InputFile {
     H5Handle type(H5Aget_type(a), H5Tclose);
     if (H5Tget_class(type) != H5T_INTEGER && H5Tget_class(type) != H5T_FLOAT)
       fail("attribute '" + name + "' must be numeric");
-    std::vector<double> v(static_cast<std::size_t>(H5Sget_simple_extent_npoints(space)));
+    const hssize_t npoints = H5Sget_simple_extent_npoints(space);
+    if (a.id < 0 || npoints < 0) fail("cannot read attribute '" + name + "'");
+    std::vector<double> v(static_cast<std::size_t>(npoints));
     if (H5Aread(a, H5T_NATIVE_DOUBLE, v.data()) < 0) fail("cannot read attribute '" + name + "'");
     for (double x : v)
       if (!std::isfinite(x)) fail("attribute '" + name + "' is not finite");
@@ -103,7 +105,9 @@ class InputFile {
       for (auto d : dims) g += (g.empty() ? "" : ", ") + std::to_string(d);
       fail("dataset '" + name + "' has shape [" + g + "], expected [" + w + "]");
     }
-    std::vector<double> v(static_cast<std::size_t>(H5Sget_simple_extent_npoints(space)));
+    const hssize_t npoints = H5Sget_simple_extent_npoints(space);
+    if (npoints < 0) fail("cannot read dataset '" + name + "'");
+    std::vector<double> v(static_cast<std::size_t>(npoints));
     if (!v.empty() && H5Dread(ds, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()) < 0)
       fail("cannot read dataset '" + name + "'");
     for (double x : v)
@@ -114,9 +118,10 @@ class InputFile {
     if (!has(name)) fail("missing dataset '" + name + "'");
     H5Handle ds(H5Dopen2(file_, name.c_str(), H5P_DEFAULT), H5Dclose);
     H5Handle space(H5Dget_space(ds), H5Sclose);
-    if (H5Sget_simple_extent_ndims(space) < 1) fail("dataset '" + name + "' must have one row per particle");
-    hsize_t dims[4] = {0, 0, 0, 0};
-    H5Sget_simple_extent_dims(space, dims, nullptr);
+    const int rank = H5Sget_simple_extent_ndims(space);
+    if (rank < 1) fail("dataset '" + name + "' must have one row per particle");
+    std::vector<hsize_t> dims(static_cast<std::size_t>(rank));  // any rank: HDF5 allows up to 32
+    H5Sget_simple_extent_dims(space, dims.data(), nullptr);
     return dims[0];
   }
 
@@ -154,7 +159,8 @@ SimulationSetup<D> buildFromFile(const RunSpec& spec, const InputFile& f) {
     const auto ids = f.dataset("ids", {N});
     std::set<std::int64_t> seen;
     for (double q : ids) {
-      if (q != std::floor(q)) fail("dataset 'ids' must hold integers");
+      if (q != std::floor(q) || std::abs(q) > 9007199254740992.0)  // 2^53: exact in a double, fits int64
+        fail("dataset 'ids' must hold integers in [-2^53, 2^53]");
       if (!seen.insert(static_cast<std::int64_t>(q)).second) fail("dataset 'ids' holds a duplicate id");
       p.id.push_back(static_cast<std::int64_t>(q));
     }
