@@ -9,5 +9,6 @@ bash scripts/build.sh
 # a skip (exit 77: no Docker daemon can run here) is reported, not counted as a pass.
 docker_rc=0
 bash tests/docker/docker_test.sh --client build/release/client/gsph --summary build/release/docker_test.log || docker_rc=$?
+bash fuzz/run_ci.sh 60  # libFuzzer targets, 60 s each (ASan + UBSan; skipped without clang-14)
 ctest --test-dir build/release -L 'unit|integration' --output-on-failure -j2
 [ "$docker_rc" = 0 ] || [ "$docker_rc" = 77 ]
