@@ -1,7 +1,6 @@
 // A job whose physics goes non-finite ends FAILED with the step, the time and the particle, and
-// keeps the snapshots written before the failure (all finite). Runs in the job manager (the
-// layer under the gRPC service) because the blow-up needs the initial_conditions scene, whose
-// input file the service does not take from clients.
+// keeps the snapshots written before the failure (all finite). Through gsphd: the initial
+// conditions lie in the server's input directory DATA/inputs.
 //
 // The set-up (2-D, standard SPH, h = 0.1, Cs = 1): two fixed particles A1, A2 of mass m_A at
 // (0, -h/2) and (0, h/2) with m_A W(0) = 1.2e308 (their densities, m_A W(0) (1 + e^-1), are
@@ -15,10 +14,9 @@
 #include <filesystem>
 #include <thread>
 
-#include <gtest/gtest.h>
 
 #include "gsph/io/snapshot.hpp"
-#include "job_manager.hpp"
+#include "reliability_support.hpp"
 
 namespace gsph::server {
 namespace {
@@ -60,64 +58,62 @@ void writeCollision(const fs::path& path) {
 }
 
 TEST(NanJobIntegration, NonFinitePhysicsFailsWithStepTimeAndParticle) {
-  const fs::path dir = fs::temp_directory_path() / ("gsph-nan-" + std::to_string(::getpid()));
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  fs::create_directories(dir / "data" / "inputs");
-  writeCollision(dir / "data" / "inputs" / "collision.h5");
-  RunSpec spec;
-  spec.scene = "initial_conditions";
-  spec.inputFile = "collision.h5";  // relative to DATA/inputs
-  spec.method = Method::StandardSPH;
-  spec.cfl = 0.01;
-  spec.tEnd = 0.2;
-  spec.outputInterval = 0.005;
-  spec.allowUnstable = true;
-  std::string id;
-  JobRecord end;
-  {
-    ManagerConfig cfg;
-    cfg.dataDir = dir / "data";
-    cfg.checkpointInterval = 0.01;
-    JobManager jobs(cfg);
-    id = jobs.submit(spec, "{}", "", 60).id;
-    for (int i = 0; i < 3000 && !isTerminal((end = jobs.get(id)).state); ++i) std::this_thread::sleep_for(10ms);
-    ASSERT_EQ(end.state, JobState::Failed) << toString(end.state) << " " << end.message;
-    const std::vector<std::string> files = jobs.resultFiles(id);
-    EXPECT_GT(end.failureStep, 0);
-    EXPECT_GT(end.failureTime, 0);
-    EXPECT_LT(end.failureTime, spec.tEnd);
-    EXPECT_NE(end.message.find("step " + std::to_string(end.failureStep)), std::string::npos) << end.message;
-    EXPECT_NE(end.message.find("non-finite"), std::string::npos) << end.message;
-    // The first non-finite particle in index order: B, or A1 / A2 whose forces come from B's.
-    const auto at = end.message.find("(particle ");
-    ASSERT_NE(at, std::string::npos) << end.message;
-    const int particle = std::stoi(end.message.substr(at + 10));
-    EXPECT_TRUE(particle >= 0 && particle <= 2) << end.message;
-    // B reaches |x| < 0.02 after about (4h - 0.02) / (10 Cs) = 0.038 (less the braking).
-    EXPECT_GT(end.failureTime, 0.03);
-    EXPECT_LT(end.failureTime, 0.06);
-    // The snapshots before the failure are kept, all finite, all earlier than the failure.
-    int kept = 0;
-    double last = -1;
-    for (const std::string& f : files) {
-      if (fs::path(f).extension() != ".h5") continue;
-      const fs::path p = jobs.resultDir(id) / f;
-      const io::SnapshotHeader hdr = io::readHeader(p);
-      EXPECT_LT(hdr.time, end.failureTime) << f;
-      EXPECT_LT(hdr.step, end.failureStep) << f;
-      last = std::max(last, hdr.time);
-      for (const char* name : {"position", "velocity", "density"})
-        for (double x : io::readDataset(p, name).values) ASSERT_TRUE(std::isfinite(x)) << f << " " << name;
-      ++kept;
-    }
-    EXPECT_GE(kept, 3) << "snapshots before the failure";
-    // The last one is at most one output interval before the failure.
-    EXPECT_GT(last, end.failureTime - spec.outputInterval - 1e-12);
-    std::cout << "NaN job: " << end.message << "; failure_step " << end.failureStep << ", failure_time "
-              << end.failureTime << ", " << kept << " snapshots kept, last at t = " << last << "\n";
+  reliability::TempDir tmp;
+  const fs::path data = tmp.path() / "data";
+  fs::create_directories(data / "inputs");  // the server's input directory (input_file is relative to it)
+  writeCollision(data / "inputs" / "collision.h5");
+  reliability::Server server({data, {"--log-level", "warn", "--checkpoint-interval", "0.01"}});
+  ASSERT_TRUE(server.start()) << server.log();
+  auto stub = reliability::stub(server.target());
+  v1::SubmitJobRequest req;
+  v1::JobSpec& spec = *req.mutable_spec();
+  spec.set_scene("initial_conditions");
+  spec.set_input_file("collision.h5");
+  spec.mutable_scheme()->set_method("standard");
+  spec.mutable_scheme()->set_cfl(0.01);
+  spec.mutable_scheme()->set_allow_unstable(true);
+  spec.set_t_end(0.2);
+  spec.set_output_interval(0.005);
+  grpc::ClientContext ctx;
+  reliability::deadline(ctx, 20s);
+  v1::Job job;
+  const grpc::Status st = stub->SubmitJob(&ctx, req, &job);
+  ASSERT_TRUE(st.ok()) << st.error_message();
+  const v1::Job end = reliability::waitDone(*stub, job.id(), 120s);
+  ASSERT_EQ(end.state(), v1::JOB_STATE_FAILED) << v1::JobState_Name(end.state()) << " " << end.message();
+  EXPECT_GT(end.failure_step(), 0);
+  EXPECT_GT(end.failure_time(), 0);
+  EXPECT_NE(end.message().find("step " + std::to_string(end.failure_step())), std::string::npos) << end.message();
+  EXPECT_NE(end.message().find("non-finite"), std::string::npos) << end.message();
+  // The first non-finite particle in index order: B, or A1 / A2 whose forces come from B's.
+  const auto at = end.message().find("(particle ");
+  ASSERT_NE(at, std::string::npos) << end.message();
+  const int particle = std::stoi(end.message().substr(at + 10));
+  EXPECT_TRUE(particle >= 0 && particle <= 2) << end.message();
+  // B reaches |x| < 0.02 after about (4h - 0.02) / (10 Cs) = 0.038 (less the braking).
+  EXPECT_GT(end.failure_time(), 0.03);
+  EXPECT_LT(end.failure_time(), 0.06);
+  // The snapshots before the failure are kept, all finite, all earlier than the failure.
+  int kept = 0;
+  double last = -1;
+  for (const std::string& f : end.result_files()) {
+    if (fs::path(f).extension() != ".h5") continue;
+    const fs::path p = data / "jobs" / job.id() / f;
+    const io::SnapshotHeader hdr = io::readHeader(p);
+    EXPECT_LT(hdr.time, end.failure_time()) << f;
+    EXPECT_LT(hdr.step, end.failure_step()) << f;
+    last = std::max(last, hdr.time);
+    for (const char* name : {"position", "velocity", "density"})
+      for (double x : io::readDataset(p, name).values) ASSERT_TRUE(std::isfinite(x)) << f << " " << name;
+    ++kept;
   }
-  fs::remove_all(dir);
+  EXPECT_GE(kept, 3) << "snapshots before the failure";
+  // The last one is at most one output interval before the failure.
+  EXPECT_GT(last, end.failure_time() - spec.output_interval() - 1e-12);
+  EXPECT_TRUE(server.alive());
+  EXPECT_EQ(server.stop(), 0);
+  std::cout << "NaN job: " << end.message() << "; failure_step " << end.failure_step() << ", failure_time "
+            << end.failure_time() << ", " << kept << " snapshots kept, last at t = " << last << "\n";
 }
 
 }  // namespace
