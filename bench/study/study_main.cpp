@@ -63,14 +63,15 @@ Preset makePreset(const std::string& name) {
   }
   if (name == "quick") {
     p.blocks.push_back({SceneKind::Wave, all, {50, 100, 200, 400}, {3.0, 4.0, 5.0}, 5.0, 0, 30});
-    p.blocks.push_back({SceneKind::Plate2D, all, {3, 4, 5, 6}, {3.0}, 0, 0.6, 30});
-    p.blocks.push_back({SceneKind::Plate2D, {"godunov_auto_riemann"}, {3, 4, 5, 6}, {4.0}, 0, 0.6, 30});
-    p.blocks.push_back({SceneKind::Plate3D, {"standard", "artificial_stress", "godunov_linear_riemann", "godunov_auto_riemann"},
-                        {2, 3}, {3.0}, 0, 0.6, 60});
-    p.scaling.scene = SceneKind::Plate2D;
+    // Plates to 0.9 thin-plate periods: the first zero crossing of the tip (half a period) is
+    // seen for periods up to 1.8 T_thin (coarse plates are softer).
+    p.blocks.push_back({SceneKind::Plate2D, all, {3, 4, 5, 6}, {3.0}, 0, 0.9, 40});
+    p.blocks.push_back({SceneKind::Plate2D, {"godunov_auto_riemann"}, {3, 4, 5, 6}, {4.0}, 0, 0.9, 40});
+    p.blocks.push_back({SceneKind::Plate3D, {"standard", "godunov_auto_riemann"}, {2, 3}, {3.0}, 0, 0.9, 120});
+    p.scaling.scene = SceneKind::Plate3D;  // the largest case of the preset
     p.scaling.variant = findVariant("godunov_auto_riemann");
-    p.scaling.resolution = 6;
-    p.scaling.tEnd = 0.02;
+    p.scaling.resolution = 3;
+    p.scaling.tEnd = 0.005;
     p.hasScaling = true;
     return p;
   }
