@@ -100,16 +100,16 @@ def chart_cpu(scene, rows, out):
         ok = [r for r in rs if good(r)]
         if ok:
             ax.plot([fnum(r["cpu_s"]) for r in ok], [accuracy(r) for r in ok], marker="o", label=label(k), **st[k])
-        bad = [r for r in rs if not good(r)]
+        bad = [r for r in rs if not good(r) and fnum(r["cpu_s"]) > 0]  # a run that crashed at set-up has no cost
         if bad:
             ys = [accuracy(r) if math.isfinite(accuracy(r)) and accuracy(r) > 0 else top for r in bad]
-            ax.scatter([max(fnum(r["cpu_s"]), 1e-6) for r in bad], ys, marker="x", s=60, color=st[k]["color"],
+            ax.scatter([fnum(r["cpu_s"]) for r in bad], ys, marker="x", s=60, color=st[k]["color"],
                        label=None if ok else label(k) + " (failed)")
     ax.set_xscale("log")
     ax.set_yscale("log")
     ax.set_xlabel("CPU seconds (all threads; 1 thread)")
     ax.set_ylabel(ACCURACY[scene][1])
-    ax.set_title(TITLES[scene] + ": accuracy against cost\n(x: unstable, crashed or over budget, at the CPU time used)")
+    ax.set_title(TITLES[scene] + ": accuracy against cost\n(x: no accuracy - unstable, crashed, over budget or no zero crossing - at the CPU time used)")
     ax.grid(True, which="both", alpha=0.3)
     ax.legend(fontsize=6, ncol=1, loc="center left", bbox_to_anchor=(1.01, 0.5))
     fig.tight_layout()
