@@ -3,8 +3,9 @@
 #   bench/study/run_study.sh [tiny|quick|full] [BUILD_DIR] [OUT_DIR]
 # builds gsph_study in BUILD_DIR (default build-study), runs the preset single-threaded under
 # nice, and writes OUT_DIR/runs.csv, threads.csv, the PNG charts and summary.md
-# (default OUT_DIR: bench/study/results/PRESET). GSPH_GROWTH_JSON may name the JSON of
-# `gsph-stability confirm` for the measured-versus-predicted growth-rate chart.
+# (default OUT_DIR: bench/study/results/PRESET). The measured-versus-predicted growth-rate chart
+# is drawn from the JSON of `gsph-stability confirm`: GSPH_GROWTH_JSON, by default
+# docs/stability/confirm.json.
 set -eu
 preset=${1:-quick}
 build=${2:-build-study}
@@ -18,6 +19,7 @@ cmake --build "$build" -j2 --target gsph_study
 mkdir -p "$out"
 nice "$build/bench/study/gsph_study" preset "$preset" --out "$out" --threads 1
 growth=""
-if [ -n "${GSPH_GROWTH_JSON:-}" ]; then growth="--growth $GSPH_GROWTH_JSON"; fi
+json=${GSPH_GROWTH_JSON:-docs/stability/confirm.json}
+if [ -f "$json" ]; then growth="--growth $json"; fi
 # shellcheck disable=SC2086
 nice /usr/bin/python3 bench/study/plot_study.py --csv "$out/runs.csv" --out "$out" $growth
