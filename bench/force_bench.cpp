@@ -38,7 +38,7 @@ void BM_Forces(benchmark::State& state) {
   const Case c{static_cast<Method>(state.range(0)), static_cast<Interpolation>(state.range(1)),
                static_cast<InterfacePressure>(state.range(2))};
   const int threads = static_cast<int>(state.range(3));
-  const int n = D == 1 ? 20000 : (D == 2 ? 120 : 24);
+  const int n = D == 1 ? 1000 : (D == 2 ? 120 : 24);
   RunSpec spec;
   spec.scene = "perturbed_lattice";
   spec.dimension = D;
@@ -74,7 +74,7 @@ void BM_Forces(benchmark::State& state) {
 
 template <int D>
 void BM_NeighborBuild(benchmark::State& state) {
-  const int n = D == 1 ? 20000 : (D == 2 ? 120 : 24);
+  const int n = D == 1 ? 1000 : (D == 2 ? 120 : 24);
   RunSpec spec;
   spec.scene = "perturbed_lattice";
   spec.dimension = D;
