@@ -19,8 +19,8 @@ struct Grid {
   std::array<int, D> coords(const Vec<D>& x) const {
     std::array<int, D> c{};
     for (int k = 0; k < D; ++k) {
-      int ck = static_cast<int>(std::floor((x[k] - origin[k]) / cell[k]));
-      c[k] = std::clamp(ck, 0, n[k] - 1);
+      const double ck = std::floor((x[k] - origin[k]) / cell[k]);  // clamped before the cast (NaN: 0)
+      c[k] = ck >= n[k] - 1 ? n[k] - 1 : (ck >= 0 ? static_cast<int>(ck) : 0);
     }
     return c;
   }
@@ -86,10 +86,26 @@ void NeighborList<D>::build(std::span<const Vec<D>> x, const Box<D>& box, double
       for (const auto& p : x) lo = std::min(lo, p[k]), hi = std::max(hi, p[k]);
     }
     const double extent = std::max(hi - lo, radius);
-    g.n[k] = std::max(1, static_cast<int>(std::floor(extent / radius)));
-    g.n[k] = std::min(g.n[k], 1 << 20);
+    const double cells = std::floor(extent / radius);  // capped before the cast (huge or non-finite spread)
+    g.n[k] = cells < double(1 << 20) ? std::max(1, static_cast<int>(cells)) : (1 << 20);
     g.origin[k] = lo;
-    g.cell[k] = extent / g.n[k];
+  }
+  // At most about 8 cells per particle: widely spread particles get coarser cells instead of a
+  // grid whose size follows the spread (memory O(N), not O(extent^D)).
+  const std::size_t maxCells = std::max<std::size_t>(64, 8 * N);
+  for (std::size_t total = g.count(); total > maxCells; total = g.count()) {
+    int widest = 0;
+    for (int k = 1; k < D; ++k)
+      if (g.n[k] > g.n[widest]) widest = k;
+    if (g.n[widest] == 1) break;
+    g.n[widest] = (g.n[widest] + 1) / 2;
+  }
+  for (int k = 0; k < D; ++k) {
+    double lo = box.lower[k], hi = box.lower[k] + box.length[k];
+    if (!box.periodic[k]) {
+      for (const auto& p : x) lo = std::min(lo, p[k]), hi = std::max(hi, p[k]);
+    }
+    g.cell[k] = std::max(hi - lo, radius) / g.n[k];
   }
   const std::size_t nCells = g.count();
   cellOf_.resize(N);
