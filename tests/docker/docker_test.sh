@@ -33,7 +33,7 @@ while [ $# -gt 0 ]; do
     --source) source_rev=$2; shift 2 ;;
     --image) image=$2; keep_image=1; shift 2 ;;
     --summary) summary=$2; shift 2 ;;
-    -h|--help) sed -n '2,20p' "$0"; exit 0 ;;
+    -h|--help) awk 'NR > 1 && !/^#/ { exit } NR > 1' "$0"; exit 0 ;;
     *) echo "docker_test: unknown argument '$1' (see --help)" >&2; exit 1 ;;
   esac
 done
