@@ -212,7 +212,7 @@ void listSchemes(v1::ListSchemesResponse* out) {
   const RunSpec defaults;
   using L = NumericLimits;
   toProto({"kappa", defaults.kappa, L::kappaMin, L::kappaMax, "h",
-           "kernel truncation radius (scheme.kappa); unset: the scene's default (4 for sound_wave, 3 otherwise)"},
+           "kernel truncation radius (scheme.kappa); unset: the scene's default (5 for sound_wave, 3 otherwise)"},
           out->add_numerics());
   toProto({"cfl", defaults.cfl, L::cflMin, L::cflMax, "", "CFL number C_cfl of the time step (scheme.cfl)"},
           out->add_numerics());

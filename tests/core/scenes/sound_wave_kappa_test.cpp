@@ -1,4 +1,4 @@
-// Why the sound_wave scene defaults to kappa = 4 (SceneInfo::defaultKappa): at kappa = 3 the
+// Why the sound_wave scene defaults to kappa = 5 (SceneInfo::defaultKappa): at kappa = 3 the
 // cut-off lies on a lattice shell of the h = dx lattice, and the jumps of the kernel sums as
 // neighbours cross it (largest in grad grad rho, ~36 m W(3h)/h^2) drive the spline
 // interpolations away from the linear acoustic solution within a quarter period.
@@ -37,11 +37,11 @@ double waveError(double kappa, double tEnd) {
   return std::sqrt(sum / p.size()) / 1e-3;
 }
 
-TEST(SoundWaveKappa, DefaultKappaOfTheSceneIsFour) {
+TEST(SoundWaveKappa, DefaultKappaOfTheSceneIsFive) {
   RunSpec spec;
   spec.scene = "sound_wave";
   const auto setup = std::get<SimulationSetup<1>>(buildSetup(spec));
-  EXPECT_EQ(setup.kernel.kappa, 4.0);
+  EXPECT_EQ(setup.kernel.kappa, 5.0);
   spec.kappa = 3.5;  // an explicit value wins
   EXPECT_EQ(std::get<SimulationSetup<1>>(buildSetup(spec)).kernel.kappa, 3.5);
 }
@@ -51,7 +51,8 @@ TEST(SoundWaveKappa, CutOffOnALatticeShellSpoilsTheNegativePressureWave) {
   std::printf("P0 = -0.5 auto wave, L2 error / A at t = 0.25: kappa 3: %.3f, 4: %.3f, 5: %.3f\n", e3, e4, e5);
   EXPECT_GT(e3, 0.2);
   EXPECT_LT(e4, 0.06);
-  // kappa = 4 is converged in kappa: the remaining error is the scheme's (dissipation, dispersion).
+  // At amplitude 1e-3 kappa = 4 is already converged in kappa; the default is 5 because smaller
+  // waves (1e-4) still feel the kappa = 4 shell (W(4h)/W(0) = 1.1e-7, times 64/h^2 in grad grad rho).
   EXPECT_NEAR(e4, e5, 0.1 * e5);
 }
 
