@@ -53,7 +53,12 @@ inline RunSpec resolveInput(RunSpec spec) {
 inline bool submitPath(const v1::JobSpec& proto) {
   try {
     const RunSpec given = server::toRunSpec(proto);
-    const RunSpec spec = resolveInput(given);
+    RunSpec spec = resolveInput(given);
+    // The 3-D stability analysis behind interpolation "auto" takes tens of seconds per new
+    // (h/dx, kappa) under ASan; 3-D specs run the same path with "linear" instead (the analysis
+    // itself only sees D, h/dx and kappa, range-checked before it runs).
+    const int dim = spec.dimension != 0 ? spec.dimension : findScene(spec.scene).info.dimensions.front();
+    if (dim == 3 && spec.interpolation == Interpolation::Auto) spec.interpolation = Interpolation::Linear;
     const std::size_t n = particleCount(spec);
     if (n > kMaxParticles) return false;  // RESOURCE_EXHAUSTED in the server
     const double wall = proto.limits().max_wall_time_s();

@@ -1,5 +1,5 @@
 // libFuzzer: the HDF5 loader of the initial_conditions scene (core/src/scenes/initial_conditions.cpp)
-// through buildSetup. Structure-aware: the input is decoded into a well-formed HDF5 file whose
+// through buildSetup and the start of the run (Engine: neighbour list, first force evaluation). Structure-aware: the input is decoded into a well-formed HDF5 file whose
 // datasets and attributes (names from the loader's schema, any rank, shape, type, location and
 // value, NaN/Inf included) are chosen by the bytes, so the fuzzer exercises the loader's checks
 // rather than libhdf5's own parser. Encoding (fuzz/make_ic_seeds.py writes seeds):
@@ -18,6 +18,7 @@
 #include <string>
 #include <vector>
 
+#include "gsph/engine.hpp"
 #include "gsph/errors.hpp"
 #include "gsph/scenes/scene.hpp"
 
@@ -132,7 +133,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     H5Fclose(file);
   }
   try {
-    (void)gsph::buildSetup(spec);
+    // A file that passes the loader starts a run: the first neighbour search and force
+    // evaluation (Simulation's constructor) must cope with whatever geometry it holds.
+    const gsph::Engine engine(gsph::buildSetup(spec));
   } catch (const gsph::InvalidArgument&) {
   } catch (const gsph::ResourceExhausted&) {
   }
