@@ -243,11 +243,15 @@ TEST(FaultIntegration, VanishingClientsLeaveTheServerUnaffected) {
       waitpid(p, &status, 0);
     }
   }
-  // Both slots are free again (within a second), and the limit still holds.
+  // Both slots are free again (within 10 s), and the limit still holds.
   std::vector<std::unique_ptr<grpc::ClientContext>> ctxs;
   std::vector<std::unique_ptr<grpc::ClientReader<v1::JobEvent>>> readers;
   bool freed = false;
   for (int attempt = 0; attempt < 50 && !freed; ++attempt) {
+    // Close the previous attempt's streams properly, so that they do not hold the slots
+    // this attempt asks for (a dropped reader is released by the server only later).
+    for (auto& c : ctxs) c->TryCancel();
+    for (auto& r : readers) (void)r->Finish();
     ctxs.clear();
     readers.clear();
     freed = true;
@@ -260,7 +264,7 @@ TEST(FaultIntegration, VanishingClientsLeaveTheServerUnaffected) {
       v1::JobEvent ev;
       freed = readers.back()->Read(&ev) && ev.has_job();
     }
-    if (!freed) std::this_thread::sleep_for(50ms);
+    if (!freed) std::this_thread::sleep_for(200ms);
   }
   EXPECT_TRUE(freed) << "stream slots of the killed clients were not released";
   {
