@@ -48,18 +48,12 @@ struct GodunovPairDetail {
   Interpolation used;
 };
 
-// Godunov SPH pair term. kernel2 is W(., sqrt(2) h); h the smoothing length of V2_ij(h).
+// V2_ij(h) of the pair with the interpolation resolved from the sign of the pair pressure
+// (physics.md §3, incl. the safeguard); shared by the fluid and solid Godunov pair terms.
 template <int D>
-Vec<D> godunovPairAcceleration(const PairParticle<D>& i, const PairParticle<D>& j, const Vec<D>& xij,
-                               const GaussianKernel<D>& kernel2, double h, const SchemeOptions& o,
-                               const LinearEos& eos, GodunovPairDetail* detail = nullptr) {
-  const double r2 = xij.squaredNorm();
-  const double ds = std::sqrt(r2);
-  const Vec<D> e = xij / ds;
-  const double Pstar = interfacePressure<D>(o.interfacePressure, i, j, e, eos);
-  // The sign that selects the interpolation is that of the pressure the pair exerts, P*
-  // (equal to P_i + P_j's sign for P* = mean, the case of the stability analysis).
-  Interpolation interp = resolveInterpolation(o, Pstar);
+double godunovPairV2(const PairParticle<D>& i, const PairParticle<D>& j, const Vec<D>& e, double ds, double h,
+                     const SchemeOptions& o, double pairPressure, Interpolation* used = nullptr) {
+  Interpolation interp = resolveInterpolation(o, pairPressure);
   const double Vi = 1.0 / i.rho, Vj = 1.0 / j.rho;
   double V2;
   if (interp == Interpolation::Linear) {
@@ -79,6 +73,23 @@ Vec<D> godunovPairAcceleration(const PairParticle<D>& i, const PairParticle<D>& 
       }
     }
   }
+  if (used) *used = interp;
+  return V2;
+}
+
+// Godunov SPH pair term. kernel2 is W(., sqrt(2) h); h the smoothing length of V2_ij(h).
+template <int D>
+Vec<D> godunovPairAcceleration(const PairParticle<D>& i, const PairParticle<D>& j, const Vec<D>& xij,
+                               const GaussianKernel<D>& kernel2, double h, const SchemeOptions& o,
+                               const LinearEos& eos, GodunovPairDetail* detail = nullptr) {
+  const double r2 = xij.squaredNorm();
+  const double ds = std::sqrt(r2);
+  const Vec<D> e = xij / ds;
+  const double Pstar = interfacePressure<D>(o.interfacePressure, i, j, e, eos);
+  // The sign that selects the interpolation is that of the pressure the pair exerts, P*
+  // (equal to P_i + P_j's sign for P* = mean, the case of the stability analysis).
+  Interpolation interp;
+  const double V2 = godunovPairV2<D>(i, j, e, ds, h, o, Pstar, &interp);
   if (detail) *detail = {Pstar, V2, interp};
   return (-2.0 * Pstar * V2 * kernel2.gradFactor(r2)) * xij;
 }
@@ -121,35 +132,6 @@ struct SolidPairTerm {
   Vec<D> acceleration;
   Vec<D> gradientWeight;
 };
-
-// V2_ij(h) of the pair with the interpolation resolved from the sign of the pair pressure
-// (physics.md §3, incl. the safeguard); same selection as godunovPairAcceleration.
-template <int D>
-double godunovPairV2(const PairParticle<D>& i, const PairParticle<D>& j, const Vec<D>& e, double ds, double h,
-                     const SchemeOptions& o, double pairPressure, Interpolation* used = nullptr) {
-  Interpolation interp = resolveInterpolation(o, pairPressure);
-  const double Vi = 1.0 / i.rho, Vj = 1.0 / j.rho;
-  double V2;
-  if (interp == Interpolation::Linear) {
-    V2 = V2Linear(Vi, Vj, ds, h);
-  } else {
-    AxisState si{Vi, e.dot(i.gradV), 0.0}, sj{Vj, e.dot(j.gradV), 0.0};
-    if (interp == Interpolation::Quintic) {
-      si.d2V = e.dot(i.hessV * e);
-      sj.d2V = e.dot(j.hessV * e);
-    }
-    V2 = V2ij(interp, si, sj, ds, h);
-    if (o.interpolation == Interpolation::Auto && o.autoSafeguard) {
-      const double rhoBar = 0.5 * (i.rho + j.rho);
-      if (V2 > 10.0 / (rhoBar * rhoBar)) {
-        V2 = V2Linear(Vi, Vj, ds, h);
-        interp = Interpolation::Linear;
-      }
-    }
-  }
-  if (used) *used = interp;
-  return V2;
-}
 
 // Godunov SPH for solids (seed eq. 12): a_i^a = 2 sum_j m_j sigma*^{ab}_ij V2_ij(h) d_b W(x_ij, sqrt2 h),
 // sigma* = -P*_ij I + S*_ij, S* = (S_i + S_j) / 2 (seed), P* as for fluids (§4). The
