@@ -77,21 +77,29 @@ double godunovPairV2(const PairParticle<D>& i, const PairParticle<D>& j, const V
   return V2;
 }
 
+// P*_ij, V2_ij and the interpolation used, shared by the fluid and solid Godunov pair terms.
+// The sign that selects the interpolation is that of the pressure the pair exerts, P*
+// (equal to P_i + P_j's sign for P* = mean, the case of the stability analysis).
+template <int D>
+GodunovPairDetail godunovPairState(const PairParticle<D>& i, const PairParticle<D>& j, const Vec<D>& xij, double r2,
+                                   double h, const SchemeOptions& o, const LinearEos& eos) {
+  const double ds = std::sqrt(r2);
+  const Vec<D> e = xij / ds;
+  const double Pstar = interfacePressure<D>(o.interfacePressure, i, j, e, eos);
+  GodunovPairDetail g{Pstar, 0.0, Interpolation::Linear};
+  g.V2 = godunovPairV2<D>(i, j, e, ds, h, o, Pstar, &g.used);
+  return g;
+}
+
 // Godunov SPH pair term. kernel2 is W(., sqrt(2) h); h the smoothing length of V2_ij(h).
 template <int D>
 Vec<D> godunovPairAcceleration(const PairParticle<D>& i, const PairParticle<D>& j, const Vec<D>& xij,
                                const GaussianKernel<D>& kernel2, double h, const SchemeOptions& o,
                                const LinearEos& eos, GodunovPairDetail* detail = nullptr) {
   const double r2 = xij.squaredNorm();
-  const double ds = std::sqrt(r2);
-  const Vec<D> e = xij / ds;
-  const double Pstar = interfacePressure<D>(o.interfacePressure, i, j, e, eos);
-  // The sign that selects the interpolation is that of the pressure the pair exerts, P*
-  // (equal to P_i + P_j's sign for P* = mean, the case of the stability analysis).
-  Interpolation interp;
-  const double V2 = godunovPairV2<D>(i, j, e, ds, h, o, Pstar, &interp);
-  if (detail) *detail = {Pstar, V2, interp};
-  return (-2.0 * Pstar * V2 * kernel2.gradFactor(r2)) * xij;
+  const GodunovPairDetail g = godunovPairState<D>(i, j, xij, r2, h, o, eos);
+  if (detail) *detail = g;
+  return (-2.0 * g.Pstar * g.V2 * kernel2.gradFactor(r2)) * xij;
 }
 
 // Monaghan artificial viscosity Pi_ij (Monaghan 1992), zero for receding pairs.
@@ -144,14 +152,10 @@ SolidPairTerm<D> godunovSolidPair(const PairParticle<D>& i, const Mat<D>& Si, co
                                   const SchemeOptions& o, const LinearEos& eos,
                                   GodunovPairDetail* detail = nullptr) {
   const double r2 = xij.squaredNorm();
-  const double ds = std::sqrt(r2);
-  const Vec<D> e = xij / ds;
-  const double Pstar = interfacePressure<D>(o.interfacePressure, i, j, e, eos);
-  Interpolation used;
-  const double V2 = godunovPairV2<D>(i, j, e, ds, h, o, Pstar, &used);
-  if (detail) *detail = {Pstar, V2, used};
-  const Mat<D> sigmaStar = totalStress<D>(Pstar, Mat<D>(0.5 * (Si + Sj)));
-  const Vec<D> g = (V2 * kernel2.gradFactor(r2)) * xij;
+  const GodunovPairDetail pair = godunovPairState<D>(i, j, xij, r2, h, o, eos);
+  if (detail) *detail = pair;
+  const Mat<D> sigmaStar = totalStress<D>(pair.Pstar, Mat<D>(0.5 * (Si + Sj)));
+  const Vec<D> g = (pair.V2 * kernel2.gradFactor(r2)) * xij;
   return {2.0 * (sigmaStar * g), g};
 }
 
