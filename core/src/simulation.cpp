@@ -10,7 +10,7 @@ template <int D>
 Simulation<D>::Simulation(SimulationSetup<D> setup)
     : setup_(std::move(setup)), p_(setup_.particles),
       forces_(setup_.box, setup_.kernel, setup_.eos, setup_.scheme,
-              setup_.material ? setup_.material->shearModulus() : 0.0, setup_.correctVelocityGradient),
+              setup_.material ? setup_.material->shearModulus() : 0.0, setup_.velocityGradientCorrection),
       time_(setup_.time), step_(setup_.step) {
   p_.resizeDerived();
   for (auto& x : p_.x) setup_.box.wrap(x);
@@ -41,31 +41,22 @@ StepReport Simulation<D>::advance(double maxDt) {
     p_.x[i] += dt * p_.v[i];          // drift
     setup_.box.wrap(p_.x[i]);
   }
-  // Stress and evolved density (§5, §8) are kicked like v: a half step with the old rate; the
-  // force evaluation sees them predicted to the end of the step (old rate over dt), and the
-  // second half step uses the new rate. Clamped particles keep v = 0 but their S and rho
-  // still respond to their moving neighbours, as the clamp's material does.
-  std::vector<Mat<D>> Shalf;
-  std::vector<double> rhoHalf;
-  if (p_.isSolid()) {
-    Shalf.resize(N);
-    for (std::size_t i = 0; i < N; ++i) {
-      Shalf[i] = p_.S[i] + (0.5 * dt) * p_.dSdt[i];
-      p_.S[i] = Shalf[i] + (0.5 * dt) * p_.dSdt[i];
-    }
-  }
-  if (p_.evolvesDensity()) {
-    rhoHalf.resize(N);
-    for (std::size_t i = 0; i < N; ++i) {
-      rhoHalf[i] = p_.rhoEvolved[i] + 0.5 * dt * p_.drhodt[i];
-      p_.rhoEvolved[i] = rhoHalf[i] + 0.5 * dt * p_.drhodt[i];
-    }
+  // Stress and evolved density (§5, §8) are advanced like positions (Stoermer-Verlet with x, S,
+  // rho as coordinates and v as momentum): their rates are evaluated at the drifted positions
+  // with the half-step velocities, S_{n+1} = S_n + dt dS/dt(x_{n+1}, v_{n+1/2}), and the force
+  // of the second kick then sees S_{n+1}. This costs a second force evaluation per step; kicking
+  // S like v with rates from two different half steps (a Heun-like update of the v-S
+  // oscillation) amplifies every mode by (1 + (omega dt)^4 / 4)^(1/2) per step and blew up the
+  // plate without the Riemann solver's dissipation. Clamped particles keep v = 0 but their S
+  // and rho still respond to their moving neighbours, as the clamp's material does.
+  if (p_.isSolid() || p_.evolvesDensity()) {
+    forces_.evaluate(p_);
+    for (std::size_t i = 0; i < p_.S.size(); ++i) p_.S[i] += dt * p_.dSdt[i];
+    for (std::size_t i = 0; i < p_.rhoEvolved.size(); ++i) p_.rhoEvolved[i] += dt * p_.drhodt[i];
   }
   stats_ = forces_.evaluate(p_);
   for (std::size_t i = 0; i < N; ++i)
     if (!p_.isFixed(i)) p_.v[i] += (0.5 * dt) * p_.a[i];  // kick
-  for (std::size_t i = 0; i < Shalf.size(); ++i) p_.S[i] = Shalf[i] + (0.5 * dt) * p_.dSdt[i];
-  for (std::size_t i = 0; i < rhoHalf.size(); ++i) p_.rhoEvolved[i] = rhoHalf[i] + 0.5 * dt * p_.drhodt[i];
   time_ += dt;
   ++step_;
   return {step_, time_, dt, 0.0, diagnostics()};

@@ -29,8 +29,9 @@ const std::vector<ParameterInfo>& plateParameters() {
       {"width", 0.0, 0.0, 1e6, "m",
        "3-D only. Width along y; 0: the narrowest periodic strip the cut-off allows (free_sides = 0) or L (free_sides = 1)"},
       {"continuity_density", 1, 0, 1, "", "1: rho by the continuity equation from rho0 (§5), 0: by summation", true},
-      {"gradient_correction", 0, 0, 1, "",
-       "1: velocity gradient corrected to be exact for linear fields at free surfaces, 0: plain SPH sum (§5)",
+      {"gradient_correction", 0, 0, 2, "",
+       "velocity gradient at free surfaces: 0 plain SPH sum (§5), 1 exact for linear fields, 2 exact for "
+       "quadratic fields (bending); the force is its adjoint",
        true},
       {"artificial_stress_eps", 0.3, 0.0, 10.0, "", "epsilon of the tensor artificial stress (method artificial_stress)"},
   };
@@ -122,7 +123,7 @@ SimulationSetup<D> buildPlate(const RunSpec& spec, const ParameterValues& p) {
       }
   s.scheme = schemeFromSpec<D>(spec, dx);
   s.scheme.artificialStressEpsilon = p.at("artificial_stress_eps");
-  s.correctVelocityGradient = p.at("gradient_correction") != 0;
+  s.velocityGradientCorrection = static_cast<int>(p.at("gradient_correction"));
   s.dx = dx;
   s.cfl = spec.cfl;
   return s;

@@ -8,6 +8,8 @@
 #include <cmath>
 #include <limits>
 
+#include <Eigen/LU>
+
 #include "gsph/schemes/pair_forces.hpp"
 
 namespace gsph {
@@ -18,9 +20,9 @@ ForceEvaluator<D>::ForceEvaluator(const Box<D>& box, KernelParams kernel, Linear
 
 template <int D>
 ForceEvaluator<D>::ForceEvaluator(const Box<D>& box, KernelParams kernel, LinearEos eos, SchemeOptions scheme,
-                                  double shearModulus, bool correctGradient)
+                                  double shearModulus, int gradientCorrection)
     : box_(box), kernel_(kernel), eos_(eos), scheme_(scheme), shearModulus_(shearModulus),
-      correctGradient_(correctGradient) {}
+      gradientCorrection_(gradientCorrection) {}
 
 template <int D>
 double ForceEvaluator<D>::cutoff() const {
@@ -211,13 +213,26 @@ ForceStats ForceEvaluator<D>::computeSolid(ParticleSet<D>& p) const {
     if (godunov) return godunovSolidPair<D>(s[a], p.S[a], s[b], p.S[b], r, W2, h, scheme_, eos_);
     return standardSolidPair<D>(s[a], p.S[a], R[a], s[b], p.S[b], R[b], r, Wh, scheme_, eos_);
   };
-  std::vector<double> minDist(N, std::numeric_limits<double>::infinity());
+  // Pair term seen from i, evaluated with the lower index first so that f_ij = -f_ji bit for bit.
+  auto termFrom = [&](std::size_t i, std::uint32_t j, const Vec<D>& r) {
+    if (i < j) return pair(i, j, r);
+    SolidPairTerm<D> t = pair(j, i, Vec<D>(-r));
+    t.acceleration = -t.acceleration;
+    t.gradientWeight = -t.gradientWeight;
+    return t;
+  };
+  // L_i = rho_i sum m_j (v_j - v_i) g^T (Godunov, §5) or (1/rho_i) sum ... (standard, GMS01).
+  auto densityScaled = [godunov](const Mat<D>& sum, double rho) {
+    return godunov ? Mat<D>(rho * sum) : Mat<D>(sum / rho);
+  };
   const double rc2 = cutoff() * cutoff();
+  const Correction c = correctedWeights(p, termFrom);
+  std::vector<double> minDist(N, std::numeric_limits<double>::infinity());
   std::uint64_t pairs = 0;
 #pragma omp parallel for schedule(static) reduction(+ : pairs)
   for (std::size_t i = 0; i < N; ++i) {
     Vec<D> acc = Vec<D>::Zero();
-    Mat<D> L = Mat<D>::Zero(), B = Mat<D>::Zero();
+    Mat<D> L = Mat<D>::Zero();
     double div = 0.0, drho = 0.0, dmin2 = std::numeric_limits<double>::infinity();
     for (std::uint32_t j : neighbors_.of(i)) {
       const Vec<D> r = box_.minimumImage(p.x[i] - p.x[j]);
@@ -225,37 +240,28 @@ ForceStats ForceEvaluator<D>::computeSolid(ParticleSet<D>& p) const {
       if (r2 > rc2) continue;  // in the Verlet skin
       ++pairs;
       dmin2 = std::min(dmin2, r2);
-      SolidPairTerm<D> t;
-      if (i < j) {
-        t = pair(i, j, r);
+      const SolidPairTerm<D> t = termFrom(i, j, r);
+      if (c.active()) {
+        // Adjoint of the corrected gradient (see correctedWeights).
+        const double gamma = -t.gradientWeight.dot(r) / r2;
+        const Vec<D> uij = gamma * (c.Q[i] * c.basis(Vec<D>(-r))), uji = gamma * (c.Q[j] * c.basis(r));
+        const Mat<D> remainder = t.stressFactor - c.sigmaHat[i] - c.sigmaHat[j];
+        acc += p.m[j] * (c.sigmaHat[i] * uij - c.sigmaHat[j] * uji + remainder * t.gradientWeight);
+        L += p.m[j] * (p.v[j] - p.v[i]) * uij.transpose();
       } else {
-        t = pair(j, i, Vec<D>(-r));
-        t.acceleration = -t.acceleration;
-        t.gradientWeight = -t.gradientWeight;
+        acc += p.m[j] * t.acceleration;
+        L += p.m[j] * (p.v[j] - p.v[i]) * t.gradientWeight.transpose();
       }
-      acc += p.m[j] * t.acceleration;
-      L += p.m[j] * (p.v[j] - p.v[i]) * t.gradientWeight.transpose();
-      if (correctGradient_) B -= p.m[j] * r * t.gradientWeight.transpose();
       if (r2 <= Wh.cutoff2()) {
         const double F = Wh.gradFactor(r2);
         div += p.m[j] / p.rho[j] * F * (p.v[j] - p.v[i]).dot(r);
-        if (cont) drho += p.m[j] * F * (p.v[i] - p.v[j]).dot(r);
+        if (cont && !c.active()) drho += p.m[j] * F * (p.v[i] - p.v[j]).dot(r);
       }
     }
     p.a[i] = acc;
     p.divV[i] = div;
-    // L_i = rho_i sum m_j (v_j - v_i) g^T (Godunov, §5) or (1/rho_i) sum ... (standard, GMS01).
-    p.gradVel[i] = godunov ? Mat<D>(p.rho[i] * L) : Mat<D>(L / p.rho[i]);
-    if (correctGradient_) {
-      // Same sum applied to v = x gives B (= I in the bulk up to the lattice-sum error); a
-      // linear field v = A x gives L = A B, hence A = L B^-1. Skipped where B is degenerate
-      // (a particle with too few neighbours).
-      const Mat<D> Bc = godunov ? Mat<D>(p.rho[i] * B) : Mat<D>(B / p.rho[i]);
-      if (std::abs(Bc.determinant()) > 1e-2) {
-        p.gradVel[i] = p.gradVel[i] * Bc.inverse();
-        if (cont) drho = -p.rho[i] * p.gradVel[i].trace();  // continuity with the corrected div v
-      }
-    }
+    p.gradVel[i] = densityScaled(L, p.rho[i]);
+    if (cont && c.active()) drho = -p.rho[i] * p.gradVel[i].trace();  // continuity with the corrected div v
     p.dSdt[i] = jaumannStressRate<D>(p.gradVel[i], p.S[i], shearModulus_);
     if (cont) p.drhodt[i] = drho;
     minDist[i] = std::sqrt(dmin2);
@@ -265,6 +271,72 @@ ForceStats ForceEvaluator<D>::computeSolid(ParticleSet<D>& p) const {
   st.minPairDistance = N ? *std::min_element(minDist.begin(), minDist.end()) : 0.0;
   for (double d : p.divV) st.maxDivV = std::max(st.maxDivV, std::abs(d));
   return st;
+}
+
+// Corrected velocity-gradient weights for free surfaces, where the kernel support is cut
+// (gradientCorrection_ = 1: linear fields exact, 2: quadratic fields exact; 0: none).
+// The plain gradient is L_i = s_i sum_j m_j (v_j - v_i) g_ij^T, s_i = rho_i (Godunov, §5) or
+// 1/rho_i (standard), g_ij = gamma_ij r, r = x_j - x_i. The corrected weights are moving-least-
+// squares weights with the same pair weight: u_ij = gamma_ij Q_i phi(r), phi = [r; upper
+// triangle of r r^T] in units of h (the quadratic part for order 2 only) and
+// Q_i = E (sum_j m_j gamma_ij phi phi^T)^-1 / (s_i h), E the first D rows. In the bulk of a
+// lattice the quadratic moments vanish, so both orders agree there and differ from the plain
+// weights only by the lattice-sum error; near a surface order 1 fixes the missing half of the
+// kernel and order 2 also the one-sided bias that softens bending. The force is the adjoint of
+// this gradient, so that the stress power sum_i V_i sigma_i : L_i is exactly minus the
+// kinetic-energy rate and momentum is conserved pair by pair:
+//   a_i = sum_j m_j (sigmaHat_i u_ij - sigmaHat_j u_ji + M'_ij g_ij),
+// with the pair's stress factor M_ij = sigmaHat_i + sigmaHat_j + M'_ij (sigmaHat = sigma for
+// Godunov, sigma / rho^2 for standard SPH; M' = 2 (Pbar - P*) I, artificial stress, viscosity).
+// M' keeps the plain weight g_ij, parallel to x_ij, so the Riemann solver's term stays
+// dissipative; with the corrected weights its power is an indefinite form of the relative
+// velocity and the plate grew unstable at order 2 (cubic where P < 0).
+// Without correction u_ji = -u_ij = -g_ij and this is the plain a_i = sum_j m_j M_ij g_ij.
+// Where the moment matrix is near-singular (too few neighbours), a particle falls back to
+// order 1, then to the plain weights.
+template <int D>
+template <class TermFrom>
+typename ForceEvaluator<D>::Correction ForceEvaluator<D>::correctedWeights(const ParticleSet<D>& p,
+                                                                           const TermFrom& termFrom) const {
+  Correction c;
+  c.invH = 1.0 / kernel_.h;
+  if (gradientCorrection_ == 0) return c;
+  constexpr int K = Correction::K;
+  const bool godunov = scheme_.method == Method::GodunovSPH;
+  const std::size_t N = p.size();
+  const double rc2 = cutoff() * cutoff(), h = kernel_.h;
+  c.Q.resize(N);
+  c.sigmaHat.resize(N);
+  for (std::size_t i = 0; i < N; ++i) {
+    c.sigmaHat[i] = totalStress<D>(p.P[i], p.S[i]);
+    if (!godunov) c.sigmaHat[i] /= p.rho[i] * p.rho[i];
+  }
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < N; ++i) {
+    Eigen::Matrix<double, K, K> M = Eigen::Matrix<double, K, K>::Zero();
+    for (std::uint32_t j : neighbors_.of(i)) {
+      const Vec<D> r = box_.minimumImage(p.x[j] - p.x[i]);
+      const double r2 = r.squaredNorm();
+      if (r2 > rc2) continue;
+      const double gamma = termFrom(i, j, Vec<D>(-r)).gradientWeight.dot(r) / r2;
+      const typename Correction::Basis phi = c.basis(r);
+      M.noalias() += (p.m[j] * gamma) * (phi * phi.transpose());
+    }
+    const double scale = 1.0 / ((godunov ? p.rho[i] : 1.0 / p.rho[i]) * h);
+    c.Q[i].setZero();
+    c.Q[i].template leftCols<D>() = Mat<D>::Identity() * h;  // plain weights: u = gamma r = g
+    if (gradientCorrection_ == 2) {
+      const Eigen::FullPivLU<Eigen::Matrix<double, K, K>> lu(M);
+      if (lu.rank() == K && lu.rcond() > 1e-8) {
+        c.Q[i] = lu.inverse().template topRows<D>() * scale;
+        continue;
+      }
+    }
+    const Mat<D> M1 = M.template topLeftCorner<D, D>();
+    if (std::abs(M1.determinant()) > 1e-2 * std::pow(std::abs(M1.trace()) / D, D))
+      c.Q[i].template leftCols<D>() = M1.inverse() * scale;
+  }
+  return c;
 }
 
 // Accelerations of a few target particles only (linear stability analysis, physics.md §6):

@@ -25,11 +25,12 @@ class ForceEvaluator {
   // Elastic solids (physics.md §5): shear modulus mu of Hooke's law. Particle sets with a
   // non-empty S then get the solid equation of motion, the velocity gradient and dS/dt;
   // sets with a non-empty rhoEvolved get rho from it and drho/dt by continuity.
-  // correctGradient: multiply the velocity gradient by the inverse of the same sum applied to
-  // x (L_i B_i^-1), so that linear velocity fields give the exact gradient also where the
-  // kernel support is cut by a free surface; drho/dt is then -rho tr(L) (see computeSolid).
+  // gradientCorrection: 0 the plain velocity gradient of §5; 1 or 2 corrected weights that make
+  // linear (1) or quadratic (2) velocity fields give the exact gradient also where a free
+  // surface cuts the kernel support, with the force their adjoint and drho/dt = -rho tr(L)
+  // (correctedWeights in force_evaluator.cpp).
   ForceEvaluator(const Box<D>& box, KernelParams kernel, LinearEos eos, SchemeOptions scheme, double shearModulus,
-                 bool correctGradient = false);
+                 int gradientCorrection = 0);
 
   // Fills rho, P, gradV, hessV, divV and a for the current positions and velocities
   // (and gradVel, dSdt for solids, drhodt for an evolved density).
@@ -63,13 +64,35 @@ class ForceEvaluator {
   ForceStats computeSolid(ParticleSet<D>& p) const;  // Godunov or standard SPH for solids (§5, §7)
   void computeContinuity(ParticleSet<D>& p) const;   // drho/dt for an evolved fluid density (§5)
 
+  // Corrected gradient weights u_ij = gamma_ij Q_i phi(x_j - x_i) of computeSolid (see
+  // correctedWeights).
+  struct Correction {
+    static constexpr int K = D + D * (D + 1) / 2;  // linear and quadratic monomials
+    using Basis = Eigen::Matrix<double, K, 1>;
+    double invH = 1.0;
+    std::vector<Eigen::Matrix<double, D, K>> Q;
+    std::vector<Mat<D>> sigmaHat;  // sigma (Godunov) or sigma / rho^2 (standard)
+    bool active() const { return !Q.empty(); }
+    // [r/h; upper triangle of r r^T / h^2]
+    Basis basis(const Vec<D>& r) const {
+      Basis phi;
+      int q = D;
+      for (int a = 0; a < D; ++a) phi[a] = r[a] * invH;
+      for (int a = 0; a < D; ++a)
+        for (int b = a; b < D; ++b) phi[q++] = r[a] * r[b] * invH * invH;
+      return phi;
+    }
+  };
+  template <class TermFrom>
+  Correction correctedWeights(const ParticleSet<D>& p, const TermFrom& termFrom) const;
+
   Box<D> box_;
   KernelParams kernel_;
   LinearEos eos_;
   SchemeOptions scheme_;
   NeighborList<D> neighbors_;
   double shearModulus_ = 0.0;
-  bool correctGradient_ = false;
+  int gradientCorrection_ = 0;
 };
 
 }  // namespace gsph

@@ -137,8 +137,9 @@ Vec<D> standardPairAcceleration(const PairParticle<D>& i, const PairParticle<D>&
 // 1 / rho_i for standard SPH). Both are antisymmetric under (i, j, x_ij) -> (j, i, -x_ij).
 template <int D>
 struct SolidPairTerm {
-  Vec<D> acceleration;
-  Vec<D> gradientWeight;
+  Vec<D> acceleration;    // = stressFactor * gradientWeight
+  Vec<D> gradientWeight;  // g_ij, antisymmetric in (i, j)
+  Mat<D> stressFactor;    // M_ij, symmetric in (i, j): 2 sigma* (Godunov) or the GMS01 bracket
 };
 
 // Godunov SPH for solids (seed eq. 12): a_i^a = 2 sum_j m_j sigma*^{ab}_ij V2_ij(h) d_b W(x_ij, sqrt2 h),
@@ -156,7 +157,7 @@ SolidPairTerm<D> godunovSolidPair(const PairParticle<D>& i, const Mat<D>& Si, co
   if (detail) *detail = pair;
   const Mat<D> sigmaStar = totalStress<D>(pair.Pstar, Mat<D>(0.5 * (Si + Sj)));
   const Vec<D> g = (pair.V2 * kernel2.gradFactor(r2)) * xij;
-  return {2.0 * (sigmaStar * g), g};
+  return {2.0 * (sigmaStar * g), g, 2.0 * sigmaStar};
 }
 
 // Standard SPH for solids (§7; GMS01 eq. 9): a_i = sum_j m_j (sigma_i/rho_i^2 + sigma_j/rho_j^2
@@ -177,7 +178,7 @@ SolidPairTerm<D> standardSolidPair(const PairParticle<D>& i, const Mat<D>& Si, c
     factor -= artificialViscosity<D>(i, j, xij, kernel.h(), eos.Cs, o.viscosityAlpha, o.viscosityBeta) *
               Mat<D>::Identity();
   const Vec<D> g = kernel.gradFactor(r2) * xij;
-  return {factor * g, g};
+  return {factor * g, g, factor};
 }
 
 }  // namespace gsph

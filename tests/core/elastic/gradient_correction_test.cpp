@@ -1,0 +1,249 @@
+// Corrected velocity gradient for free surfaces (ForceEvaluator gradientCorrection = 1, 2; see
+// correctedWeights in force_evaluator.cpp): exact for linear (1) and quadratic (2) fields at
+// every particle, force the adjoint of the gradient (stress power = minus the kinetic-energy
+// rate), momentum conserved; and the extensional and flexural waves of a free strip against
+// the exact plane-strain Rayleigh-Lamb modes.
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "elastic/elastic_test_support.hpp"
+#include "gsph/diagnostics/scene_diagnostics.hpp"
+#include "gsph/elastic/stress.hpp"
+#include "gsph/schemes/force_evaluator.hpp"
+
+namespace gsph {
+namespace {
+
+template <int D>
+Mat<D> randomMatrix(std::mt19937_64& rng, double scale) {
+  std::uniform_real_distribution<double> u(-scale, scale);
+  Mat<D> A;
+  for (int a = 0; a < D; ++a)
+    for (int b = 0; b < D; ++b) A(a, b) = u(rng);
+  return A;
+}
+
+// A linear velocity field v = A x (and for order 2 a quadratic one) on an open block: the
+// corrected gradient is exact at every particle, corners included; the plain sum misses about
+// half of it at the surface, and order 1 misses the quadratic part there.
+template <int D>
+void fieldsAreExact(int n) {
+  const ElasticMaterial mat{1.0, 1.0, 0.3};
+  std::mt19937_64 rng(7);
+  for (auto method : {Method::GodunovSPH, Method::StandardSPH})
+    for (bool quadratic : {false, true}) {
+      auto s = testing::elasticBlock<D>(n, mat, Interpolation::Auto, method);
+      const Mat<D> A = randomMatrix<D>(rng, 1e-3);
+      std::array<Mat<D>, D> Hq;  // v^a = A x + x^T Hq[a] x / 2, Hq[a] symmetric
+      for (auto& Hm : Hq) {
+        const Mat<D> R = randomMatrix<D>(rng, 1e-4);
+        Hm = quadratic ? Mat<D>(R + R.transpose()) : Mat<D>::Zero();
+      }
+      for (std::size_t i = 0; i < s.particles.size(); ++i) {
+        const Vec<D>& x = s.particles.x[i];
+        Vec<D> v = A * x;
+        for (int a = 0; a < D; ++a) v[a] += 0.5 * x.dot(Hq[a] * x);
+        s.particles.v[i] = v;
+      }
+      std::array<double, 3> worst{};
+      for (int correction : {0, 1, 2}) {
+        ForceEvaluator<D> fe(s.box, s.kernel, s.eos, s.scheme, mat.shearModulus(), correction);
+        ParticleSet<D> p = s.particles;
+        fe.evaluate(p);
+        for (std::size_t i = 0; i < p.size(); ++i) {
+          Mat<D> exact = A;
+          for (int a = 0; a < D; ++a) exact.row(a) += (Hq[a] * p.x[i]).transpose();
+          worst[correction] = std::max(worst[correction], (p.gradVel[i] - exact).norm() / A.norm());
+        }
+      }
+      const std::string what = std::string(toString(method)) + (quadratic ? " quadratic" : " linear");
+      EXPECT_GT(worst[0], 0.3) << what;
+      EXPECT_LT(worst[2], 1e-9) << what;
+      if (quadratic) EXPECT_GT(worst[1], 0.05) << what;
+      else EXPECT_LT(worst[1], 1e-10) << what;
+    }
+}
+
+TEST(GradientCorrection, LinearAndQuadraticFieldsGiveTheExactGradientAtEveryParticle2D) { fieldsAreExact<2>(9); }
+TEST(GradientCorrection, LinearAndQuadraticFieldsGiveTheExactGradientAtEveryParticle3D) { fieldsAreExact<3>(6); }
+
+// Random jittered block with random v, S and density: sum_i m_i v_i . a_i equals minus the
+// stress power sum_i (m_i / rho_i) sigma_i : L_i (mean P*, no artificial terms), and the total
+// force vanishes. Both hold for the plain scheme too, which checks the test itself.
+template <int D>
+void forceIsAdjoint(int n) {
+  const ElasticMaterial mat{1.0, 1.0, 0.3};
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (auto method : {Method::GodunovSPH, Method::StandardSPH})
+    for (auto interp : {Interpolation::Linear, Interpolation::Cubic, Interpolation::Auto})
+      for (int correction : {0, 1, 2}) {
+        if (method == Method::StandardSPH && interp != Interpolation::Linear) continue;
+        auto s = testing::elasticBlock<D>(n, mat, interp, method);
+        ParticleSet<D> p = s.particles;
+        for (std::size_t i = 0; i < p.size(); ++i) {
+          for (int k = 0; k < D; ++k) {
+            p.x[i][k] += 0.1 * u(rng);
+            p.v[i][k] = 1e-2 * u(rng);
+          }
+          const Mat<D> S = randomMatrix<D>(rng, 1e-2);
+          p.S[i] = 0.5 * (S + S.transpose()) - (S.trace() / D) * Mat<D>::Identity();
+          p.rhoEvolved[i] = mat.rho0 * (1.0 + 0.02 * u(rng));
+        }
+        ForceEvaluator<D> fe(s.box, s.kernel, s.eos, s.scheme, mat.shearModulus(), correction);
+        fe.evaluate(p);
+        double kinetic = 0, power = 0, scale = 0;
+        Vec<D> momentum = Vec<D>::Zero();
+        for (std::size_t i = 0; i < p.size(); ++i) {
+          kinetic += p.m[i] * p.v[i].dot(p.a[i]);
+          const Mat<D> sigma = totalStress<D>(p.P[i], p.S[i]);
+          power += p.m[i] / p.rho[i] * (sigma.array() * p.gradVel[i].array()).sum();
+          scale += std::abs(p.m[i] * p.v[i].dot(p.a[i]));
+          momentum += p.m[i] * p.a[i];
+        }
+        double forceScale = 0;
+        for (std::size_t i = 0; i < p.size(); ++i) forceScale += p.m[i] * p.a[i].norm();
+        const std::string what = std::string(toString(method)) + " " + std::string(toString(interp)) + " correction " + std::to_string(correction);
+        EXPECT_LT(std::abs(kinetic + power), 1e-12 * scale) << what;
+        EXPECT_LT(momentum.norm(), 1e-12 * forceScale) << what;
+      }
+}
+
+TEST(GradientCorrection, ForceIsTheAdjointOfTheGradient2D) { forceIsAdjoint<2>(8); }
+TEST(GradientCorrection, ForceIsTheAdjointOfTheGradient3D) { forceIsAdjoint<3>(5); }
+
+
+// Exact plane-strain Rayleigh-Lamb modes of a free layer of thickness H (half-thickness b) for
+// wavenumber k: the lowest root of the antisymmetric (flexural, A0) or symmetric (extensional,
+// S0) equation, found by bisection after a scan (Graff, Wave Motion in Elastic Solids, §8.1).
+double lambMode(bool flexural, double k, double H, double cL, double cT) {
+  const double b = 0.5 * H;
+  auto f = [&](double w) {
+    const double P = std::sqrt(k * k - w * w / (cL * cL));  // p = i P (w < cL k)
+    if (flexural) {  // w < cT k: q = i Q
+      const double Q = std::sqrt(k * k - w * w / (cT * cT));
+      return std::tanh(Q * b) / std::tanh(P * b) - std::pow(Q * Q + k * k, 2) / (4 * k * k * P * Q);
+    }
+    const double q = std::sqrt(w * w / (cT * cT) - k * k);  // cT k < w < cL k
+    return std::tan(q * b) * std::pow(q * q - k * k, 2) - 4 * k * k * P * q * std::tanh(P * b);
+  };
+  const double lo = flexural ? 1e-6 * cT * k : cT * k * (1 + 1e-9), hi = flexural ? cT * k * (1 - 1e-9) : cL * k * (1 - 1e-9);
+  const int n = 4000;
+  double a = lo, fa = f(lo);
+  for (int i = 1; i <= n; ++i) {
+    const double w = lo + (hi - lo) * i / n, fw = f(w);
+    if (fa * fw < 0) {
+      double x0 = a, x1 = w;
+      for (int it = 0; it < 200; ++it) {
+        const double m = 0.5 * (x0 + x1);
+        if (f(x0) * f(m) <= 0) x1 = m;
+        else x0 = m;
+      }
+      return 0.5 * (x0 + x1);
+    }
+    a = w;
+    fa = fw;
+  }
+  return NAN;
+}
+
+// Strip of n particles across H = 0.02 m, periodic along x over one wavelength, free faces at
+// y = +-H/2; the plate material of physics.md §9; Godunov auto, Riemann P*, continuity density;
+// started in a standing wave v = 1e-3 m/s sin(kx) e_x (extensional) or e_y (flexural).
+SimulationSetup<2> strip(int n, double wavelength, bool flexural, int correction) {
+  const ElasticMaterial mat{1000.0, 2e6, 0.3975};
+  const double H = 0.02, dx = H / n;
+  SimulationSetup<2> s;
+  s.kernel = {dx, 3.0};
+  s.eos = {mat.bulkSoundSpeed(), mat.rho0};
+  s.material = mat;
+  s.signalSpeed = mat.longitudinalSpeed();
+  s.scheme.method = Method::GodunovSPH;
+  s.scheme.interpolation = Interpolation::Auto;
+  s.scheme.interfacePressure = InterfacePressure::Riemann;
+  s.scheme.autoRule = paperSignRule(2);
+  s.scheme.initialSpacing = dx;
+  s.velocityGradientCorrection = correction;
+  s.dx = dx;
+  const int nx = static_cast<int>(std::lround(wavelength / dx));
+  s.box.lower = Vec<2>(0.0, -0.5 * H);
+  s.box.length = Vec<2>(nx * dx, H);
+  s.box.periodic = {true, false};
+  const double k = 2 * M_PI / (nx * dx);
+  for (int a = 0; a < nx; ++a)
+    for (int c = 0; c < n; ++c) {
+      const Vec<2> x((a + 0.5) * dx, (c + 0.5) * dx - 0.5 * H);
+      s.particles.x.push_back(x);
+      const double v = 1e-3 * std::sin(k * x[0]);
+      s.particles.v.push_back(flexural ? Vec<2>(0.0, v) : Vec<2>(v, 0.0));
+      s.particles.m.push_back(mat.rho0 * dx * dx);
+      s.particles.id.push_back(static_cast<std::int64_t>(s.particles.id.size()));
+      s.particles.S.push_back(Mat<2>::Zero());
+      s.particles.rhoEvolved.push_back(mat.rho0);
+    }
+  return s;
+}
+
+// Period of the standing wave from the zero crossings of its modal velocity sum_i v_i sin(k x_i).
+double stripPeriod(SimulationSetup<2> s, bool flexural, double tEnd, double sample) {
+  const double k = 2 * M_PI / s.box.length[0];
+  Simulation<2> sim(std::move(s));
+  std::vector<double> t{0.0}, q;
+  auto modal = [&] {
+    double m = 0;
+    const auto& p = sim.particles();
+    for (std::size_t i = 0; i < p.size(); ++i) m += p.v[i][flexural ? 1 : 0] * std::sin(k * p.x[i][0]);
+    return m;
+  };
+  q.push_back(modal());
+  while (sim.time() < tEnd) {
+    sim.run(sim.time() + sample, 0.0, {}, {});
+    t.push_back(sim.time());
+    q.push_back(modal());
+  }
+  // Crossings of the modal velocity are half a period apart.
+  std::vector<double> crossings;
+  for (std::size_t i = 1; i < q.size(); ++i)
+    if ((q[i - 1] > 0) != (q[i] > 0)) crossings.push_back(t[i - 1] + (t[i] - t[i - 1]) * q[i - 1] / (q[i - 1] - q[i]));
+  if (crossings.size() < 2) return NAN;
+  return 2.0 * (crossings.back() - crossings.front()) / double(crossings.size() - 1);
+}
+
+constexpr double kRho0 = 1000.0, kE = 2e6, kNu = 0.3975;
+double cL() { return ElasticMaterial{kRho0, kE, kNu}.longitudinalSpeed(); }
+double cT() { return ElasticMaterial{kRho0, kE, kNu}.shearSpeed(); }
+
+// Extensional wave, 4 particles across H, lambda = 0.2 m (40 particles per wavelength): the
+// plain gradient misses the surface layers' strain, so the period is too long by more than 10 %;
+// with either correction what is left is the discretisation error along x (measured +1.0 % for
+// order 1, +1.5 % for order 2), far below the surface error.
+TEST(GradientCorrectionIntegration, ExtensionalStripWaveHasTheRayleighLambPeriod) {
+  const double lambda = 0.2, k = 2 * M_PI / lambda;
+  const double Texact = 2 * M_PI / lambMode(false, k, 0.02, cL(), cT());
+  for (int correction : {0, 1, 2}) {
+    const double T = stripPeriod(strip(4, lambda, false, correction), false, 2.2 * Texact, Texact / 50);
+    if (correction == 0) EXPECT_GT(T / Texact - 1, 0.1) << "plain";
+    else EXPECT_NEAR(T / Texact, 1.0, 0.03) << "correction " << correction;
+  }
+}
+
+// Flexural wave, 4 particles across H, lambda = 0.2 m (kH = 0.63, where the exact A0 period is
+// 7 % above the thin-plate value): only the quadratic correction gets the bending stiffness of
+// the outer layers. Measured at this resolution: plain +50 % or more, order 2 +8.1 % (the error
+// then falls with resolution, see docs/elastic.md).
+TEST(GradientCorrectionIntegration, FlexuralStripWaveHasTheRayleighLambPeriodWithQuadraticCorrection) {
+  const double lambda = 0.2, k = 2 * M_PI / lambda;
+  const double Texact = 2 * M_PI / lambMode(true, k, 0.02, cL(), cT());
+  const double Ep = kE / (1 - kNu * kNu), Tthin = 2 * M_PI / (k * k * 0.02 * std::sqrt(Ep / (12 * kRho0)));
+  EXPECT_NEAR(Texact / Tthin, 1.073, 0.002);  // the reference itself: A0 is below thin-plate theory at kH = 0.63
+  std::array<double, 3> ratio{};
+  for (int correction : {0, 2}) {
+    ratio[correction] = stripPeriod(strip(4, lambda, true, correction), true, 1.6 * Texact, Texact / 50) / Texact;
+  }
+  EXPECT_GT(ratio[0], 1.3);
+  EXPECT_NEAR(ratio[2], 1.0, 0.1);
+}
+
+}  // namespace
+}  // namespace gsph
