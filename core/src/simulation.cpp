@@ -44,17 +44,28 @@ StepReport Simulation<D>::advance(double maxDt) {
   // Stress and evolved density (§5, §8) are advanced like positions (Stoermer-Verlet with x, S,
   // rho as coordinates and v as momentum): their rates are evaluated at the drifted positions
   // with the half-step velocities, S_{n+1} = S_n + dt dS/dt(x_{n+1}, v_{n+1/2}), and the force
-  // of the second kick then sees S_{n+1}. This costs a second force evaluation per step; kicking
-  // S like v with rates from two different half steps (a Heun-like update of the v-S
-  // oscillation) amplifies every mode by (1 + (omega dt)^4 / 4)^(1/2) per step and blew up the
-  // plate without the Riemann solver's dissipation. Clamped particles keep v = 0 but their S
-  // and rho still respond to their moving neighbours, as the clamp's material does.
-  if (p_.isSolid() || p_.evolvesDensity()) {
-    forces_.evaluate(p_);
+  // of the second kick then sees S_{n+1}. Kicking S like v instead, with rates from two
+  // different half steps (a Heun-like update of the v-S oscillation), amplifies every mode by
+  // (1 + (omega dt)^4 / 4)^(1/2) per step; it blew up solids without the Riemann solver's
+  // dissipation. Clamped particles keep v = 0 but their S and rho still respond to their moving
+  // neighbours, as the clamp's material does.
+  auto advanceRates = [&] {
     for (std::size_t i = 0; i < p_.S.size(); ++i) p_.S[i] += dt * p_.dSdt[i];
     for (std::size_t i = 0; i < p_.rhoEvolved.size(); ++i) p_.rhoEvolved[i] += dt * p_.drhodt[i];
+  };
+  if (p_.isSolid()) {
+    const ForceStats rates = forces_.evaluateSolidRates(p_);
+    advanceRates();
+    stats_ = forces_.evaluateSolidForces(p_);
+    stats_.pairEvaluations += rates.pairEvaluations;
+    stats_.maxDivV = rates.maxDivV;
+  } else {
+    if (p_.evolvesDensity()) {  // fluid with a continuity density: rates from a full evaluation
+      forces_.evaluate(p_);
+      advanceRates();
+    }
+    stats_ = forces_.evaluate(p_);
   }
-  stats_ = forces_.evaluate(p_);
   for (std::size_t i = 0; i < N; ++i)
     if (!p_.isFixed(i)) p_.v[i] += (0.5 * dt) * p_.a[i];  // kick
   time_ += dt;

@@ -104,10 +104,37 @@ ForceStats ForceEvaluator<D>::evaluate(ParticleSet<D>& p) {
     p.resizeDerived();
   neighbors_.update(p.x, box_, cutoff(), skin());
   computeDensity(p);
-  if (p.isSolid()) return computeSolid(p);
+  if (p.isSolid()) {
+    const ForceStats rates = computeSolidRates(p);
+    ForceStats st = computeSolidForces(p);
+    st.pairEvaluations += rates.pairEvaluations;
+    st.maxDivV = rates.maxDivV;
+    return st;
+  }
   const ForceStats st = scheme_.method == Method::GodunovSPH ? computeGodunov(p) : computeStandard(p);
   if (p.evolvesDensity()) computeContinuity(p);
   return st;
+}
+
+template <int D>
+ForceStats ForceEvaluator<D>::evaluateSolidRates(ParticleSet<D>& p) {
+  if (p.rho.size() != p.size() || p.a.size() != p.size() || p.dSdt.size() != p.S.size() ||
+      p.gradVel.size() != p.S.size() || p.drhodt.size() != p.rhoEvolved.size())
+    p.resizeDerived();
+  neighbors_.update(p.x, box_, cutoff(), skin());
+  computeDensity(p);
+  return computeSolidRates(p);
+}
+
+template <int D>
+ForceStats ForceEvaluator<D>::evaluateSolidForces(ParticleSet<D>& p) const {
+  // Positions are those of evaluateSolidRates, so the kernel sums stand; rho and P follow the
+  // advanced continuity density (physics.md §5).
+  for (std::size_t i = 0; i < p.rhoEvolved.size(); ++i) {
+    p.rho[i] = p.rhoEvolved[i];
+    p.P[i] = eos_.pressure(p.rhoEvolved[i]);
+  }
+  return computeSolidForces(p);
 }
 
 namespace {
@@ -191,100 +218,127 @@ void ForceEvaluator<D>::computeContinuity(ParticleSet<D>& p) const {
   }
 }
 
-// Elastic solids (physics.md §5, §7): acceleration, velocity gradient L, Hooke + Jaumann dS/dt
-// and, for an evolved density, the continuity rate, in one gather per particle. Pair terms
-// are evaluated with the lower index first, as for fluids.
+// Elastic solids (physics.md §5, §7) in two passes over the same positions: the rates (velocity
+// gradient L, Hooke + Jaumann dS/dt, continuity drho/dt, div v) and then the accelerations, so
+// that a step can advance S and rho between them (Simulation::advance). Pair terms are
+// evaluated with the lower index first, as for fluids.
 template <int D>
-ForceStats ForceEvaluator<D>::computeSolid(ParticleSet<D>& p) const {
-  const GaussianKernel<D> Wh(kernel_.h, kernel_.kappa);
-  const GaussianKernel<D> W2(std::sqrt(2.0) * kernel_.h, kernel_.kappa);
-  const auto s = pairStates(p);
-  const double h = kernel_.h;
-  const bool godunov = scheme_.method == Method::GodunovSPH;
-  const bool cont = p.evolvesDensity();
-  const std::size_t N = p.size();
-  // Tensor artificial stress R_i of GMS01 (§7), zero unless requested.
-  std::vector<Mat<D>> R(N, Mat<D>::Zero());
-  if (scheme_.method == Method::ArtificialStressSPH) {
-    for (std::size_t i = 0; i < N; ++i)
-      R[i] = artificialStressTensor<D>(totalStress<D>(p.P[i], p.S[i]), p.rho[i], scheme_.artificialStressEpsilon);
+struct ForceEvaluator<D>::SolidPairs {
+  const ForceEvaluator<D>& fe;
+  const ParticleSet<D>& p;
+  GaussianKernel<D> Wh, W2;
+  std::vector<PairParticle<D>> s;
+  std::vector<Mat<D>> R;  // tensor artificial stress of GMS01 (§7), zero unless requested
+  bool godunov;
+
+  SolidPairs(const ForceEvaluator<D>& f, const ParticleSet<D>& ps)
+      : fe(f), p(ps), Wh(f.kernel_.h, f.kernel_.kappa), W2(std::sqrt(2.0) * f.kernel_.h, f.kernel_.kappa),
+        s(pairStates(ps)), R(ps.size(), Mat<D>::Zero()), godunov(f.scheme_.method == Method::GodunovSPH) {
+    if (f.scheme_.method == Method::ArtificialStressSPH)
+      for (std::size_t i = 0; i < p.size(); ++i)
+        R[i] = artificialStressTensor<D>(totalStress<D>(p.P[i], p.S[i]), p.rho[i], f.scheme_.artificialStressEpsilon);
   }
-  auto pair = [&](std::size_t a, std::size_t b, const Vec<D>& r) {
-    if (godunov) return godunovSolidPair<D>(s[a], p.S[a], s[b], p.S[b], r, W2, h, scheme_, eos_);
-    return standardSolidPair<D>(s[a], p.S[a], R[a], s[b], p.S[b], R[b], r, Wh, scheme_, eos_);
-  };
-  // Pair term seen from i, evaluated with the lower index first so that f_ij = -f_ji bit for bit.
-  auto termFrom = [&](std::size_t i, std::uint32_t j, const Vec<D>& r) {
-    if (i < j) return pair(i, j, r);
-    SolidPairTerm<D> t = pair(j, i, Vec<D>(-r));
+  SolidPairTerm<D> pair(std::size_t a, std::size_t b, const Vec<D>& r) const {
+    if (godunov) return godunovSolidPair<D>(s[a], p.S[a], s[b], p.S[b], r, W2, fe.kernel_.h, fe.scheme_, fe.eos_);
+    return standardSolidPair<D>(s[a], p.S[a], R[a], s[b], p.S[b], R[b], r, Wh, fe.scheme_, fe.eos_);
+  }
+  // Pair term seen from i (x_ij = x_i - x_j), lower index first so that f_ij = -f_ji bit for bit.
+  SolidPairTerm<D> from(std::size_t i, std::uint32_t j, const Vec<D>& xij) const {
+    if (i < j) return pair(i, j, xij);
+    SolidPairTerm<D> t = pair(j, i, Vec<D>(-xij));
     t.acceleration = -t.acceleration;
     t.gradientWeight = -t.gradientWeight;
     return t;
-  };
+  }
   // L_i = rho_i sum m_j (v_j - v_i) g^T (Godunov, §5) or (1/rho_i) sum ... (standard, GMS01).
-  auto densityScaled = [godunov](const Mat<D>& sum, double rho) {
-    return godunov ? Mat<D>(rho * sum) : Mat<D>(sum / rho);
-  };
-  const double rc2 = cutoff() * cutoff();
-  const Correction c = correctedWeights(p, termFrom);
-  std::vector<double> minDist(N, std::numeric_limits<double>::infinity());
+  double gradientScale(std::size_t i) const { return godunov ? p.rho[i] : 1.0 / p.rho[i]; }
+};
+
+// Rates. With gradientCorrection_ > 0 the velocity gradient uses corrected weights for free
+// surfaces, where the kernel support is cut. The plain gradient is
+// L_i = s_i sum_j m_j (v_j - v_i) g_ij^T, s_i = rho_i (Godunov) or 1/rho_i (standard),
+// g_ij = gamma_ij r, r = x_j - x_i. The corrected weights are moving-least-squares weights with
+// the same pair weight: u_ij = gamma_ij Q_i phi(r), phi = [r; upper triangle of r r^T] in units
+// of h (the quadratic part for order 2 only) and Q_i = E (sum_j m_j gamma_ij phi phi^T)^-1 / (s_i h),
+// E the first D rows, so that linear (order 1) or quadratic (order 2) velocity fields give the
+// exact gradient at every particle. In the bulk of a lattice the quadratic moments vanish, so
+// both orders agree there and differ from the plain weights only by the lattice-sum error; near
+// a surface order 1 restores the missing half of the kernel and order 2 also removes the
+// one-sided bias that softens bending. One pass gives both the moments and
+// Y_i = sum_j m_j gamma_ij (v_j - v_i) phi^T, and L_i = s_i Y_i Q_i^T. Where the moment matrix is
+// near-singular (too few neighbours) a particle falls back to order 1, then to the plain weights.
+template <int D>
+ForceStats ForceEvaluator<D>::computeSolidRates(ParticleSet<D>& p) {
+  const SolidPairs sp(*this, p);
+  constexpr int K = kBasisSize;
+  const bool cont = p.evolvesDensity(), corrected = gradientCorrection_ > 0;
+  const std::size_t N = p.size();
+  const double rc2 = cutoff() * cutoff(), h = kernel_.h, invH = 1.0 / h;
+  if (corrected) correctionQ_.resize(N);
   std::uint64_t pairs = 0;
 #pragma omp parallel for schedule(static) reduction(+ : pairs)
   for (std::size_t i = 0; i < N; ++i) {
-    Vec<D> acc = Vec<D>::Zero();
     Mat<D> L = Mat<D>::Zero();
-    double div = 0.0, drho = 0.0, dmin2 = std::numeric_limits<double>::infinity();
+    Eigen::Matrix<double, K, K> M = Eigen::Matrix<double, K, K>::Zero();
+    Eigen::Matrix<double, D, K> Y = Eigen::Matrix<double, D, K>::Zero();
+    double div = 0.0, drho = 0.0;
     for (std::uint32_t j : neighbors_.of(i)) {
-      const Vec<D> r = box_.minimumImage(p.x[i] - p.x[j]);
-      const double r2 = r.squaredNorm();
+      const Vec<D> xij = box_.minimumImage(p.x[i] - p.x[j]);
+      const double r2 = xij.squaredNorm();
       if (r2 > rc2) continue;  // in the Verlet skin
       ++pairs;
-      dmin2 = std::min(dmin2, r2);
-      const SolidPairTerm<D> t = termFrom(i, j, r);
-      if (c.active()) {
-        // Adjoint of the corrected gradient (see correctedWeights).
-        const double gamma = -t.gradientWeight.dot(r) / r2;
-        const Vec<D> uij = gamma * (c.Q[i] * c.basis(Vec<D>(-r))), uji = gamma * (c.Q[j] * c.basis(r));
-        const Mat<D> remainder = t.stressFactor - c.sigmaHat[i] - c.sigmaHat[j];
-        acc += p.m[j] * (c.sigmaHat[i] * uij - c.sigmaHat[j] * uji + remainder * t.gradientWeight);
-        L += p.m[j] * (p.v[j] - p.v[i]) * uij.transpose();
+      const Vec<D> g = sp.from(i, j, xij).gradientWeight;
+      const Vec<D> dv = p.v[j] - p.v[i];
+      if (corrected) {
+        const double gamma = -g.dot(xij) / r2;
+        const Basis phi = basis(Vec<D>(-xij), invH);
+        M.noalias() += (p.m[j] * gamma) * (phi * phi.transpose());
+        Y.noalias() += (p.m[j] * gamma) * (dv * phi.transpose());
       } else {
-        acc += p.m[j] * t.acceleration;
-        L += p.m[j] * (p.v[j] - p.v[i]) * t.gradientWeight.transpose();
+        L += p.m[j] * dv * g.transpose();
       }
-      if (r2 <= Wh.cutoff2()) {
-        const double F = Wh.gradFactor(r2);
-        div += p.m[j] / p.rho[j] * F * (p.v[j] - p.v[i]).dot(r);
-        if (cont && !c.active()) drho += p.m[j] * F * (p.v[i] - p.v[j]).dot(r);
+      if (r2 <= sp.Wh.cutoff2()) {
+        const double F = sp.Wh.gradFactor(r2);
+        div += p.m[j] / p.rho[j] * F * dv.dot(xij);
+        if (cont && !corrected) drho -= p.m[j] * F * dv.dot(xij);
       }
     }
-    p.a[i] = acc;
+    const double s = sp.gradientScale(i);
+    if (corrected) {
+      Eigen::Matrix<double, D, K> Q = Eigen::Matrix<double, D, K>::Zero();
+      Q.template leftCols<D>() = Mat<D>::Identity() * h;  // plain weights: u = gamma r = g
+      bool done = false;
+      if (gradientCorrection_ == 2) {
+        const Eigen::FullPivLU<Eigen::Matrix<double, K, K>> lu(M);
+        if (lu.rank() == K && lu.rcond() > 1e-8) {
+          Q = lu.inverse().template topRows<D>() / (s * h);
+          done = true;
+        }
+      }
+      if (!done) {
+        const Mat<D> M1 = M.template topLeftCorner<D, D>();
+        if (std::abs(M1.determinant()) > 1e-2 * std::pow(std::abs(M1.trace()) / D, D))
+          Q.template leftCols<D>() = M1.inverse() / (s * h);
+      }
+      correctionQ_[i] = Q;
+      p.gradVel[i] = s * (Y * Q.transpose());
+      if (cont) drho = -p.rho[i] * p.gradVel[i].trace();  // continuity with the corrected div v
+    } else {
+      p.gradVel[i] = sp.godunov ? Mat<D>(p.rho[i] * L) : Mat<D>(L / p.rho[i]);
+    }
     p.divV[i] = div;
-    p.gradVel[i] = densityScaled(L, p.rho[i]);
-    if (cont && c.active()) drho = -p.rho[i] * p.gradVel[i].trace();  // continuity with the corrected div v
     p.dSdt[i] = jaumannStressRate<D>(p.gradVel[i], p.S[i], shearModulus_);
     if (cont) p.drhodt[i] = drho;
-    minDist[i] = std::sqrt(dmin2);
   }
   ForceStats st;
   st.pairEvaluations = pairs;
-  st.minPairDistance = N ? *std::min_element(minDist.begin(), minDist.end()) : 0.0;
   for (double d : p.divV) st.maxDivV = std::max(st.maxDivV, std::abs(d));
   return st;
 }
 
-// Corrected velocity-gradient weights for free surfaces, where the kernel support is cut
-// (gradientCorrection_ = 1: linear fields exact, 2: quadratic fields exact; 0: none).
-// The plain gradient is L_i = s_i sum_j m_j (v_j - v_i) g_ij^T, s_i = rho_i (Godunov, §5) or
-// 1/rho_i (standard), g_ij = gamma_ij r, r = x_j - x_i. The corrected weights are moving-least-
-// squares weights with the same pair weight: u_ij = gamma_ij Q_i phi(r), phi = [r; upper
-// triangle of r r^T] in units of h (the quadratic part for order 2 only) and
-// Q_i = E (sum_j m_j gamma_ij phi phi^T)^-1 / (s_i h), E the first D rows. In the bulk of a
-// lattice the quadratic moments vanish, so both orders agree there and differ from the plain
-// weights only by the lattice-sum error; near a surface order 1 fixes the missing half of the
-// kernel and order 2 also the one-sided bias that softens bending. The force is the adjoint of
-// this gradient, so that the stress power sum_i V_i sigma_i : L_i is exactly minus the
-// kinetic-energy rate and momentum is conserved pair by pair:
+// Accelerations for the current S and rho; with the correction, the adjoint of the gradient of
+// computeSolidRates (same weights Q_i), so that the stress power sum_i V_i sigma_i : L_i is
+// exactly minus the kinetic-energy rate and momentum is conserved pair by pair:
 //   a_i = sum_j m_j (sigmaHat_i u_ij - sigmaHat_j u_ji + M'_ij g_ij),
 // with the pair's stress factor M_ij = sigmaHat_i + sigmaHat_j + M'_ij (sigmaHat = sigma for
 // Godunov, sigma / rho^2 for standard SPH; M' = 2 (Pbar - P*) I, artificial stress, viscosity).
@@ -292,51 +346,50 @@ ForceStats ForceEvaluator<D>::computeSolid(ParticleSet<D>& p) const {
 // dissipative; with the corrected weights its power is an indefinite form of the relative
 // velocity and the plate grew unstable at order 2 (cubic where P < 0).
 // Without correction u_ji = -u_ij = -g_ij and this is the plain a_i = sum_j m_j M_ij g_ij.
-// Where the moment matrix is near-singular (too few neighbours), a particle falls back to
-// order 1, then to the plain weights.
 template <int D>
-template <class TermFrom>
-typename ForceEvaluator<D>::Correction ForceEvaluator<D>::correctedWeights(const ParticleSet<D>& p,
-                                                                           const TermFrom& termFrom) const {
-  Correction c;
-  c.invH = 1.0 / kernel_.h;
-  if (gradientCorrection_ == 0) return c;
-  constexpr int K = Correction::K;
-  const bool godunov = scheme_.method == Method::GodunovSPH;
+ForceStats ForceEvaluator<D>::computeSolidForces(ParticleSet<D>& p) const {
+  const SolidPairs sp(*this, p);
   const std::size_t N = p.size();
-  const double rc2 = cutoff() * cutoff(), h = kernel_.h;
-  c.Q.resize(N);
-  c.sigmaHat.resize(N);
-  for (std::size_t i = 0; i < N; ++i) {
-    c.sigmaHat[i] = totalStress<D>(p.P[i], p.S[i]);
-    if (!godunov) c.sigmaHat[i] /= p.rho[i] * p.rho[i];
-  }
-#pragma omp parallel for schedule(static)
-  for (std::size_t i = 0; i < N; ++i) {
-    Eigen::Matrix<double, K, K> M = Eigen::Matrix<double, K, K>::Zero();
-    for (std::uint32_t j : neighbors_.of(i)) {
-      const Vec<D> r = box_.minimumImage(p.x[j] - p.x[i]);
-      const double r2 = r.squaredNorm();
-      if (r2 > rc2) continue;
-      const double gamma = termFrom(i, j, Vec<D>(-r)).gradientWeight.dot(r) / r2;
-      const typename Correction::Basis phi = c.basis(r);
-      M.noalias() += (p.m[j] * gamma) * (phi * phi.transpose());
+  const bool corrected = gradientCorrection_ > 0;
+  const double rc2 = cutoff() * cutoff(), invH = 1.0 / kernel_.h;
+  std::vector<Mat<D>> sigmaHat;
+  if (corrected) {
+    sigmaHat.resize(N);
+    for (std::size_t i = 0; i < N; ++i) {
+      sigmaHat[i] = totalStress<D>(p.P[i], p.S[i]);
+      if (!sp.godunov) sigmaHat[i] /= p.rho[i] * p.rho[i];
     }
-    const double scale = 1.0 / ((godunov ? p.rho[i] : 1.0 / p.rho[i]) * h);
-    c.Q[i].setZero();
-    c.Q[i].template leftCols<D>() = Mat<D>::Identity() * h;  // plain weights: u = gamma r = g
-    if (gradientCorrection_ == 2) {
-      const Eigen::FullPivLU<Eigen::Matrix<double, K, K>> lu(M);
-      if (lu.rank() == K && lu.rcond() > 1e-8) {
-        c.Q[i] = lu.inverse().template topRows<D>() * scale;
-        continue;
+  }
+  std::vector<double> minDist(N, std::numeric_limits<double>::infinity());
+  std::uint64_t pairs = 0;
+#pragma omp parallel for schedule(static) reduction(+ : pairs)
+  for (std::size_t i = 0; i < N; ++i) {
+    Vec<D> acc = Vec<D>::Zero();
+    double dmin2 = std::numeric_limits<double>::infinity();
+    for (std::uint32_t j : neighbors_.of(i)) {
+      const Vec<D> xij = box_.minimumImage(p.x[i] - p.x[j]);
+      const double r2 = xij.squaredNorm();
+      if (r2 > rc2) continue;  // in the Verlet skin
+      ++pairs;
+      dmin2 = std::min(dmin2, r2);
+      const SolidPairTerm<D> t = sp.from(i, j, xij);
+      if (corrected) {
+        const double gamma = -t.gradientWeight.dot(xij) / r2;
+        const Vec<D> uij = gamma * (correctionQ_[i] * basis(Vec<D>(-xij), invH));
+        const Vec<D> uji = gamma * (correctionQ_[j] * basis(xij, invH));
+        const Mat<D> remainder = t.stressFactor - sigmaHat[i] - sigmaHat[j];
+        acc += p.m[j] * (sigmaHat[i] * uij - sigmaHat[j] * uji + remainder * t.gradientWeight);
+      } else {
+        acc += p.m[j] * t.acceleration;
       }
     }
-    const Mat<D> M1 = M.template topLeftCorner<D, D>();
-    if (std::abs(M1.determinant()) > 1e-2 * std::pow(std::abs(M1.trace()) / D, D))
-      c.Q[i].template leftCols<D>() = M1.inverse() * scale;
+    p.a[i] = acc;
+    minDist[i] = std::sqrt(dmin2);
   }
-  return c;
+  ForceStats st;
+  st.pairEvaluations = pairs;
+  st.minPairDistance = N ? *std::min_element(minDist.begin(), minDist.end()) : 0.0;
+  return st;
 }
 
 // Accelerations of a few target particles only (linear stability analysis, physics.md §6):

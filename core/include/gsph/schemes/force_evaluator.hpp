@@ -28,13 +28,18 @@ class ForceEvaluator {
   // gradientCorrection: 0 the plain velocity gradient of §5; 1 or 2 corrected weights that make
   // linear (1) or quadratic (2) velocity fields give the exact gradient also where a free
   // surface cuts the kernel support, with the force their adjoint and drho/dt = -rho tr(L)
-  // (correctedWeights in force_evaluator.cpp).
+  // (computeSolidRates and computeSolidForces in force_evaluator.cpp).
   ForceEvaluator(const Box<D>& box, KernelParams kernel, LinearEos eos, SchemeOptions scheme, double shearModulus,
                  int gradientCorrection = 0);
 
   // Fills rho, P, gradV, hessV, divV and a for the current positions and velocities
   // (and gradVel, dSdt for solids, drhodt for an evolved density).
   ForceStats evaluate(ParticleSet<D>& p);
+  // evaluate() for solids in two halves, so that S and rho can be advanced in between
+  // (Simulation::advance): the rates for the current x, v, S, rho, then the accelerations for
+  // the same positions and the updated S and rhoEvolved.
+  ForceStats evaluateSolidRates(ParticleSet<D>& p);
+  ForceStats evaluateSolidForces(ParticleSet<D>& p) const;
 
   // Largest interaction radius (kappa sqrt(2) h for Godunov SPH, kappa h otherwise).
   double cutoff() const;
@@ -61,30 +66,24 @@ class ForceEvaluator {
   void computeDensity(ParticleSet<D>& p) const;
   ForceStats computeGodunov(ParticleSet<D>& p) const;
   ForceStats computeStandard(ParticleSet<D>& p) const;
-  ForceStats computeSolid(ParticleSet<D>& p) const;  // Godunov or standard SPH for solids (§5, §7)
   void computeContinuity(ParticleSet<D>& p) const;   // drho/dt for an evolved fluid density (§5)
 
-  // Corrected gradient weights u_ij = gamma_ij Q_i phi(x_j - x_i) of computeSolid (see
-  // correctedWeights).
-  struct Correction {
-    static constexpr int K = D + D * (D + 1) / 2;  // linear and quadratic monomials
-    using Basis = Eigen::Matrix<double, K, 1>;
-    double invH = 1.0;
-    std::vector<Eigen::Matrix<double, D, K>> Q;
-    std::vector<Mat<D>> sigmaHat;  // sigma (Godunov) or sigma / rho^2 (standard)
-    bool active() const { return !Q.empty(); }
-    // [r/h; upper triangle of r r^T / h^2]
-    Basis basis(const Vec<D>& r) const {
-      Basis phi;
-      int q = D;
-      for (int a = 0; a < D; ++a) phi[a] = r[a] * invH;
-      for (int a = 0; a < D; ++a)
-        for (int b = a; b < D; ++b) phi[q++] = r[a] * r[b] * invH * invH;
-      return phi;
-    }
-  };
-  template <class TermFrom>
-  Correction correctedWeights(const ParticleSet<D>& p, const TermFrom& termFrom) const;
+  // Solids: rates (gradVel, dSdt, drhodt, divV) and accelerations, as two passes.
+  ForceStats computeSolidRates(ParticleSet<D>& p);
+  ForceStats computeSolidForces(ParticleSet<D>& p) const;
+  struct SolidPairs;  // pair states and the solid pair term seen from either particle
+
+  // Monomials of the corrected gradient: [r/h; upper triangle of r r^T / h^2].
+  static constexpr int kBasisSize = D + D * (D + 1) / 2;
+  using Basis = Eigen::Matrix<double, kBasisSize, 1>;
+  static Basis basis(const Vec<D>& r, double invH) {
+    Basis phi;
+    int q = D;
+    for (int a = 0; a < D; ++a) phi[a] = r[a] * invH;
+    for (int a = 0; a < D; ++a)
+      for (int b = a; b < D; ++b) phi[q++] = r[a] * r[b] * invH * invH;
+    return phi;
+  }
 
   Box<D> box_;
   KernelParams kernel_;
@@ -93,6 +92,7 @@ class ForceEvaluator {
   NeighborList<D> neighbors_;
   double shearModulus_ = 0.0;
   int gradientCorrection_ = 0;
+  std::vector<Eigen::Matrix<double, D, kBasisSize>> correctionQ_;  // weights Q_i of the last rates pass
 };
 
 }  // namespace gsph
