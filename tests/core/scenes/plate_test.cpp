@@ -120,39 +120,44 @@ TEST(PlateScene, ClampedParticlesNeverMove) {
   EXPECT_GT(moved, 1e-3);  // the free part did move (300 steps ~ 7 ms at ~2.8 m/s at the tip)
 }
 
-// Half a period of the coarse plane-strain plate with the sign-aware switch: the tip first moves
-// along +y (the sign of the initial velocity), turns back near a quarter period and crosses zero
-// near half a period; the bonds stay intact. At 4 particles across H the period is long (the
-// measured convergence is in docs/elastic.md), so the windows are in units of the measured
-// turning time, and the tip amplitude is checked against the initial velocity over omega.
+// About one period of the coarse plane-strain plate with the sign-aware switch: the tip first
+// moves along +y (the sign of the initial velocity), turns back near a quarter period, crosses
+// zero near half a period and turns again; the bonds stay intact. The crossing is compared with
+// half the thin-plate period (physics.md §9) of this short plate (L/H = 5, where shear, the
+// clamp and the coarse thickness lengthen the period by about 20 % at 4 particles across; the
+// convergence is in docs/elastic.md), the amplitude with the initial tip velocity over omega.
 TEST(PlateSceneIntegration, ShortPlateRunOscillatesWithTheRightSignAndNoCrack) {
-  // A short plate (L/H = 5) keeps the run to a few thousand steps.
-  const auto s = std::get<SimulationSetup<2>>(
-      buildSetup(plateSpec(2, {{"n_thickness", 4}, {"vf", 0.01}, {"length", 0.1}, {"clamp", 0.02}})));
+  const std::map<std::string, double> params{{"n_thickness", 4}, {"vf", 0.01}, {"length", 0.1}, {"clamp", 0.02}};
+  const auto s = std::get<SimulationSetup<2>>(buildSetup(plateSpec(2, params)));
+  const double T0 = platePeriodPlaneStrain(resolveParameters(findScene("plate").info.parameters, params, "p"));
   Simulation<2> sim(s);
   PlateProbe<2> probe(sim.particles(), sim.setup().box, sim.setup().dx);
   std::vector<double> t{0}, y{0};
   double ymax = 0, tmax = 0, bond = 1;
-  while (sim.time() < 0.09) {
-    sim.run(sim.time() + 0.001, 0.0, {}, {});
+  while (sim.time() < 1.1 * T0) {
+    sim.run(sim.time() + T0 / 100, 0.0, {}, {});
     t.push_back(sim.time());
     y.push_back(probe.tipDisplacement(sim.particles()));
     if (y.back() > ymax) ymax = y.back(), tmax = sim.time();
     bond = std::max(bond, probe.bondStretch(sim.particles()));
   }
   EXPECT_GT(y[1], 0.0);
-  EXPECT_GT(tmax, 0.01);
-  // A crossing after the maximum, at about twice the turning time.
-  double tcross = -1;
-  for (std::size_t i = 1; i < y.size(); ++i)
-    if (tcross < 0 && y[i - 1] > 0 && y[i] <= 0) tcross = t[i];
+  double tcross = -1, ymin = 0;
+  for (std::size_t i = 1; i < y.size(); ++i) {
+    if (tcross < 0 && y[i - 1] > 0 && y[i] <= 0) tcross = t[i - 1] + (t[i] - t[i - 1]) * y[i - 1] / (y[i - 1] - y[i]);
+    ymin = std::min(ymin, y[i]);
+  }
   ASSERT_GT(tcross, 0.0);
+  // Measured 1.217 (the plain surface gradient, gradient_correction = 0, is far softer); never
+  // shorter than thin-plate theory, which neglects shear.
+  EXPECT_GT(tcross / (0.5 * T0), 1.0);
+  EXPECT_LT(tcross / (0.5 * T0), 1.35);
   EXPECT_NEAR(tcross / tmax, 2.0, 0.3);
   // Amplitude ~ v_tip / omega with omega = pi / (2 tmax) (within the mode-shape factor).
   const double vtip = 0.01 * s.eos.Cs, omega = M_PI / (2 * tmax);
   EXPECT_NEAR(ymax, vtip / omega, 0.3 * vtip / omega);
+  EXPECT_LT(ymin, -0.8 * ymax);  // the swing to the other side, little damped
   EXPECT_LT(bond, 1.3);
-  EXPECT_LT(y[y.size() - 1], 0.0);
 }
 
 }  // namespace
