@@ -29,9 +29,9 @@ const std::vector<ParameterInfo>& plateParameters() {
       {"width", 0.0, 0.0, 1e6, "m",
        "3-D only. Width along y; 0: the narrowest periodic strip the cut-off allows (free_sides = 0) or L (free_sides = 1)"},
       {"continuity_density", 1, 0, 1, "", "1: rho by the continuity equation from rho0 (§5), 0: by summation", true},
-      {"gradient_correction", 2, 0, 2, "",
+      {"gradient_correction", 3, 0, 3, "",
        "velocity gradient at free surfaces: 0 plain SPH sum (§5), 1 exact for linear fields, 2 exact for "
-       "quadratic fields (bending); the force is its adjoint",
+       "quadratic fields (bending), 3 = 2 where P > 0 and 1 where P <= 0; the force is its adjoint",
        true},
       {"artificial_stress_eps", 0.3, 0.0, 10.0, "", "epsilon of the tensor artificial stress (method artificial_stress)"},
   };

@@ -267,6 +267,10 @@ struct ForceEvaluator<D>::SolidPairs {
 // one-sided bias that softens bending. One pass gives both the moments and
 // Y_i = sum_j m_j gamma_ij (v_j - v_i) phi^T, and L_i = s_i Y_i Q_i^T. Where the moment matrix is
 // near-singular (too few neighbours) a particle falls back to order 1, then to the plain weights.
+// Order 3 is sign-aware, like the interpolation (§3): order 2 where P_i > 0, order 1 where
+// P_i <= 0. Under tension the quadratic weights bring the tensile instability back (2-D plate,
+// 10 particles across H, V_f = 0.05: particles pair in the stretched layers near the root from
+// t = 0.026, with linear, cubic or auto alike); order 1 there stays intact.
 template <int D>
 ForceStats ForceEvaluator<D>::computeSolidRates(ParticleSet<D>& p) {
   const SolidPairs sp(*this, p);
@@ -308,7 +312,7 @@ ForceStats ForceEvaluator<D>::computeSolidRates(ParticleSet<D>& p) {
       Eigen::Matrix<double, D, K> Q = Eigen::Matrix<double, D, K>::Zero();
       Q.template leftCols<D>() = Mat<D>::Identity() * h;  // plain weights: u = gamma r = g
       bool done = false;
-      if (gradientCorrection_ == 2) {
+      if (gradientCorrection_ == 2 || (gradientCorrection_ == 3 && p.P[i] > 0.0)) {
         const Eigen::FullPivLU<Eigen::Matrix<double, K, K>> lu(M);
         if (lu.rank() == K && lu.rcond() > 1e-8) {
           Q = lu.inverse().template topRows<D>() / (s * h);

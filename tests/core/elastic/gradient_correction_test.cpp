@@ -1,8 +1,8 @@
-// Corrected velocity gradient for free surfaces (ForceEvaluator gradientCorrection = 1, 2; see
-// correctedWeights in force_evaluator.cpp): exact for linear (1) and quadratic (2) fields at
-// every particle, force the adjoint of the gradient (stress power = minus the kinetic-energy
-// rate), momentum conserved; and the extensional and flexural waves of a free strip against
-// the exact plane-strain Rayleigh-Lamb modes.
+// Corrected velocity gradient for free surfaces (ForceEvaluator gradientCorrection = 1, 2, 3;
+// see computeSolidRates in force_evaluator.cpp): exact for linear (1) and quadratic (2) fields
+// at every particle, 3 choosing 2 where P > 0 and 1 elsewhere; force the adjoint of the gradient
+// (stress power = minus the kinetic-energy rate), momentum conserved; and the extensional and
+// flexural waves of a free strip against the exact plane-strain Rayleigh-Lamb modes.
 #include <gtest/gtest.h>
 
 #include <random>
@@ -62,6 +62,21 @@ void fieldsAreExact(int n) {
       EXPECT_LT(worst[2], 1e-9) << what;
       if (quadratic) EXPECT_GT(worst[1], 0.05) << what;
       else EXPECT_LT(worst[1], 1e-10) << what;
+      // Order 3 (sign-aware): quadratic-exact where P > 0, linear-exact where P <= 0.
+      for (double compression : {+1e-3, -1e-3}) {
+        ParticleSet<D> p = s.particles;
+        for (auto& rho : p.rhoEvolved) rho = mat.rho0 * (1.0 + compression);
+        ForceEvaluator<D> fe(s.box, s.kernel, s.eos, s.scheme, mat.shearModulus(), 3);
+        fe.evaluate(p);
+        double err = 0;
+        for (std::size_t i = 0; i < p.size(); ++i) {
+          Mat<D> exact = A;
+          for (int a = 0; a < D; ++a) exact.row(a) += (Hq[a] * p.x[i]).transpose();
+          err = std::max(err, (p.gradVel[i] - exact).norm() / A.norm());
+        }
+        if (compression > 0 || !quadratic) EXPECT_LT(err, 1e-9) << what << " order 3, P sign " << compression;
+        else EXPECT_GT(err, 0.05) << what << " order 3 under tension";
+      }
     }
 }
 
@@ -78,7 +93,7 @@ void forceIsAdjoint(int n) {
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   for (auto method : {Method::GodunovSPH, Method::StandardSPH})
     for (auto interp : {Interpolation::Linear, Interpolation::Cubic, Interpolation::Auto})
-      for (int correction : {0, 1, 2}) {
+      for (int correction : {0, 1, 2, 3}) {
         if (method == Method::StandardSPH && interp != Interpolation::Linear) continue;
         auto s = testing::elasticBlock<D>(n, mat, interp, method);
         ParticleSet<D> p = s.particles;
