@@ -156,6 +156,8 @@ def main():
     ap.add_argument("--vf", type=float, default=0.05)
     ap.add_argument("--gsph-plate-n", default="4,6,8,10", help="gsph resolutions (particles across H)")
     ap.add_argument("--gsph-methods", default="godunov_auto_riemann,artificial_stress")
+    ap.add_argument("--gsph-gradient-corrections", default="",
+                    help="comma-separated plate gradient_correction values to run for each method (default: the scene's)")
     ap.add_argument("--wave-n", type=int, default=256)
     ap.add_argument("--wave-tf", type=float, default=5.0)
     ap.add_argument("--wave-amplitude", type=float, default=1e-6 / 1.4,
@@ -206,16 +208,25 @@ def main():
             np.savetxt(os.path.join(a.out, "pysph_plate_tip.csv"), tip, delimiter=",", header="t,tip", comments="")
         print(json.dumps(pp, indent=1), flush=True)
         runs = []
-        for m in a.gsph_methods.split(","):
-            for n in [int(v) for v in a.gsph_plate_n.split(",")]:
-                tip = os.path.join(a.out, f"gsph_plate_tip_{m}_n{n}.csv")
-                row = run_gsph(a.study, ["--scene", "plate2d", "--method", m, "--n", str(n), "--vf", repr(a.vf),
-                                         "--tend", repr(a.plate_tf)], tip)
-                runs.append(gsph_plate_row(row, a.vf))
-                print(json.dumps(runs[-1]), flush=True)
+        corrections = [c for c in a.gsph_gradient_corrections.split(",") if c] or [None]
+        labels = []
+        for m0 in a.gsph_methods.split(","):
+            for g in corrections:
+                m = m0 if g is None else f"{m0}_g{g}"
+                labels.append(m)
+                for n in [int(v) for v in a.gsph_plate_n.split(",")]:
+                    tip = os.path.join(a.out, f"gsph_plate_tip_{m}_n{n}.csv")
+                    args = ["--scene", "plate2d", "--method", m0, "--n", str(n), "--vf", repr(a.vf), "--tend", repr(a.plate_tf)]
+                    if g is not None:
+                        args += ["--gradient-correction", g]
+                    row = gsph_plate_row(run_gsph(a.study, args, tip), a.vf)
+                    row["method"] = m
+                    row["gradient_correction"] = "scene default" if g is None else int(g)
+                    runs.append(row)
+                    print(json.dumps(runs[-1]), flush=True)
         same = [r for r in runs if abs(r["dx"] - 0.002) < 1e-12]
         ratios = {}
-        for m in a.gsph_methods.split(","):
+        for m in labels:
             mine = [r for r in runs if r["method"] == m]
             # Cheapest gsph run whose period error is at most PySPH's.
             ok = [r for r in mine if r["period_error"] is not None and pp["period_error"] is not None

@@ -1,7 +1,7 @@
 // gsph_study: the speed-against-accuracy study (docs/speed_accuracy.md).
 //   gsph_study preset NAME --out DIR [--threads N] [--scene S] [--check]
 //       runs a preset (tiny | quick | full), appending one CSV row per run to DIR/runs.csv
-//   gsph_study run --scene S --method M --n N [--kappa K] [--tend T] [--threads N] [--vf V]
+//   gsph_study run --scene S --method M --n N [--kappa K] [--tend T] [--threads N] [--vf V] [--gradient-correction G]
 //                  [--p0 P] [--amplitude A] [--noise X] [--cfl C] [--tip FILE]
 //       one run, its CSV header and row on stdout (--tip: the plate's tip history as CSV)
 //   gsph_study methods      the method labels
@@ -219,6 +219,12 @@ int runSingle(const std::map<std::string, std::string>& f) {
   r.tEnd = numberFlag(f, "tend", 0.0);
   r.threads = positiveInt(f, "threads", 1, 256);
   r.vf = numberFlag(f, "vf", r.vf);
+  if (f.count("gradient-correction")) {
+    const double g = numberFlag(f, "gradient-correction", 0);
+    if (!(g >= 0 && g <= 3) || g != std::floor(g))
+      throw InvalidArgument("gradient-correction", "must be 0, 1, 2 or 3 (the plate scene's gradient_correction)");
+    r.gradientCorrection = static_cast<int>(g);
+  }
   r.p0 = numberFlag(f, "p0", r.p0);
   r.amplitude = numberFlag(f, "amplitude", r.amplitude);
   r.noise = numberFlag(f, "noise", r.noise);
@@ -250,7 +256,8 @@ int main(int argc, char** argv) {
     if (cmd == "run") return runSingle(parseFlags(argc, argv, 2));
     std::cerr << "usage: gsph_study preset tiny|quick|full --out DIR [--threads N] [--scene S] [--check]\n"
                  "       gsph_study run --scene wave|plate2d|plate3d --method M [--n N] [--kappa K] [--tend T]\n"
-                 "                      [--threads N] [--vf V] [--p0 P] [--amplitude A] [--noise X] [--cfl C]\n"
+                 "                      [--threads N] [--vf V] [--gradient-correction G] [--p0 P] [--amplitude A]\n"
+                 "                      [--noise X] [--cfl C]\n"
                  "                      [--budget CPU_S] [--crack STRETCH (0: off)] [--tip FILE]\n"
                  "       gsph_study methods\n";
     return 2;

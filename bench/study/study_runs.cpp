@@ -64,6 +64,7 @@ RunSpec makeSpec(const RunRequest& r) {
       s.scene = "plate";
       s.dimension = r.scene == SceneKind::Plate2D ? 2 : 3;
       s.sceneParameters = {{"n_thickness", r.resolution}, {"vf", r.vf}};
+      if (r.gradientCorrection >= 0) s.sceneParameters["gradient_correction"] = r.gradientCorrection;
       // The standard schemes carry Monaghan viscosity on the plate, as the peers' plate runs do
       // (physics.md §7); Godunov SPH relies on the Riemann solver instead.
       s.artificialViscosity = r.variant.method != Method::GodunovSPH;

@@ -43,6 +43,7 @@ struct RunRequest {
   double accuracyTime = 1.0;  // the wave's L2 error is measured at this time (one period at Cs = 1)
   // Plate parameter: tip velocity V_f / c0 (1e-3: small amplitude, comparable with thin-plate theory).
   double vf = 1e-3;
+  int gradientCorrection = -1;  // plate: the scene's gradient_correction (-1: the scene default)
   double crackStretch = 1.5;  // plate: bond stretch (in Delta x) declared a crack; 0 = never stop
   double cfl = 0.3;
 };
