@@ -6,7 +6,8 @@
 //                   ids [N] (unique), fixed [N] (0 or 1), stress_deviatoric [N, D, D] (symmetric;
 //                   makes the run an elastic solid), density [N] (initial continuity density)
 //   attributes      h, cs, rho0_eos (required); dx, box_lower [D], box_length [D], box_periodic [D],
-//   (root or /run)  continuity_density (0 / 1), youngs_modulus, poisson_ratio (required with stress)
+//   (root or /run)  continuity_density (0 / 1), gradient_correction (0-3; solids, default 3),
+//                   youngs_modulus, poisson_ratio (required with stress)
 #include <hdf5.h>
 
 #include <cmath>
@@ -228,6 +229,11 @@ SimulationSetup<D> buildFromFile(const RunSpec& spec, const InputFile& f) {
       p.rhoEvolved.assign(N, s.eos.rho0);
     }
   }
+  // Free-surface velocity gradient of solids (docs/elastic.md), as the plate's parameter.
+  const double correction = f.scalarOr("gradient_correction", p.S.empty() ? 0.0 : 3.0);
+  if (!(correction == 0 || correction == 1 || correction == 2 || correction == 3))
+    fail("attribute 'gradient_correction' must be 0, 1, 2 or 3");
+  s.velocityGradientCorrection = static_cast<int>(correction);
   s.scheme = schemeFromSpec<D>(spec, s.dx);
   s.cfl = spec.cfl;
   return s;
