@@ -314,7 +314,11 @@ ForceStats ForceEvaluator<D>::computeSolidRates(ParticleSet<D>& p) {
       bool done = false;
       if (gradientCorrection_ == 2 || (gradientCorrection_ == 3 && p.P[i] > 0.0)) {
         const Eigen::FullPivLU<Eigen::Matrix<double, K, K>> lu(M);
-        if (lu.rank() == K && lu.rcond() > 1e-8) {
+        // The quadratic fit needs three layers of neighbours along every axis: the estimated
+        // reciprocal condition number of the (h-scaled) moments is 5e-3 to 9e-3 in plates of 3 or
+        // more layers and 1e-15 with 2 layers, where it grows to spurious values once the layers
+        // deform; 1e-4 separates the two.
+        if (lu.rank() == K && lu.rcond() > 1e-4) {
           Q = lu.inverse().template topRows<D>() / (s * h);
           done = true;
         }
