@@ -294,7 +294,7 @@ ForceStats ForceEvaluator<D>::computeSolidRates(ParticleSet<D>& p) {
       const Vec<D> g = sp.from(i, j, xij).gradientWeight;
       const Vec<D> dv = p.v[j] - p.v[i];
       if (corrected) {
-        const double gamma = -g.dot(xij) / r2;
+        const double gamma = r2 > 0 ? -g.dot(xij) / r2 : 0.0;  // coincident particles: no weight
         const Basis phi = basis(Vec<D>(-xij), invH);
         M.noalias() += (p.m[j] * gamma) * (phi * phi.transpose());
         Y.noalias() += (p.m[j] * gamma) * (dv * phi.transpose());
@@ -382,7 +382,7 @@ ForceStats ForceEvaluator<D>::computeSolidForces(ParticleSet<D>& p) const {
       dmin2 = std::min(dmin2, r2);
       const SolidPairTerm<D> t = sp.from(i, j, xij);
       if (corrected) {
-        const double gamma = -t.gradientWeight.dot(xij) / r2;
+        const double gamma = r2 > 0 ? -t.gradientWeight.dot(xij) / r2 : 0.0;
         const Vec<D> uij = gamma * (correctionQ_[i] * basis(Vec<D>(-xij), invH));
         const Vec<D> uji = gamma * (correctionQ_[j] * basis(xij, invH));
         const Mat<D> remainder = t.stressFactor - sigmaHat[i] - sigmaHat[j];
