@@ -260,5 +260,29 @@ TEST(GradientCorrectionIntegration, FlexuralStripWaveHasTheRayleighLambPeriodWit
   EXPECT_NEAR(ratio[2], 1.0, 0.1);
 }
 
+// Stress update (Simulation::advance) with the corrected gradient: without the Riemann
+// solver's dissipation (mean P*) the flexural strip stays bounded, as the force is the adjoint
+// of the gradient and drho/dt = -rho tr L. Kicking S like v with rates from two half steps grew
+// every mode by (1 + (omega dt)^4 / 4)^(1/2) per step (measured: max |v| 2.2x the initial by
+// t = 0.023 on this strip). The plain gradient (correction 0) still grows here under the
+// Stoermer-Verlet update (max |v| 0.13 m/s by t = 0.06): its continuity rate of physics.md §5
+// uses W(h), its force W(sqrt2 h), so the two are not adjoint (docs/elastic.md). The
+// sign-aware order 3 switches weights when P changes sign and with the mean P* drifts up slowly
+// (max |v| 1.11e-3 by t = 0.06, 1.22e-3 by t = 0.24); with the Riemann P* it is damped.
+TEST(GradientCorrectionIntegration, MeanInterfacePressureStripStaysBounded) {
+  for (int correction : {1, 2}) {
+    SimulationSetup<2> s = strip(4, 0.4, true, correction);
+    s.scheme.interfacePressure = InterfacePressure::Mean;
+    s.scheme.interpolation = Interpolation::Linear;
+    Simulation<2> sim(std::move(s));
+    double vmax = 0;
+    while (sim.time() < 0.06) {
+      sim.run(sim.time() + 0.002, 0.0, {}, {});
+      for (const auto& v : sim.particles().v) vmax = std::max(vmax, v.norm());
+    }
+    EXPECT_LT(vmax, 1.05e-3) << "gradient_correction " << correction;  // initial peak 1e-3 m/s
+  }
+}
+
 }  // namespace
 }  // namespace gsph
