@@ -97,20 +97,26 @@ void ForceEvaluator<D>::densityAt(ParticleSet<D>& p, std::size_t i, std::span<co
   }
 }
 
+// Derived arrays sized, neighbour lists current, densities and their derivatives (§1-2).
 template <int D>
-ForceStats ForceEvaluator<D>::evaluate(ParticleSet<D>& p) {
+void ForceEvaluator<D>::prepare(ParticleSet<D>& p) {
   if (p.rho.size() != p.size() || p.a.size() != p.size() || p.dSdt.size() != p.S.size() ||
       p.gradVel.size() != p.S.size() || p.drhodt.size() != p.rhoEvolved.size())
     p.resizeDerived();
   neighbors_.update(p.x, box_, cutoff(), skin());
   computeDensity(p);
+}
+
+template <int D>
+ForceStats ForceEvaluator<D>::evaluate(ParticleSet<D>& p) {
   if (p.isSolid()) {
-    const ForceStats rates = computeSolidRates(p);
+    const ForceStats rates = evaluateSolidRates(p);
     ForceStats st = computeSolidForces(p);
     st.pairEvaluations += rates.pairEvaluations;
     st.maxDivV = rates.maxDivV;
     return st;
   }
+  prepare(p);
   const ForceStats st = scheme_.method == Method::GodunovSPH ? computeGodunov(p) : computeStandard(p);
   if (p.evolvesDensity()) computeContinuity(p);
   return st;
@@ -118,11 +124,7 @@ ForceStats ForceEvaluator<D>::evaluate(ParticleSet<D>& p) {
 
 template <int D>
 ForceStats ForceEvaluator<D>::evaluateSolidRates(ParticleSet<D>& p) {
-  if (p.rho.size() != p.size() || p.a.size() != p.size() || p.dSdt.size() != p.S.size() ||
-      p.gradVel.size() != p.S.size() || p.drhodt.size() != p.rhoEvolved.size())
-    p.resizeDerived();
-  neighbors_.update(p.x, box_, cutoff(), skin());
-  computeDensity(p);
+  prepare(p);
   return computeSolidRates(p);
 }
 

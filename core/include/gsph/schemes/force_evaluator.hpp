@@ -62,6 +62,7 @@ class ForceEvaluator {
   void evaluateTargets(ParticleSet<D>& p, std::span<const std::uint32_t> targets) const;
 
  private:
+  void prepare(ParticleSet<D>& p);  // derived arrays sized, neighbour lists, densities
   // Density by summation and the derivatives of V at particle i from the given neighbours (§1-2).
   void densityAt(ParticleSet<D>& p, std::size_t i, std::span<const std::uint32_t> nbrs) const;
   void computeDensity(ParticleSet<D>& p) const;
