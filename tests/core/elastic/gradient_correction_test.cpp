@@ -229,35 +229,34 @@ constexpr double kRho0 = 1000.0, kE = 2e6, kNu = 0.3975;
 double cL() { return ElasticMaterial{kRho0, kE, kNu}.longitudinalSpeed(); }
 double cT() { return ElasticMaterial{kRho0, kE, kNu}.shearSpeed(); }
 
-// Extensional wave, 4 particles across H, lambda = 0.2 m (40 particles per wavelength): the
+// Extensional wave, 4 particles across H, lambda = 0.4 m (80 particles per wavelength): the
 // plain gradient misses the surface layers' strain, so the period is too long by more than 10 %;
-// with either correction what is left is the discretisation error along x (measured +1.0 % for
-// order 1, +1.5 % for order 2), far below the surface error.
+// with either correction the S0 period is met to 1 %. (At lambda = 0.2 m the discretisation
+// error along x adds about 1 %.)
 TEST(GradientCorrectionIntegration, ExtensionalStripWaveHasTheRayleighLambPeriod) {
-  const double lambda = 0.2, k = 2 * M_PI / lambda;
+  const double lambda = 0.4, k = 2 * M_PI / lambda;
   const double Texact = 2 * M_PI / lambMode(false, k, 0.02, cL(), cT());
   for (int correction : {0, 1, 2}) {
     const double T = stripPeriod(strip(4, lambda, false, correction), false, 2.2 * Texact, Texact / 50);
     if (correction == 0) EXPECT_GT(T / Texact - 1, 0.1) << "plain";
-    else EXPECT_NEAR(T / Texact, 1.0, 0.03) << "correction " << correction;
+    else EXPECT_NEAR(T / Texact, 1.0, 0.01) << "correction " << correction;
   }
 }
 
-// Flexural wave, 4 particles across H, lambda = 0.2 m (kH = 0.63, where the exact A0 period is
-// 7 % above the thin-plate value): only the quadratic correction gets the bending stiffness of
-// the outer layers. Measured at this resolution: plain +50 % or more, order 2 +8.1 % (the error
-// then falls with resolution, see docs/elastic.md).
+// Flexural wave, 4 particles across H, lambda = 0.4 m (kH = 0.31, where the exact A0 period is
+// 1.9 % above the thin-plate value): only the quadratic correction gets the bending stiffness of
+// the outer layers. Measured: plain +53 %, order 2 +4.6 % (+2.1 % at n = 6, docs/elastic.md).
 TEST(GradientCorrectionIntegration, FlexuralStripWaveHasTheRayleighLambPeriodWithQuadraticCorrection) {
-  const double lambda = 0.2, k = 2 * M_PI / lambda;
+  const double lambda = 0.4, k = 2 * M_PI / lambda;
   const double Texact = 2 * M_PI / lambMode(true, k, 0.02, cL(), cT());
   const double Ep = kE / (1 - kNu * kNu), Tthin = 2 * M_PI / (k * k * 0.02 * std::sqrt(Ep / (12 * kRho0)));
-  EXPECT_NEAR(Texact / Tthin, 1.073, 0.002);  // the reference itself: A0 is below thin-plate theory at kH = 0.63
+  EXPECT_NEAR(Texact / Tthin, 1.019, 0.002);  // the reference itself: A0 is below thin-plate theory
   std::array<double, 3> ratio{};
   for (int correction : {0, 2}) {
     ratio[correction] = stripPeriod(strip(4, lambda, true, correction), true, 1.6 * Texact, Texact / 50) / Texact;
   }
   EXPECT_GT(ratio[0], 1.3);
-  EXPECT_NEAR(ratio[2], 1.0, 0.1);
+  EXPECT_NEAR(ratio[2], 1.0, 0.06);
 }
 
 // Stress update (Simulation::advance) with the corrected gradient: without the Riemann
