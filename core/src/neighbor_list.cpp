@@ -145,6 +145,17 @@ void NeighborList<D>::build(std::span<const Vec<D>> x, const Box<D>& box, double
   indices_.clear();
   indices_.reserve(offsets_[N]);
   for (const auto& b : blocks) indices_.insert(indices_.end(), b.begin(), b.end());
+  // Mirror entries by binary search in the sorted lists. The pair test above is symmetric
+  // (minimumImage(-d) = -minimumImage(d) exactly), so every entry has its mirror.
+  mirror_.resize(indices_.size());
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < N; ++i)
+    for (std::uint64_t e = offsets_[i]; e < offsets_[i + 1]; ++e) {
+      const std::uint32_t j = indices_[e];
+      const auto first = indices_.begin() + offsets_[j], last = indices_.begin() + offsets_[j + 1];
+      const auto it = std::lower_bound(first, last, static_cast<std::uint32_t>(i));
+      mirror_[e] = it != last && *it == i ? std::uint64_t(it - indices_.begin()) : kNoMirror;
+    }
 }
 
 template <int D>

@@ -1,4 +1,5 @@
-// Cell-list neighbours equal the brute-force O(N^2) search, periodic and open.
+// Cell-list neighbours equal the brute-force O(N^2) search, periodic and open; mirror entries
+// pair up.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -34,6 +35,18 @@ void compareWithBruteForce(bool periodic, int N, double L, double cutoff, unsign
   }
   EXPECT_EQ(nl.totalPairs(), total);
   EXPECT_GT(total, 0u);
+  // Every entry's mirror is the same pair seen from the other particle.
+  for (int i = 0; i < N; ++i)
+    for (std::size_t k = 0; k < nl.of(i).size(); ++k) {
+      const std::size_t e = nl.offset(i) + k;
+      const std::uint32_t j = nl.of(i)[k];
+      const std::uint64_t m = nl.mirror(e);
+      ASSERT_NE(m, NeighborList<D>::kNoMirror) << "i=" << i << " j=" << j;
+      ASSERT_GE(m, nl.offset(j));
+      ASSERT_LT(m, nl.offset(j) + nl.of(j).size());
+      EXPECT_EQ(nl.of(j)[m - nl.offset(j)], std::uint32_t(i));
+      EXPECT_EQ(nl.mirror(m), e);
+    }
 }
 
 TEST(NeighborList, EqualsBruteForcePeriodic) {

@@ -56,7 +56,9 @@ TEST(RiemannSolver, StatesAtRestGiveMeanPressureToSecondOrder) {
   for (double delta : {1e-2, 5e-3, 2.5e-3}) {
     const RiemannSolution s = solveRiemann({1 - delta, 0.0}, {1 + delta, 0.0}, Cs);
     const double err = std::abs(Cs * Cs * (s.rho - 1.0));  // P* - mean pressure (rho0 cancels)
-    if (previous > 0) EXPECT_NEAR(previous / err, 4.0, 0.05);
+    if (previous > 0) {
+      EXPECT_NEAR(previous / err, 4.0, 0.05);
+    }
     previous = err;
     EXPECT_LT(err, delta * delta);
   }
@@ -78,6 +80,35 @@ TEST(RiemannSolver, ClosedFormsAgreeWithIteration) {
   EXPECT_GT(s3.rho, 1.0);
   EXPECT_LT(s3.rho, 1.5);
   EXPECT_NEAR(starVelocityFrom(L3, s3.rho, Cs, +1), starVelocityFrom(R3, s3.rho, Cs, -1), 1e-13);
+}
+
+TEST(RiemannSolver, SeriesBranchesMatchTheLibraryFunctions) {
+  // expm1Small and shockCurve switch to Taylor series below 1/16: both sides of the switch agree
+  // with libm to a few ulp, relative.
+  for (double d = -0.08; d <= 0.08; d += 1.37e-4) {
+    const double ref = std::expm1(d);
+    EXPECT_NEAR(expm1Small(d), ref, 4e-16 * std::abs(ref)) << d;
+  }
+  for (double z = 1e-9; z <= 0.08; z *= 1.05) {
+    double gz, dgz;
+    shockCurve(z, gz, dgz);
+    EXPECT_NEAR(gz, 2.0 * std::sinh(0.5 * z), 4e-16 * gz) << z;
+    EXPECT_NEAR(dgz, std::cosh(0.5 * z), 4e-16 * dgz) << z;
+  }
+}
+
+TEST(RiemannSolver, AcousticStatesSatisfyTheJumpRelations) {
+  // Solid-like states, |rho/rho0 - 1| ~ 1e-3: the regime where the series branches are taken.
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> U(-1, 1);
+  const double Cs = 60.0, rho0 = 1000.0;
+  for (int t = 0; t < 1000; ++t) {
+    const RiemannState L{rho0 * (1 + 1e-3 * U(rng)), 0.1 * U(rng)}, R{rho0 * (1 + 1e-3 * U(rng)), 0.1 * U(rng)};
+    const RiemannSolution s = solveRiemann(L, R, Cs);
+    EXPECT_NEAR(starVelocityFrom(L, s.rho, Cs, +1), s.u, 1e-12);
+    EXPECT_NEAR(starVelocityFrom(R, s.rho, Cs, -1), s.u, 1e-12);
+    EXPECT_LE(s.iterations, 2);
+  }
 }
 
 }  // namespace

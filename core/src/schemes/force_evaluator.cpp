@@ -129,7 +129,7 @@ ForceStats ForceEvaluator<D>::evaluateSolidRates(ParticleSet<D>& p) {
 }
 
 template <int D>
-ForceStats ForceEvaluator<D>::evaluateSolidForces(ParticleSet<D>& p) const {
+ForceStats ForceEvaluator<D>::evaluateSolidForces(ParticleSet<D>& p) {
   // Positions are those of evaluateSolidRates, so the kernel sums stand; rho and P follow the
   // advanced continuity density (physics.md §5).
   for (std::size_t i = 0; i < p.rhoEvolved.size(); ++i) {
@@ -240,6 +240,9 @@ struct ForceEvaluator<D>::SolidPairs {
       for (std::size_t i = 0; i < p.size(); ++i)
         R[i] = artificialStressTensor<D>(totalStress<D>(p.P[i], p.S[i]), p.rho[i], f.scheme_.artificialStressEpsilon);
   }
+  GodunovSolidScalars scalars(std::size_t a, std::size_t b, const Vec<D>& r) const {
+    return godunovSolidScalars<D>(s[a], s[b], r, W2, fe.kernel_.h, fe.scheme_, fe.eos_);
+  }
   SolidPairTerm<D> pair(std::size_t a, std::size_t b, const Vec<D>& r) const {
     if (godunov) return godunovSolidPair<D>(s[a], p.S[a], s[b], p.S[b], r, W2, fe.kernel_.h, fe.scheme_, fe.eos_);
     return standardSolidPair<D>(s[a], p.S[a], R[a], s[b], p.S[b], R[b], r, Wh, fe.scheme_, fe.eos_);
@@ -255,6 +258,35 @@ struct ForceEvaluator<D>::SolidPairs {
   // L_i = rho_i sum m_j (v_j - v_i) g^T (Godunov, §5) or (1/rho_i) sum ... (standard, GMS01).
   double gradientScale(std::size_t i) const { return godunov ? p.rho[i] : 1.0 / p.rho[i]; }
 };
+
+// Godunov pair scalars (P*, V2 F) and F(x_ij, h), once per pair with the lower index first and
+// stored in both particles' entries (NeighborList::mirror): the gathers below read them instead
+// of evaluating every pair from both sides. The values, and so the results, are bit for bit those
+// of evaluating from both sides, and the writes of different pairs never overlap.
+template <int D>
+void ForceEvaluator<D>::fillPairCache(const SolidPairs& sp, const ParticleSet<D>& p, bool withKernelFactor) {
+  const std::size_t N = p.size();
+  const double rc2 = cutoff() * cutoff();
+  pairCache_.resize(neighbors_.totalPairs());
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < N; ++i) {
+    const auto nbrs = neighbors_.of(i);
+    const std::size_t base = neighbors_.offset(i);
+    for (std::size_t k = 0; k < nbrs.size(); ++k) {
+      const std::uint32_t j = nbrs[k];
+      const std::uint64_t mirror = neighbors_.mirror(base + k);
+      if (j < i && mirror != NeighborList<D>::kNoMirror) continue;  // written from j's list
+      const Vec<D> xij = box_.minimumImage(p.x[i] - p.x[j]);
+      const double r2 = xij.squaredNorm();
+      if (r2 > rc2) continue;  // in the Verlet skin (the same test from both sides)
+      SolidPairCache c;
+      c.scalars = i < j ? sp.scalars(i, j, xij) : sp.scalars(j, i, Vec<D>(-xij));
+      c.kernelFactor = withKernelFactor && r2 <= sp.Wh.cutoff2() ? sp.Wh.gradFactor(r2) : 0.0;
+      pairCache_[base + k] = c;
+      if (mirror != NeighborList<D>::kNoMirror) pairCache_[mirror] = c;
+    }
+  }
+}
 
 // Rates. With gradientCorrection_ > 0 the velocity gradient uses corrected weights for free
 // surfaces, where the kernel support is cut. The plain gradient is
@@ -281,6 +313,7 @@ ForceStats ForceEvaluator<D>::computeSolidRates(ParticleSet<D>& p) {
   const std::size_t N = p.size();
   const double rc2 = cutoff() * cutoff(), h = kernel_.h, invH = 1.0 / h;
   if (corrected) correctionQ_.resize(N);
+  if (sp.godunov) fillPairCache(sp, p, true);
   std::uint64_t pairs = 0;
 #pragma omp parallel for schedule(static) reduction(+ : pairs)
   for (std::size_t i = 0; i < N; ++i) {
@@ -288,12 +321,16 @@ ForceStats ForceEvaluator<D>::computeSolidRates(ParticleSet<D>& p) {
     Eigen::Matrix<double, K, K> M = Eigen::Matrix<double, K, K>::Zero();
     Eigen::Matrix<double, D, K> Y = Eigen::Matrix<double, D, K>::Zero();
     double div = 0.0, drho = 0.0;
-    for (std::uint32_t j : neighbors_.of(i)) {
+    const auto nbrs = neighbors_.of(i);
+    const std::size_t base = neighbors_.offset(i);
+    for (std::size_t k = 0; k < nbrs.size(); ++k) {
+      const std::uint32_t j = nbrs[k];
       const Vec<D> xij = box_.minimumImage(p.x[i] - p.x[j]);
       const double r2 = xij.squaredNorm();
       if (r2 > rc2) continue;  // in the Verlet skin
       ++pairs;
-      const Vec<D> g = sp.from(i, j, xij).gradientWeight;
+      const SolidPairCache* c = sp.godunov ? &pairCache_[base + k] : nullptr;
+      const Vec<D> g = c ? Vec<D>(c->scalars.gradientFactor * xij) : sp.from(i, j, xij).gradientWeight;
       const Vec<D> dv = p.v[j] - p.v[i];
       if (corrected) {
         const double gamma = r2 > 0 ? -g.dot(xij) / r2 : 0.0;  // coincident particles: no weight
@@ -304,7 +341,7 @@ ForceStats ForceEvaluator<D>::computeSolidRates(ParticleSet<D>& p) {
         L += p.m[j] * dv * g.transpose();
       }
       if (r2 <= sp.Wh.cutoff2()) {
-        const double F = sp.Wh.gradFactor(r2);
+        const double F = c ? c->kernelFactor : sp.Wh.gradFactor(r2);
         div += p.m[j] / p.rho[j] * F * dv.dot(xij);
         if (cont && !corrected) drho -= p.m[j] * F * dv.dot(xij);
       }
@@ -357,8 +394,9 @@ ForceStats ForceEvaluator<D>::computeSolidRates(ParticleSet<D>& p) {
 // velocity and the plate grew unstable at order 2 (cubic where P < 0).
 // Without correction u_ji = -u_ij = -g_ij and this is the plain a_i = sum_j m_j M_ij g_ij.
 template <int D>
-ForceStats ForceEvaluator<D>::computeSolidForces(ParticleSet<D>& p) const {
+ForceStats ForceEvaluator<D>::computeSolidForces(ParticleSet<D>& p) {
   const SolidPairs sp(*this, p);
+  if (sp.godunov) fillPairCache(sp, p, false);
   const std::size_t N = p.size();
   const bool corrected = gradientCorrection_ > 0;
   const double rc2 = cutoff() * cutoff(), invH = 1.0 / kernel_.h;
@@ -376,13 +414,17 @@ ForceStats ForceEvaluator<D>::computeSolidForces(ParticleSet<D>& p) const {
   for (std::size_t i = 0; i < N; ++i) {
     Vec<D> acc = Vec<D>::Zero();
     double dmin2 = std::numeric_limits<double>::infinity();
-    for (std::uint32_t j : neighbors_.of(i)) {
+    const auto nbrs = neighbors_.of(i);
+    const std::size_t base = neighbors_.offset(i);
+    for (std::size_t k = 0; k < nbrs.size(); ++k) {
+      const std::uint32_t j = nbrs[k];
       const Vec<D> xij = box_.minimumImage(p.x[i] - p.x[j]);
       const double r2 = xij.squaredNorm();
       if (r2 > rc2) continue;  // in the Verlet skin
       ++pairs;
       dmin2 = std::min(dmin2, r2);
-      const SolidPairTerm<D> t = sp.from(i, j, xij);
+      const SolidPairTerm<D> t = sp.godunov ? godunovSolidPairTerm<D>(pairCache_[base + k].scalars, p.S[i], p.S[j], xij)
+                                            : sp.from(i, j, xij);
       if (corrected) {
         const double gamma = r2 > 0 ? -t.gradientWeight.dot(xij) / r2 : 0.0;
         const Vec<D> uij = gamma * (correctionQ_[i] * basis(Vec<D>(-xij), invH));

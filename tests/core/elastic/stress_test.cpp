@@ -94,6 +94,7 @@ PairParticle<D> randomState(std::mt19937_64& rng, double Pscale) {
   s.v = Vec<D>::NullaryExpr([&] { return u(rng); });
   s.rho = 1.0 + 0.05 * u(rng);
   s.P = Pscale * u(rng);
+  s.logRho = std::log(s.rho);  // the Riemann solver works in ln rho
   s.gradV = Vec<D>::NullaryExpr([&] { return 0.05 * u(rng); });
   Mat<D> h = Mat<D>::NullaryExpr([&] { return 0.05 * u(rng); });
   s.hessV = 0.5 * (h + h.transpose());

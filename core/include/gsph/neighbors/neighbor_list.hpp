@@ -24,12 +24,20 @@ class NeighborList {
   std::span<const std::uint32_t> of(std::size_t i) const {
     return {indices_.data() + offsets_[i], indices_.data() + offsets_[i + 1]};
   }
+  // Entries are numbered in list order: entry(i, k) = offset(i) + k. mirror(e) is the entry of
+  // the same pair in the other particle's list (the lists are symmetric), so that a pair
+  // quantity can be computed once and read from both sides (kNoMirror: none, which the
+  // symmetric pair test should never give; users fall back to computing the pair).
+  static constexpr std::uint64_t kNoMirror = ~std::uint64_t(0);
+  std::size_t offset(std::size_t i) const { return offsets_[i]; }
+  std::uint64_t mirror(std::size_t entry) const { return mirror_[entry]; }
   std::size_t size() const { return offsets_.empty() ? 0 : offsets_.size() - 1; }
   std::size_t totalPairs() const { return indices_.size(); }  // entries, skin included
   double radius() const { return radius_; }
   std::size_t builds() const { return builds_; }
   std::size_t bytes() const {
     return indices_.capacity() * sizeof(std::uint32_t) + offsets_.capacity() * sizeof(std::uint64_t) +
+           mirror_.capacity() * sizeof(std::uint64_t) +
            cellStart_.capacity() * sizeof(std::uint32_t) + cellParticles_.capacity() * sizeof(std::uint32_t) +
            cellOf_.capacity() * sizeof(std::uint32_t) + xBuilt_.capacity() * sizeof(Vec<D>);
   }
@@ -37,6 +45,7 @@ class NeighborList {
  private:
   std::vector<std::uint64_t> offsets_;
   std::vector<std::uint32_t> indices_;
+  std::vector<std::uint64_t> mirror_;
   std::vector<std::uint32_t> cellStart_, cellParticles_, cellOf_;
   std::vector<Vec<D>> xBuilt_;  // positions at the last build (Verlet criterion)
   double radius_ = 0, cutoffBuilt_ = -1, skinBuilt_ = -1;

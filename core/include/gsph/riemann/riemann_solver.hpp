@@ -5,6 +5,9 @@
 // u* = u_K -+ Cs ln(rho*/rho_K). g is increasing and C^2, so Newton in y converges from the
 // two-rarefaction closed form.
 #pragma once
+#include <algorithm>
+#include <cmath>
+#include <initializer_list>
 
 namespace gsph {
 
@@ -29,8 +32,65 @@ struct LogRiemannSolution {
   int iterations;
 };
 LogRiemannSolution solveRiemannLog(double yL, double uL, double yR, double uR, double Cs);
-// ln rho* only (all the pair force needs: P* = Cs^2 (rho* - rho0)).
-double riemannLogDensity(double yL, double uL, double yR, double uR, double Cs, int* iterations = nullptr);
+
+// e^d - 1. Below |d| = 1/16 (|rho*/rho_K - 1| < 6.5 %, every solid and every weakly compressed
+// fluid) by its Taylor series to d^9, whose remainder is below 4e-18 |d|; beyond it std::expm1.
+inline double expm1Small(double d) {
+  if (std::abs(d) >= 0.0625) return std::expm1(d);
+  constexpr double c2 = 1.0 / 2, c3 = c2 / 3, c4 = c3 / 4, c5 = c4 / 5, c6 = c5 / 6, c7 = c6 / 7, c8 = c7 / 8,
+                   c9 = c8 / 9;  // 1/k!
+  // Estrin's scheme: the same polynomial in fewer dependent steps than Horner's.
+  const double d2 = d * d, d4 = d2 * d2;
+  const double q0 = (1 + d * c2) + d2 * (c3 + d * c4), q1 = (c5 + d * c6) + d2 * (c7 + d * c8);
+  return d * (q0 + d4 * (q1 + d4 * c9));
+}
+
+// Shock branch of the wave curve in units of Cs: g(z) = 2 sinh(z/2), g'(z) = cosh(z/2), z > 0.
+// Below z = 1/16 by their Taylor series (remainders below 3e-18 g and 3e-17 g'), else from
+// one expm1.
+inline void shockCurve(double z, double& g, double& dg) {
+  if (z < 0.0625) {
+    const double z2 = z * z;
+    g = z * (1 + z2 * (1.0 / 24 + z2 * (1.0 / 1920 + z2 * (1.0 / 322560))));
+    dg = 1 + z2 * (1.0 / 8 + z2 * (1.0 / 384 + z2 * (1.0 / 46080)));
+    return;
+  }
+  const double em1 = std::expm1(0.5 * z), e = 1.0 + em1;  // e - 1/e without cancellation
+  g = em1 * (em1 + 2.0) / e;
+  dg = 0.5 * (e + 1.0 / e);
+}
+
+// ln rho* only (all the pair force needs: P* = Cs^2 (rho* - rho0)); inline, as it runs for
+// every pair.
+inline double riemannLogDensity(double yL, double uL, double yR, double uR, double Cs, int* iterations = nullptr) {
+  const double du = (uL - uR) / Cs;
+  // Two rarefactions are exact when y* <= min(yL, yR). F(y) = g(y-yL) + g(y-yR) - du is convex
+  // and increasing with F >= 0 at this guess (g(z) >= z), so Newton decreases monotonically.
+  double y = 0.5 * (yL + yR + du);
+  int it = 0;
+  if (y > std::min(yL, yR)) {
+    for (; it < 50; ++it) {
+      double F = -du, dF = 0;
+      for (const double z : {y - yL, y - yR}) {
+        if (z <= 0.0) {
+          F += z;
+          dF += 1.0;
+        } else {
+          double gz, dgz;
+          shockCurve(z, gz, dgz);
+          F += gz;
+          dF += dgz;
+        }
+      }
+      const double step = F / dF;
+      y -= step;
+      // Quadratic convergence: the error after this step is O(step^2 F''/F') with F''/F' <= 1/2.
+      if (std::abs(step) < 1e-9) break;
+    }
+  }
+  if (iterations) *iterations = it;
+  return y;
+}
 
 // Closed forms used to check the iteration.
 double twoRarefactionDensity(const RiemannState& left, const RiemannState& right, double Cs);

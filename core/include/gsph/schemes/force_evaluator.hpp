@@ -8,6 +8,7 @@
 #include "gsph/eos/linear_eos.hpp"
 #include "gsph/neighbors/neighbor_list.hpp"
 #include "gsph/particles.hpp"
+#include "gsph/schemes/pair_forces.hpp"
 #include "gsph/schemes/scheme_options.hpp"
 
 namespace gsph {
@@ -40,7 +41,7 @@ class ForceEvaluator {
   // (Simulation::advance): the rates for the current x, v, S, rho, then the accelerations for
   // the same positions and the updated S and rhoEvolved.
   ForceStats evaluateSolidRates(ParticleSet<D>& p);
-  ForceStats evaluateSolidForces(ParticleSet<D>& p) const;
+  ForceStats evaluateSolidForces(ParticleSet<D>& p);
 
   // Largest interaction radius (kappa sqrt(2) h for Godunov SPH, kappa h otherwise).
   double cutoff() const;
@@ -72,8 +73,14 @@ class ForceEvaluator {
 
   // Solids: rates (gradVel, dSdt, drhodt, divV) and accelerations, as two passes.
   ForceStats computeSolidRates(ParticleSet<D>& p);
-  ForceStats computeSolidForces(ParticleSet<D>& p) const;
+  ForceStats computeSolidForces(ParticleSet<D>& p);
   struct SolidPairs;  // pair states and the solid pair term seen from either particle
+  // Godunov pair scalars and F(x_ij, h) per neighbour entry, computed once per pair.
+  struct SolidPairCache {
+    GodunovSolidScalars scalars;
+    double kernelFactor;
+  };
+  void fillPairCache(const SolidPairs& sp, const ParticleSet<D>& p, bool withKernelFactor);
 
   // Monomials of the corrected gradient: [r/h; upper triangle of r r^T / h^2].
   static constexpr int kBasisSize = D + D * (D + 1) / 2;
@@ -95,6 +102,7 @@ class ForceEvaluator {
   double shearModulus_ = 0.0;
   int gradientCorrection_ = 0;
   std::vector<Eigen::Matrix<double, D, kBasisSize>> correctionQ_;  // weights Q_i of the last rates pass
+  std::vector<SolidPairCache> pairCache_;                           // per neighbour entry, the current pass
 };
 
 }  // namespace gsph

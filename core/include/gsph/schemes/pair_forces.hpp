@@ -29,12 +29,15 @@ PairParticle<D> makePairParticle(const Vec<D>& v, double rho, double P, const Ve
   return {v, rho, P, gradV, hessV, std::log(rho)};
 }
 
-// P*_ij with left state j and right state i along e_ij (physics.md §4).
+// P*_ij with left state j and right state i along e_ij (physics.md §4). The Riemann P* is
+// Cs^2 (rho* - rho0) written as P(rho_i) + Cs^2 rho_i (e^(y* - y_i) - 1): rho* - rho0 without
+// the cancellation of two nearly equal densities.
 template <int D>
 double interfacePressure(InterfacePressure kind, const PairParticle<D>& i, const PairParticle<D>& j,
                          const Vec<D>& e, const LinearEos& eos) {
   if (kind == InterfacePressure::Mean) return 0.5 * (i.P + j.P);
-  return eos.pressure(std::exp(riemannLogDensity(j.logRho, j.v.dot(e), i.logRho, i.v.dot(e), eos.Cs)));
+  const double y = riemannLogDensity(j.logRho, j.v.dot(e), i.logRho, i.v.dot(e), eos.Cs);
+  return eos.pressure(i.rho) + eos.Cs * eos.Cs * i.rho * expm1Small(y - i.logRho);
 }
 
 // Interpolation for a pair: fixed, or from the sign of the pair pressure for Auto (§3).
@@ -147,17 +150,39 @@ struct SolidPairTerm {
 // interpolation follows the sign of P* (§5, as §3). Velocity gradient consistent with the
 // equation of motion (§5): with v* = (v_i + v_j)/2, (grad v)_i / rho_i = sum_j m_j (v* - v_i) (x) G_ij,
 // G_ij = 2 V2_ij grad_i W(x_ij, sqrt2 h), i.e. g_ij = V2_ij grad_i W(x_ij, sqrt2 h).
+// The two pair scalars of the Godunov solid term: P*_ij and V2_ij(h) F_ij with
+// grad_i W(x_ij, sqrt2 h) = F_ij x_ij, so that g_ij = gradientFactor x_ij. Evaluated once per
+// pair, lower index first (ForceEvaluator), and shared by both particles and both passes' terms.
+struct GodunovSolidScalars {
+  double Pstar;
+  double gradientFactor;
+};
+
+template <int D>
+GodunovSolidScalars godunovSolidScalars(const PairParticle<D>& i, const PairParticle<D>& j, const Vec<D>& xij,
+                                        const GaussianKernel<D>& kernel2, double h, const SchemeOptions& o,
+                                        const LinearEos& eos, GodunovPairDetail* detail = nullptr) {
+  const double r2 = xij.squaredNorm();
+  const GodunovPairDetail pair = godunovPairState<D>(i, j, xij, r2, h, o, eos);
+  if (detail) *detail = pair;
+  return {pair.Pstar, pair.V2 * kernel2.gradFactor(r2)};
+}
+
+// The solid pair term from its scalars: sigma* = -P* I + (S_i + S_j)/2, a = 2 sigma* g (seed eq. 12).
+template <int D>
+SolidPairTerm<D> godunovSolidPairTerm(const GodunovSolidScalars& s, const Mat<D>& Si, const Mat<D>& Sj,
+                                      const Vec<D>& xij) {
+  const Mat<D> sigmaStar = totalStress<D>(s.Pstar, Mat<D>(0.5 * (Si + Sj)));
+  const Vec<D> g = s.gradientFactor * xij;
+  return {2.0 * (sigmaStar * g), g, 2.0 * sigmaStar};
+}
+
 template <int D>
 SolidPairTerm<D> godunovSolidPair(const PairParticle<D>& i, const Mat<D>& Si, const PairParticle<D>& j,
                                   const Mat<D>& Sj, const Vec<D>& xij, const GaussianKernel<D>& kernel2, double h,
                                   const SchemeOptions& o, const LinearEos& eos,
                                   GodunovPairDetail* detail = nullptr) {
-  const double r2 = xij.squaredNorm();
-  const GodunovPairDetail pair = godunovPairState<D>(i, j, xij, r2, h, o, eos);
-  if (detail) *detail = pair;
-  const Mat<D> sigmaStar = totalStress<D>(pair.Pstar, Mat<D>(0.5 * (Si + Sj)));
-  const Vec<D> g = (pair.V2 * kernel2.gradFactor(r2)) * xij;
-  return {2.0 * (sigmaStar * g), g, 2.0 * sigmaStar};
+  return godunovSolidPairTerm<D>(godunovSolidScalars<D>(i, j, xij, kernel2, h, o, eos, detail), Si, Sj, xij);
 }
 
 // Standard SPH for solids (§7; GMS01 eq. 9): a_i = sum_j m_j (sigma_i/rho_i^2 + sigma_j/rho_j^2
