@@ -1,8 +1,9 @@
 #!/bin/sh
 # Regenerates the speed-against-accuracy study (docs/speed_accuracy.md):
 #   bench/study/run_study.sh [tiny|quick|full] [BUILD_DIR] [OUT_DIR]
-# builds gsph_study in BUILD_DIR (default build-study), runs the preset single-threaded under
-# nice, and writes OUT_DIR/runs.csv, threads.csv, the PNG charts and summary.md
+# builds gsph_study in BUILD_DIR (default build-study), runs the preset under nice with
+# GSPH_STUDY_JOBS runs at once (default 2, one per core; each run single-threaded in its own
+# process), and writes OUT_DIR/runs.csv, threads.csv, the PNG charts and summary.md
 # (default OUT_DIR: bench/study/results/PRESET). The measured-versus-predicted growth-rate chart
 # is drawn from the JSON of `gsph-stability confirm`: GSPH_GROWTH_JSON, by default
 # docs/stability/confirm.json.
@@ -17,7 +18,7 @@ if [ ! -f "$build/CMakeCache.txt" ]; then
 fi
 cmake --build "$build" -j2 --target gsph_study
 mkdir -p "$out"
-nice "$build/bench/study/gsph_study" preset "$preset" --out "$out" --threads 1
+nice "$build/bench/study/gsph_study" preset "$preset" --out "$out" --threads 1 --jobs "${GSPH_STUDY_JOBS:-2}"
 growth=""
 json=${GSPH_GROWTH_JSON:-docs/stability/confirm.json}
 if [ -f "$json" ]; then growth="--growth $json"; fi

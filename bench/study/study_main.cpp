@@ -1,18 +1,27 @@
 // gsph_study: the speed-against-accuracy study (docs/speed_accuracy.md).
-//   gsph_study preset NAME --out DIR [--threads N] [--scene S] [--check]
-//       runs a preset (tiny | quick | full), appending one CSV row per run to DIR/runs.csv
+//   gsph_study preset NAME --out DIR [--threads N] [--jobs J] [--scene S] [--check]
+//       runs a preset (tiny | quick | full), one CSV row per run to DIR/runs.csv in the preset's
+//       order; --jobs J > 1 runs J runs at once, each in its own `gsph_study run` process (so that
+//       each run's CPU seconds are its own)
 //   gsph_study run --scene S --method M --n N [--kappa K] [--tend T] [--threads N] [--vf V] [--gradient-correction G]
 //                  [--p0 P] [--amplitude A] [--noise X] [--cfl C] [--tip FILE]
 //       one run, its CSV header and row on stdout (--tip: the plate's tip history as CSV)
 //   gsph_study methods      the method labels
+#include <atomic>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <map>
+#include <mutex>
+#include <sstream>
 #include <string>
+#include <thread>
 #include <vector>
+
+#include <sys/wait.h>
 
 #include "gsph/errors.hpp"
 #include "gsph/scenes/scenes.hpp"
@@ -147,6 +156,39 @@ bool checkRow(const RunResult& r, std::string& why) {
   return true;
 }
 
+// One preset run in a child `gsph_study run` process: its CSV row (empty if the child printed
+// none) and whether the child's own check passed.
+struct ChildResult {
+  std::string row;
+  bool ok = false;
+};
+
+std::string fmt(double v) {
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.17g", v);
+  return buf;
+}
+
+ChildResult runInChild(const std::string& self, const RunRequest& r, bool check) {
+  const std::string cmd = "'" + self + "' run --scene " + sceneName(r.scene) + " --method " + r.variant.label +
+                          " --n " + std::to_string(r.resolution) + " --kappa " + fmt(r.kappa) + " --tend " +
+                          fmt(r.tEnd) + " --threads " + std::to_string(r.threads) + " --budget " + fmt(r.cpuBudget) +
+                          (check ? " --check" : "");
+  ChildResult out;
+  FILE* pipe = popen(cmd.c_str(), "r");
+  if (!pipe) return out;
+  std::string text;
+  char buf[4096];
+  for (std::size_t n; (n = std::fread(buf, 1, sizeof buf, pipe)) > 0;) text.append(buf, n);
+  const int status = pclose(pipe);
+  std::istringstream lines(text);
+  std::string header, row;
+  if (std::getline(lines, header) && header == csvHeader() && std::getline(lines, row)) out.row = row;
+  // Exit 0: completed or a measured failure; 1: the run crashed (its row says so); 3: check failed.
+  out.ok = status != -1 && WIFEXITED(status) && (WEXITSTATUS(status) == 0 || (!check && WEXITSTATUS(status) == 1));
+  return out;
+}
+
 int runPreset(const std::string& name, const std::map<std::string, std::string>& f) {
   const Preset p = makePreset(name);
   auto it = f.find("out");
@@ -154,24 +196,11 @@ int runPreset(const std::string& name, const std::map<std::string, std::string>&
   const std::filesystem::path dir = it->second;
   std::filesystem::create_directories(dir);
   const int threads = positiveInt(f, "threads", 1, 256);
+  const int jobs = positiveInt(f, "jobs", 1, 256);
   const std::string onlyScene = f.count("scene") ? f.at("scene") : "";
   if (!onlyScene.empty()) parseSceneKind(onlyScene);
   const bool check = f.count("check") != 0;
-  std::ofstream csv(dir / "runs.csv");
-  csv << csvHeader() << "\n";
-  int bad = 0, count = 0;
-  auto record = [&](const RunResult& r) {
-    csv << csvRow(r) << "\n" << std::flush;
-    ++count;
-    std::cerr << sceneName(r.request.scene) << " " << r.request.variant.label << " kappa=" << r.request.kappa
-              << " res=" << r.request.resolution << " threads=" << r.request.threads << ": " << r.outcome << " cpu "
-              << r.cpuSeconds << " s, steps " << r.steps << "\n";
-    std::string why;
-    if (check && !checkRow(r, why)) {
-      ++bad;
-      std::cerr << "  CHECK FAILED: " << why << "\n";
-    }
-  };
+  std::vector<RunRequest> requests;
   for (const Block& b : p.blocks) {
     if (!onlyScene.empty() && sceneName(b.scene) != onlyScene) continue;
     for (double kappa : b.kappas)
@@ -185,8 +214,52 @@ int runPreset(const std::string& name, const std::map<std::string, std::string>&
           r.tEnd = b.tEndPeriods > 0 ? b.tEndPeriods * thinPlatePeriod() : b.tEnd;
           r.threads = threads;
           r.cpuBudget = b.cpuBudget;
-          record(runOne(r));
+          requests.push_back(r);
         }
+  }
+  std::ofstream csv(dir / "runs.csv");
+  csv << csvHeader() << "\n";
+  int bad = 0;
+  if (jobs == 1) {
+    for (const RunRequest& r : requests) {
+      const RunResult res = runOne(r);
+      csv << csvRow(res) << "\n" << std::flush;
+      std::cerr << sceneName(r.scene) << " " << r.variant.label << " kappa=" << r.kappa << " res=" << r.resolution
+                << " threads=" << r.threads << ": " << res.outcome << " cpu " << res.cpuSeconds << " s, steps "
+                << res.steps << "\n";
+      std::string why;
+      if (check && !checkRow(res, why)) {
+        ++bad;
+        std::cerr << "  CHECK FAILED: " << why << "\n";
+      }
+    }
+  } else {
+    // A pool of `jobs` workers, each running one child at a time; rows are written in the
+    // preset's order as soon as all earlier ones are in.
+    const std::string self = std::filesystem::read_symlink("/proc/self/exe").string();
+    std::vector<ChildResult> results(requests.size());
+    std::vector<bool> done(requests.size(), false);
+    std::atomic<std::size_t> next{0};
+    std::mutex lock;
+    std::size_t written = 0;
+    auto worker = [&] {
+      for (std::size_t k; (k = next++) < requests.size();) {
+        ChildResult c = runInChild(self, requests[k], check);
+        const std::lock_guard<std::mutex> g(lock);
+        results[k] = std::move(c);
+        done[k] = true;
+        const RunRequest& r = requests[k];
+        std::cerr << sceneName(r.scene) << " " << r.variant.label << " kappa=" << r.kappa << " res=" << r.resolution
+                  << (results[k].ok ? ": done\n" : ": FAILED (no row or check failed)\n");
+        for (; written < requests.size() && done[written]; ++written)
+          if (!results[written].row.empty()) csv << results[written].row << "\n" << std::flush;
+      }
+    };
+    std::vector<std::thread> pool;
+    for (int t = 0; t < jobs; ++t) pool.emplace_back(worker);
+    for (auto& t : pool) t.join();
+    for (const ChildResult& c : results)
+      if (!c.ok || c.row.empty()) ++bad;
   }
   if (p.hasScaling && (onlyScene.empty() || sceneName(p.scaling.scene) == onlyScene)) {
     // The largest case's OpenMP scaling, in its own file (its end time differs from the study's).
@@ -200,9 +273,9 @@ int runPreset(const std::string& name, const std::map<std::string, std::string>&
       std::cerr << "threads=" << t << ": cpu " << res.cpuSeconds << " s, wall " << res.wallSeconds << " s\n";
     }
   }
-  std::cerr << "wrote " << (dir / "runs.csv").string() << " (" << count << " runs)\n";
-  if (check && bad) {
-    std::cerr << bad << " run(s) failed the check\n";
+  std::cerr << "wrote " << (dir / "runs.csv").string() << " (" << requests.size() << " runs)\n";
+  if (bad && (check || jobs > 1)) {
+    std::cerr << bad << " run(s) failed" << (check ? " the check" : "") << "\n";
     return 1;
   }
   return 0;
@@ -233,7 +306,14 @@ int runSingle(const std::map<std::string, std::string>& f) {
   r.crackStretch = numberFlag(f, "crack", r.crackStretch);
   const bool tip = f.count("tip") != 0;
   const RunResult res = runOne(r, tip);
-  std::cout << csvHeader() << "\n" << csvRow(res) << "\n";
+  std::cout << csvHeader() << "\n" << csvRow(res) << "\n" << std::flush;
+  if (f.count("check")) {
+    std::string why;
+    if (!checkRow(res, why)) {
+      std::cerr << "  CHECK FAILED: " << why << "\n";
+      return 3;
+    }
+  }
   if (tip) {
     std::ofstream o(f.at("tip"));
     o << "t,tip\n";
@@ -254,11 +334,11 @@ int main(int argc, char** argv) {
     }
     if (cmd == "preset" && argc > 2) return runPreset(argv[2], parseFlags(argc, argv, 3));
     if (cmd == "run") return runSingle(parseFlags(argc, argv, 2));
-    std::cerr << "usage: gsph_study preset tiny|quick|full --out DIR [--threads N] [--scene S] [--check]\n"
+    std::cerr << "usage: gsph_study preset tiny|quick|full --out DIR [--threads N] [--jobs J] [--scene S] [--check]\n"
                  "       gsph_study run --scene wave|plate2d|plate3d --method M [--n N] [--kappa K] [--tend T]\n"
                  "                      [--threads N] [--vf V] [--gradient-correction G] [--p0 P] [--amplitude A]\n"
                  "                      [--noise X] [--cfl C]\n"
-                 "                      [--budget CPU_S] [--crack STRETCH (0: off)] [--tip FILE]\n"
+                 "                      [--budget CPU_S] [--crack STRETCH (0: off)] [--tip FILE] [--check]\n"
                  "       gsph_study methods\n";
     return 2;
   } catch (const std::exception& e) {
