@@ -214,7 +214,8 @@ void listSchemes(v1::ListSchemesResponse* out) {
   toProto({"kappa", defaults.kappa, L::kappaMin, L::kappaMax, "h",
            "kernel truncation radius (scheme.kappa); unset: the scene's default (5 for sound_wave, 3 otherwise)"},
           out->add_numerics());
-  toProto({"cfl", defaults.cfl, L::cflMin, L::cflMax, "", "CFL number C_cfl of the time step (scheme.cfl)"},
+  toProto({"cfl", defaults.cfl, L::cflMin, L::cflMax, "",
+           "CFL number C_cfl of the time step (scheme.cfl); unset: the scene's default (0.5 for plate, 0.3 otherwise)"},
           out->add_numerics());
   toProto({"t_end", 0, L::tEndMin, L::tEndMax, "time", "end time; unset: the scene's default_t_end"},
           out->add_numerics());

@@ -45,7 +45,7 @@ struct RunRequest {
   double vf = 1e-3;
   int gradientCorrection = -1;  // plate: the scene's gradient_correction (-1: the scene default)
   double crackStretch = 1.5;  // plate: bond stretch (in Delta x) declared a crack; 0 = never stop
-  double cfl = 0.3;
+  double cfl = 0.0;  // 0: the scene's default (SceneInfo::defaultCfl)
 };
 
 struct RunResult {

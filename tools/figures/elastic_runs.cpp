@@ -43,7 +43,7 @@ RunSpec specFrom(const Args& a, const std::string& scene) {
   s.interfacePressure = parseInterfacePressure(a.get("interface_pressure", "riemann"));
   s.artificialViscosity = a.num("artificial_viscosity", 0) != 0;
   s.kappa = a.num("kappa", 3.0);
-  s.cfl = a.num("cfl", 0.3);
+  s.cfl = a.num("cfl", 0.0);  // 0: the scene's default
   s.tEnd = a.num("t_end", 1.0);
   s.dimension = static_cast<int>(a.num("dimension", 0));
   s.allowUnstable = true;

@@ -18,7 +18,8 @@ struct RunSpec {
   bool artificialViscosity = false;
   // Kernel truncation in h; 0: the scene's default (SceneInfo::defaultKappa).
   double kappa = 0.0;
-  double cfl = 0.3;              // C_cfl
+  // C_cfl of the time step (§8); 0: the scene's default (SceneInfo::defaultCfl).
+  double cfl = 0.0;
   double tEnd = 1.0;             // end time
   double outputInterval = 0.0;   // 0: only the final state
   bool allowUnstable = false;    // run even if no interpolation is stable for these parameters

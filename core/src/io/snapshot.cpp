@@ -238,7 +238,7 @@ void writeRunAttributes(hid_t file, const Simulation<D>& sim, const RunSpec& spe
   writeAttr<std::int64_t>(run, "artificial_viscosity", spec.artificialViscosity ? 1 : 0);
   writeAttr<std::int64_t>(run, "allow_unstable", spec.allowUnstable ? 1 : 0);
   writeAttr(run, "kappa", sim.setup().kernel.kappa);  // effective (spec 0 = scene default)
-  writeAttr(run, "cfl", spec.cfl);
+  writeAttr(run, "cfl", sim.setup().cfl);  // effective (spec 0 = scene default)
   writeAttr(run, "t_end", spec.tEnd);
   writeStringAttr(run, "t_end.unit", "time");
   writeAttr(run, "output_interval", spec.outputInterval);

@@ -145,6 +145,10 @@ SceneEntry plateScene() {
             {3, 2},
             plateParameters(),
             0.6};
+  // Stoermer-Verlet with the Riemann P* is stable on this plate up to C_cfl between 0.7 and 0.8
+  // (2-D, 6 across H, G = 3: 0.7 runs a period with the period unchanged to 1e-5, 0.8 fails
+  // within 30 steps); 0.5 keeps a margin of 1.4 and every method of the study runs a period at it.
+  e.info.defaultCfl = 0.5;
   e.particleCount = [](const ParameterValues& p, int d) {
     const PlateGeometry g = plateGeometry(p, d, 3.0);
     return static_cast<std::size_t>(g.nClamp + g.nLength) * g.nThick * g.nWidth;

@@ -82,6 +82,7 @@ std::size_t particleCount(const RunSpec& spec) {
 RunSpec withSceneDefaults(const RunSpec& given) {
   RunSpec spec = given;
   if (spec.kappa == 0.0) spec.kappa = findScene(spec.scene).info.defaultKappa;
+  if (spec.cfl == 0.0) spec.cfl = findScene(spec.scene).info.defaultCfl;
   return spec;
 }
 

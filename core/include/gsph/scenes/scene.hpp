@@ -26,6 +26,8 @@ struct SceneInfo {
   // m W(3h) times (1, 6/h, 36/h^2): for grad grad rho that is far above the signal of a 1e-3
   // sound wave, which the quintic interpolation then follows (scene test SoundWaveKappa).
   double defaultKappa = 3.0;
+  // C_cfl used when the spec leaves cfl at 0 (§8).
+  double defaultCfl = 0.3;
 };
 
 struct SceneEntry {
@@ -39,7 +41,8 @@ struct SceneEntry {
 const std::vector<SceneEntry>& sceneTable();
 const SceneEntry& findScene(std::string_view name);  // throws InvalidArgument("scene", ...)
 
-// The spec with the scene's defaults filled in (kappa = 0 -> SceneInfo::defaultKappa).
+// The spec with the scene's defaults filled in (kappa = 0 -> SceneInfo::defaultKappa,
+// cfl = 0 -> SceneInfo::defaultCfl).
 RunSpec withSceneDefaults(const RunSpec& spec);
 // Validates every field of the spec (naming field and range) and builds the setup.
 AnySetup buildSetup(const RunSpec& spec);
