@@ -70,15 +70,11 @@ TEST(PairForces, GodunovAndStandardPairTermsAreAntisymmetric) {
   for (const auto& sc : allSchemes())
     for (int t = 0; t < 20; ++t) {
       auto make = [&] {
-        PairParticle<3> p;
-        p.v = Vec<3>(U(rng), U(rng), U(rng)) * 0.1;
-        p.rho = 1 + 0.1 * U(rng);
-        p.P = eos.pressure(p.rho);
-        p.gradV = Vec<3>(U(rng), U(rng), U(rng)) * 0.1;
-        Mat<3> A = Mat<3>::Random() * 0.1;
-        p.hessV = A + A.transpose();
-        p.logRho = std::log(p.rho);
-        return p;
+        const Vec<3> v = Vec<3>(U(rng), U(rng), U(rng)) * 0.1;
+        const double rho = 1 + 0.1 * U(rng);
+        const Vec<3> gradV = Vec<3>(U(rng), U(rng), U(rng)) * 0.1;
+        const Mat<3> A = Mat<3>::Random() * 0.1;
+        return makePairParticle<3>(v, rho, eos.pressure(rho), gradV, Mat<3>(A + A.transpose()));
       };
       const PairParticle<3> a = make(), b = make();
       const Vec<3> r(0.9 * U(rng), 0.9 * U(rng), 0.9 * U(rng));

@@ -280,7 +280,9 @@ void ForceEvaluator<D>::fillPairCache(const SolidPairs& sp, const ParticleSet<D>
       const double r2 = xij.squaredNorm();
       if (r2 > rc2) continue;  // in the Verlet skin (the same test from both sides)
       SolidPairCache c;
-      c.scalars = i < j ? sp.scalars(i, j, xij) : sp.scalars(j, i, Vec<D>(-xij));
+      // Coincident particles (r = 0) have no pair axis: they get no weight (g = 0), not 0/0.
+      if (r2 == 0.0) c.scalars = {0.0, 0.0};
+      else c.scalars = i < j ? sp.scalars(i, j, xij) : sp.scalars(j, i, Vec<D>(-xij));
       c.kernelFactor = withKernelFactor && r2 <= sp.Wh.cutoff2() ? sp.Wh.gradFactor(r2) : 0.0;
       pairCache_[base + k] = c;
       if (mirror != NeighborList<D>::kNoMirror) pairCache_[mirror] = c;
@@ -333,7 +335,8 @@ ForceStats ForceEvaluator<D>::computeSolidRates(ParticleSet<D>& p) {
       const Vec<D> g = c ? Vec<D>(c->scalars.gradientFactor * xij) : sp.from(i, j, xij).gradientWeight;
       const Vec<D> dv = p.v[j] - p.v[i];
       if (corrected) {
-        const double gamma = r2 > 0 ? -g.dot(xij) / r2 : 0.0;  // coincident particles: no weight
+        // g = gamma r with r = x_j - x_i; for Godunov gamma = -V2 F (as in computeSolidForces).
+        const double gamma = c ? -c->scalars.gradientFactor : (r2 > 0 ? -g.dot(xij) / r2 : 0.0);
         const Basis phi = basis(Vec<D>(-xij), invH);
         M.noalias() += (p.m[j] * gamma) * (phi * phi.transpose());
         Y.noalias() += (p.m[j] * gamma) * (dv * phi.transpose());
@@ -423,8 +426,25 @@ ForceStats ForceEvaluator<D>::computeSolidForces(ParticleSet<D>& p) {
       if (r2 > rc2) continue;  // in the Verlet skin
       ++pairs;
       dmin2 = std::min(dmin2, r2);
-      const SolidPairTerm<D> t = sp.godunov ? godunovSolidPairTerm<D>(pairCache_[base + k].scalars, p.S[i], p.S[j], xij)
-                                            : sp.from(i, j, xij);
+      if (sp.godunov) {
+        const GodunovSolidScalars& s = pairCache_[base + k].scalars;
+        if (!corrected) {
+          acc += p.m[j] * godunovSolidPairTerm<D>(s, p.S[i], p.S[j], xij).acceleration;
+          continue;
+        }
+        // gamma_ij = -V2 F. The S parts of 2 sigma* and sigmaHat_i + sigmaHat_j cancel, so
+        // M'_ij = (P_i + P_j - 2 P*) I exactly.
+        const double gamma = -s.gradientFactor;
+        const Basis phiIJ = basis(Vec<D>(-xij), invH);
+        Basis phiJI = phiIJ;
+        phiJI.template head<D>() = -phiJI.template head<D>();  // phi(x_i - x_j): the linear part flips
+        const Vec<D> uij = gamma * (correctionQ_[i] * phiIJ);
+        const Vec<D> uji = gamma * (correctionQ_[j] * phiJI);
+        acc += p.m[j] * (sigmaHat[i] * uij - sigmaHat[j] * uji +
+                         ((p.P[i] + p.P[j] - 2.0 * s.Pstar) * s.gradientFactor) * xij);
+        continue;
+      }
+      const SolidPairTerm<D> t = sp.from(i, j, xij);
       if (corrected) {
         const double gamma = r2 > 0 ? -t.gradientWeight.dot(xij) / r2 : 0.0;
         const Vec<D> uij = gamma * (correctionQ_[i] * basis(Vec<D>(-xij), invH));

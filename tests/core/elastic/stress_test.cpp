@@ -90,15 +90,12 @@ TEST(ElasticArtificialStress, TensorFormRepelsOnlyAlongTensilePrincipalAxes) {
 template <int D>
 PairParticle<D> randomState(std::mt19937_64& rng, double Pscale) {
   std::uniform_real_distribution<double> u(-1.0, 1.0);
-  PairParticle<D> s;
-  s.v = Vec<D>::NullaryExpr([&] { return u(rng); });
-  s.rho = 1.0 + 0.05 * u(rng);
-  s.P = Pscale * u(rng);
-  s.logRho = std::log(s.rho);  // the Riemann solver works in ln rho
-  s.gradV = Vec<D>::NullaryExpr([&] { return 0.05 * u(rng); });
-  Mat<D> h = Mat<D>::NullaryExpr([&] { return 0.05 * u(rng); });
-  s.hessV = 0.5 * (h + h.transpose());
-  return s;
+  const Vec<D> v = Vec<D>::NullaryExpr([&] { return u(rng); });
+  const double rho = 1.0 + 0.05 * u(rng);
+  const double P = Pscale * u(rng);
+  const Vec<D> gradV = Vec<D>::NullaryExpr([&] { return 0.05 * u(rng); });
+  const Mat<D> h = Mat<D>::NullaryExpr([&] { return 0.05 * u(rng); });
+  return makePairParticle<D>(v, rho, P, gradV, Mat<D>(0.5 * (h + h.transpose())));
 }
 template <int D>
 Mat<D> randomSymmetric(std::mt19937_64& rng) {

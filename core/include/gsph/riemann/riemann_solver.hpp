@@ -63,7 +63,7 @@ inline void shockCurve(double z, double& g, double& dg) {
 // ln rho* only (all the pair force needs: P* = Cs^2 (rho* - rho0)); inline, as it runs for
 // every pair.
 inline double riemannLogDensity(double yL, double uL, double yR, double uR, double Cs, int* iterations = nullptr) {
-  const double du = (uL - uR) / Cs;
+  const double du = (uL - uR) * (1.0 / Cs);  // 1/Cs is hoisted out of the pair loop
   // Two rarefactions are exact when y* <= min(yL, yR). F(y) = g(y-yL) + g(y-yR) - du is convex
   // and increasing with F >= 0 at this guess (g(z) >= z), so Newton decreases monotonically.
   double y = 0.5 * (yL + yR + du);

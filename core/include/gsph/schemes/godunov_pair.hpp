@@ -25,9 +25,10 @@ inline AxisPolynomial linearInterpolant(double Vi, double Vj, double ds) {
 // Cubic Hermite through V, V' at both ends.
 inline AxisPolynomial cubicInterpolant(const AxisState& i, const AxisState& j, double ds) {
   const double dV = i.V - j.V, sV = i.V + j.V, ddV = i.dV - j.dV, sdV = i.dV + j.dV;
-  const double A = -2.0 * dV / (ds * ds * ds) + sdV / (ds * ds);
-  const double B = ddV / (2.0 * ds);
-  const double C = 1.5 * dV / ds - 0.25 * sdV;
+  const double inv = 1.0 / ds, inv2 = inv * inv;  // one division per pair (it runs for every pair)
+  const double A = (-2.0 * dV * inv + sdV) * inv2;
+  const double B = 0.5 * ddV * inv;
+  const double C = 1.5 * dV * inv - 0.25 * sdV;
   const double D = 0.5 * sV - 0.125 * ddV * ds;
   return {D, C, B, A, 0, 0};
 }

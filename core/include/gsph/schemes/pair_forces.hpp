@@ -22,11 +22,13 @@ struct PairParticle {
   Vec<D> gradV;  // grad(1/rho)
   Mat<D> hessV;  // grad grad(1/rho)
   double logRho; // ln rho, for the Riemann solver
+  double V;      // 1 / rho
 };
 
+// The only way pair states are made, so that logRho and V always match rho.
 template <int D>
 PairParticle<D> makePairParticle(const Vec<D>& v, double rho, double P, const Vec<D>& gradV, const Mat<D>& hessV) {
-  return {v, rho, P, gradV, hessV, std::log(rho)};
+  return {v, rho, P, gradV, hessV, std::log(rho), 1.0 / rho};
 }
 
 // P*_ij with left state j and right state i along e_ij (physics.md §4). The Riemann P* is
@@ -57,7 +59,7 @@ template <int D>
 double godunovPairV2(const PairParticle<D>& i, const PairParticle<D>& j, const Vec<D>& e, double ds, double h,
                      const SchemeOptions& o, double pairPressure, Interpolation* used = nullptr) {
   Interpolation interp = resolveInterpolation(o, pairPressure);
-  const double Vi = 1.0 / i.rho, Vj = 1.0 / j.rho;
+  const double Vi = i.V, Vj = j.V;
   double V2;
   if (interp == Interpolation::Linear) {
     V2 = V2Linear(Vi, Vj, ds, h);
@@ -70,7 +72,7 @@ double godunovPairV2(const PairParticle<D>& i, const PairParticle<D>& j, const V
     V2 = V2ij(interp, si, sj, ds, h);
     if (o.interpolation == Interpolation::Auto && o.autoSafeguard) {
       const double rhoBar = 0.5 * (i.rho + j.rho);
-      if (V2 > 10.0 / (rhoBar * rhoBar)) {  // safeguard of §3
+      if (V2 * (rhoBar * rhoBar) > 10.0) {  // safeguard of §3: V2 > 10 / rho_bar^2
         V2 = V2Linear(Vi, Vj, ds, h);
         interp = Interpolation::Linear;
       }
@@ -87,7 +89,7 @@ template <int D>
 GodunovPairDetail godunovPairState(const PairParticle<D>& i, const PairParticle<D>& j, const Vec<D>& xij, double r2,
                                    double h, const SchemeOptions& o, const LinearEos& eos) {
   const double ds = std::sqrt(r2);
-  const Vec<D> e = xij / ds;
+  const Vec<D> e = xij * (1.0 / ds);
   const double Pstar = interfacePressure<D>(o.interfacePressure, i, j, e, eos);
   GodunovPairDetail g{Pstar, 0.0, Interpolation::Linear};
   g.V2 = godunovPairV2<D>(i, j, e, ds, h, o, Pstar, &g.used);
