@@ -229,8 +229,13 @@ def summary(rows, threads, orders, charts, growth_note, out):
             L.append(f"- {r['scene']} {r['method']} resolution {r['resolution']} ({r['particles']} particles, "
                      f"{r['steps']} steps), {r['threads']} thread(s): wall {fnum(r['wall_s']):.3g} s, "
                      f"CPU {fnum(r['cpu_s']):.3g} s")
-        if t1 and t2 and fnum(t2[0]["wall_s"]) > 0:
-            L.append(f"- speed-up (wall, 1 -> 2 threads): {fnum(t1[0]['wall_s']) / fnum(t2[0]['wall_s']):.2f}")
+        # Wall seconds of the time loop: wall_s less the set-up (its CPU seconds; the first run of
+        # the process builds the stability table of auto). Medians over the repeats.
+        loop = lambda r: fnum(r["wall_s"]) - fnum(r["setup_cpu_s"])
+        if t1 and t2 and np.median([loop(r) for r in t2]) > 0:
+            w1, w2 = np.median([loop(r) for r in t1]), np.median([loop(r) for r in t2])
+            L.append(f"- speed-up (median wall of the time loop over {len(t1)} and {len(t2)} runs, 1 -> 2 threads): "
+                     f"{w1:.3g} s / {w2:.3g} s = {w1 / w2:.2f}")
         L.append("")
     p = os.path.join(out, "summary.md")
     with open(p, "w") as f:

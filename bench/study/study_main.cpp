@@ -85,12 +85,15 @@ Preset makePreset(const std::string& name) {
     return p;
   }
   if (name == "full") {
-    p.blocks.push_back({SceneKind::Wave, all, {50, 100, 200, 400, 800, 1600}, {3.0, 4.0, 5.0}, 5.0, 0, 0});
-    p.blocks.push_back({SceneKind::Plate2D, all, {4, 6, 8, 10}, {3.0, 4.0}, 0, 1.1, 0});
-    p.blocks.push_back({SceneKind::Plate3D, all, {3, 4, 5, 6}, {3.0}, 0, 1.1, 0});
+    // About 2 CPU hours (docs/speed_accuracy.md): every method at four resolutions of the 2-D
+    // plate and six of the wave, the 3-D strip at 3 and 4 across H, each plate over 1.1 periods.
+    p.blocks.push_back({SceneKind::Wave, all, {50, 100, 200, 400, 800, 1600}, {3.0, 4.0, 5.0}, 5.0, 0, 900});
+    p.blocks.push_back({SceneKind::Plate2D, all, {4, 6, 8, 10}, {3.0}, 0, 1.1, 900});
+    p.blocks.push_back({SceneKind::Plate2D, {"godunov_auto_riemann"}, {4, 6, 8, 10}, {4.0}, 0, 1.1, 900});
+    p.blocks.push_back({SceneKind::Plate3D, all, {3, 4}, {3.0}, 0, 1.1, 900});
     p.scaling.scene = SceneKind::Plate3D;
     p.scaling.variant = findVariant("godunov_auto_riemann");
-    p.scaling.resolution = 6;
+    p.scaling.resolution = 4;
     p.scaling.tEnd = 0.01;
     p.hasScaling = true;
     return p;
@@ -262,10 +265,11 @@ int runPreset(const std::string& name, const std::map<std::string, std::string>&
       if (!c.ok || c.row.empty()) ++bad;
   }
   if (p.hasScaling && (onlyScene.empty() || sceneName(p.scaling.scene) == onlyScene)) {
-    // The largest case's OpenMP scaling, in its own file (its end time differs from the study's).
+    // The largest case's OpenMP scaling, in its own file (its end time differs from the study's):
+    // 1 and 2 threads alternately, three times each (the summary takes medians).
     std::ofstream tcsv(dir / "threads.csv");
     tcsv << csvHeader() << "\n";
-    for (int t : {1, 2}) {
+    for (int t : {1, 2, 1, 2, 1, 2}) {
       RunRequest r = p.scaling;
       r.threads = t;
       const RunResult res = runOne(r);
