@@ -125,6 +125,25 @@ void forceIsAdjoint(int n) {
       }
 }
 
+// Two particles at the same point (a user's initial conditions can have them) have no pair axis:
+// they get no weight, and every rate and force stays finite, for Godunov with the Riemann P*.
+TEST(GradientCorrection, CoincidentParticlesGiveFiniteRatesAndForces) {
+  const ElasticMaterial mat{1.0, 1.0, 0.3};
+  for (int correction : {0, 1, 2, 3}) {
+    auto s = testing::elasticBlock<2>(6, mat, Interpolation::Auto);
+    s.scheme.interfacePressure = InterfacePressure::Riemann;
+    ParticleSet<2> p = s.particles;
+    p.x[7] = p.x[8];
+    for (std::size_t i = 0; i < p.size(); ++i) p.v[i] = Vec<2>(1e-3 * double(i % 3), -1e-3 * double(i % 2));
+    ForceEvaluator<2> fe(s.box, s.kernel, s.eos, s.scheme, mat.shearModulus(), correction);
+    fe.evaluate(p);
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      EXPECT_TRUE(p.a[i].allFinite()) << "correction " << correction << " particle " << i;
+      EXPECT_TRUE(p.gradVel[i].allFinite()) << "correction " << correction << " particle " << i;
+    }
+  }
+}
+
 TEST(GradientCorrection, ForceIsTheAdjointOfTheGradient2D) { forceIsAdjoint<2>(8); }
 TEST(GradientCorrection, ForceIsTheAdjointOfTheGradient3D) { forceIsAdjoint<3>(5); }
 
