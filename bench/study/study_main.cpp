@@ -172,6 +172,8 @@ std::string fmt(double v) {
   return buf;
 }
 
+// The child gets the fields a preset sets (scene, method, resolution, kappa, end time, threads,
+// budget); the others keep RunRequest's defaults on both sides (tests/bench: same rows).
 ChildResult runInChild(const std::string& self, const RunRequest& r, bool check) {
   const std::string cmd = "'" + self + "' run --scene " + sceneName(r.scene) + " --method " + r.variant.label +
                           " --n " + std::to_string(r.resolution) + " --kappa " + fmt(r.kappa) + " --tend " +

@@ -243,11 +243,12 @@ struct ForceEvaluator<D>::SolidPairs {
   GodunovSolidScalars scalars(std::size_t a, std::size_t b, const Vec<D>& r) const {
     return godunovSolidScalars<D>(s[a], s[b], r, W2, fe.kernel_.h, fe.scheme_, fe.eos_);
   }
+  // Standard SPH pair term (Godunov pairs go through scalars() and the pair cache).
   SolidPairTerm<D> pair(std::size_t a, std::size_t b, const Vec<D>& r) const {
-    if (godunov) return godunovSolidPair<D>(s[a], p.S[a], s[b], p.S[b], r, W2, fe.kernel_.h, fe.scheme_, fe.eos_);
     return standardSolidPair<D>(s[a], p.S[a], R[a], s[b], p.S[b], R[b], r, Wh, fe.scheme_, fe.eos_);
   }
-  // Pair term seen from i (x_ij = x_i - x_j), lower index first so that f_ij = -f_ji bit for bit.
+  // Standard pair term seen from i (x_ij = x_i - x_j), lower index first so that f_ij = -f_ji
+  // bit for bit.
   SolidPairTerm<D> from(std::size_t i, std::uint32_t j, const Vec<D>& xij) const {
     if (i < j) return pair(i, j, xij);
     SolidPairTerm<D> t = pair(j, i, Vec<D>(-xij));
