@@ -4,7 +4,9 @@
 # builds gsph_study in BUILD_DIR (default build-study), runs the preset under nice with
 # GSPH_STUDY_JOBS runs at once (default 2, one per core; each run single-threaded in its own
 # process), and writes OUT_DIR/runs.csv, threads.csv, the PNG charts and summary.md
-# (default OUT_DIR: bench/study/results/PRESET). The measured-versus-predicted growth-rate chart
+# (default OUT_DIR: bench/study/results/PRESET). GSPH_STUDY_RESUME=1 keeps the rows of an
+# earlier OUT_DIR/runs.csv and runs only the missing ones (and the thread scaling only if
+# OUT_DIR/threads.csv is missing). The measured-versus-predicted growth-rate chart
 # is drawn from the JSON of `gsph-stability confirm`: GSPH_GROWTH_JSON, by default
 # docs/stability/confirm.json.
 set -eu
@@ -18,7 +20,8 @@ if [ ! -f "$build/CMakeCache.txt" ]; then
 fi
 cmake --build "$build" -j2 --target gsph_study
 mkdir -p "$out"
-nice "$build/bench/study/gsph_study" preset "$preset" --out "$out" --threads 1 --jobs "${GSPH_STUDY_JOBS:-2}"
+nice "$build/bench/study/gsph_study" preset "$preset" --out "$out" --threads 1 --jobs "${GSPH_STUDY_JOBS:-2}" \
+  ${GSPH_STUDY_RESUME:+--resume}
 growth=""
 json=${GSPH_GROWTH_JSON:-docs/stability/confirm.json}
 if [ -f "$json" ]; then growth="--growth $json"; fi

@@ -1,8 +1,10 @@
 // gsph_study: the speed-against-accuracy study (docs/speed_accuracy.md).
-//   gsph_study preset NAME --out DIR [--threads N] [--jobs J] [--scene S] [--check]
+//   gsph_study preset NAME --out DIR [--threads N] [--jobs J] [--scene S] [--resume] [--check]
 //       runs a preset (tiny | quick | full), one CSV row per run to DIR/runs.csv in the preset's
 //       order; --jobs J > 1 runs J runs at once, each in its own `gsph_study run` process (so that
-//       each run's CPU seconds are its own)
+//       each run's CPU seconds are its own); --resume keeps the rows of DIR/runs.csv that match a
+//       run of the preset (scene, method, kappa, resolution, threads, end time) and runs only the
+//       others, so an interrupted or extended preset loses nothing already measured
 //   gsph_study run --scene S --method M --n N [--kappa K] [--tend T] [--threads N] [--vf V] [--gradient-correction G]
 //                  [--p0 P] [--amplitude A] [--noise X] [--cfl C] [--tip FILE]
 //       one run, its CSV header and row on stdout (--tip: the plate's tip history as CSV)
@@ -85,12 +87,13 @@ Preset makePreset(const std::string& name) {
     return p;
   }
   if (name == "full") {
-    // About 2 CPU hours (docs/speed_accuracy.md): every method at four resolutions of the 2-D
-    // plate and six of the wave, the 3-D strip at 3 and 4 across H, each plate over 1.1 periods.
+    // About 4 CPU hours (docs/speed_accuracy.md): every method at six resolutions of the wave
+    // (kappa 3, 4, 5), four of the 2-D plate (kappa 3 and 4) and four of the 3-D strip (kappa 3:
+    // at kappa 4 a 3-D run costs 2.4 times as much, and the strip's periods equal the 2-D
+    // plate's at the same n), each plate over 1.1 thin-plate periods.
     p.blocks.push_back({SceneKind::Wave, all, {50, 100, 200, 400, 800, 1600}, {3.0, 4.0, 5.0}, 5.0, 0, 900});
-    p.blocks.push_back({SceneKind::Plate2D, all, {4, 6, 8, 10}, {3.0}, 0, 1.1, 900});
-    p.blocks.push_back({SceneKind::Plate2D, {"godunov_auto_riemann"}, {4, 6, 8, 10}, {4.0}, 0, 1.1, 900});
-    p.blocks.push_back({SceneKind::Plate3D, all, {3, 4}, {3.0}, 0, 1.1, 900});
+    p.blocks.push_back({SceneKind::Plate2D, all, {4, 6, 8, 10}, {3.0, 4.0}, 0, 1.1, 900});
+    p.blocks.push_back({SceneKind::Plate3D, all, {2, 3, 4, 5}, {3.0}, 0, 1.1, 1500});
     p.scaling.scene = SceneKind::Plate3D;
     p.scaling.variant = findVariant("godunov_auto_riemann");
     p.scaling.resolution = 4;
@@ -109,10 +112,10 @@ double thinPlatePeriod() {
 std::map<std::string, std::string> parseFlags(int argc, char** argv, int first) {
   std::map<std::string, std::string> f;
   for (int i = first; i < argc; ++i) {
-    std::string a = argv[i];
-    if (a.rfind("--", 0) != 0) throw InvalidArgument("arguments", "expected --flag, got '" + a + "'");
-    a = a.substr(2);
-    if (a == "check") {
+    const std::string arg = argv[i];
+    if (arg.rfind("--", 0) != 0) throw InvalidArgument("arguments", "expected --flag, got '" + arg + "'");
+    const std::string a = arg.substr(2);
+    if (a == "check" || a == "resume") {
       f[a] = "1";
       continue;
     }
@@ -194,6 +197,39 @@ ChildResult runInChild(const std::string& self, const RunRequest& r, bool check)
   return out;
 }
 
+// Rows of an earlier runs.csv by run, for --resume: the key is the CSV's scene, method, kappa,
+// resolution, threads and t_end columns (numbers compared to 1e-7 relative, the CSV's precision).
+struct PreviousRow {
+  std::string scene, method, line;
+  double kappa = 0, tEnd = 0;
+  int resolution = 0, threads = 0;
+};
+
+std::vector<PreviousRow> readPreviousRows(const std::filesystem::path& csvPath) {
+  std::vector<PreviousRow> rows;
+  std::ifstream in(csvPath);
+  std::string line;
+  if (!std::getline(in, line) || line != csvHeader()) return rows;  // none, or another layout
+  while (std::getline(in, line)) {
+    std::vector<std::string> c;
+    std::stringstream ss(line);
+    for (std::string cell; std::getline(ss, cell, ',');) c.push_back(cell);
+    if (c.size() < 8) continue;
+    try {
+      rows.push_back({c[0], c[1], line, std::stod(c[2]), std::stod(c[7]), std::stoi(c[3]), std::stoi(c[6])});
+    } catch (const std::exception&) {
+      // a damaged line (an interrupted write) is run again
+    }
+  }
+  return rows;
+}
+
+bool sameRun(const PreviousRow& row, const RunRequest& r) {
+  auto close = [](double a, double b) { return std::abs(a - b) <= 1e-7 * std::max(std::abs(a), std::abs(b)); };
+  return row.scene == sceneName(r.scene) && row.method == r.variant.label && row.resolution == r.resolution &&
+         row.threads == r.threads && close(row.kappa, r.kappa) && close(row.tEnd, r.tEnd);
+}
+
 int runPreset(const std::string& name, const std::map<std::string, std::string>& f) {
   const Preset p = makePreset(name);
   auto it = f.find("out");
@@ -222,11 +258,31 @@ int runPreset(const std::string& name, const std::map<std::string, std::string>&
           requests.push_back(r);
         }
   }
+  // --resume: rows measured before, by request (empty: to run).
+  std::vector<std::string> kept(requests.size());
+  if (f.count("resume")) {
+    const std::vector<PreviousRow> previous = readPreviousRows(dir / "runs.csv");
+    std::size_t reused = 0;
+    for (std::size_t k = 0; k < requests.size(); ++k)
+      for (const PreviousRow& row : previous)
+        if (sameRun(row, requests[k])) {
+          kept[k] = row.line;
+          ++reused;
+          break;
+        }
+    std::cerr << "resume: " << reused << " of " << requests.size() << " runs kept from " << (dir / "runs.csv").string()
+              << "\n";
+  }
   std::ofstream csv(dir / "runs.csv");
   csv << csvHeader() << "\n";
   int bad = 0;
   if (jobs == 1) {
-    for (const RunRequest& r : requests) {
+    for (std::size_t k = 0; k < requests.size(); ++k) {
+      const RunRequest& r = requests[k];
+      if (!kept[k].empty()) {
+        csv << kept[k] << "\n" << std::flush;
+        continue;
+      }
       const RunResult res = runOne(r);
       csv << csvRow(res) << "\n" << std::flush;
       std::cerr << sceneName(r.scene) << " " << r.variant.label << " kappa=" << r.kappa << " res=" << r.resolution
@@ -244,11 +300,14 @@ int runPreset(const std::string& name, const std::map<std::string, std::string>&
     const std::string self = std::filesystem::read_symlink("/proc/self/exe").string();
     std::vector<ChildResult> results(requests.size());
     std::vector<bool> done(requests.size(), false);
+    for (std::size_t k = 0; k < requests.size(); ++k)
+      if (!kept[k].empty()) results[k] = {kept[k], true}, done[k] = true;
     std::atomic<std::size_t> next{0};
     std::mutex lock;
     std::size_t written = 0;
     auto worker = [&] {
       for (std::size_t k; (k = next++) < requests.size();) {
+        if (!kept[k].empty()) continue;
         ChildResult c = runInChild(self, requests[k], check);
         const std::lock_guard<std::mutex> g(lock);
         results[k] = std::move(c);
@@ -263,10 +322,13 @@ int runPreset(const std::string& name, const std::map<std::string, std::string>&
     std::vector<std::thread> pool;
     for (int t = 0; t < jobs; ++t) pool.emplace_back(worker);
     for (auto& t : pool) t.join();
+    for (; written < requests.size(); ++written)  // rows kept by --resume after the last run
+      if (!results[written].row.empty()) csv << results[written].row << "\n";
     for (const ChildResult& c : results)
       if (!c.ok || c.row.empty()) ++bad;
   }
-  if (p.hasScaling && (onlyScene.empty() || sceneName(p.scaling.scene) == onlyScene)) {
+  const bool scalingDone = f.count("resume") && std::filesystem::exists(dir / "threads.csv");
+  if (p.hasScaling && !scalingDone && (onlyScene.empty() || sceneName(p.scaling.scene) == onlyScene)) {
     // The largest case's OpenMP scaling, in its own file (its end time differs from the study's):
     // 1 and 2 threads alternately, three times each (the summary takes medians).
     std::ofstream tcsv(dir / "threads.csv");
@@ -340,7 +402,7 @@ int main(int argc, char** argv) {
     }
     if (cmd == "preset" && argc > 2) return runPreset(argv[2], parseFlags(argc, argv, 3));
     if (cmd == "run") return runSingle(parseFlags(argc, argv, 2));
-    std::cerr << "usage: gsph_study preset tiny|quick|full --out DIR [--threads N] [--jobs J] [--scene S] [--check]\n"
+    std::cerr << "usage: gsph_study preset tiny|quick|full --out DIR [--threads N] [--jobs J] [--scene S] [--resume] [--check]\n"
                  "       gsph_study run --scene wave|plate2d|plate3d --method M [--n N] [--kappa K] [--tend T]\n"
                  "                      [--threads N] [--vf V] [--gradient-correction G] [--p0 P] [--amplitude A]\n"
                  "                      [--noise X] [--cfl C]\n"

@@ -21,4 +21,9 @@ if(GSPH_SYSTEM_PYTHON)
                    ${CMAKE_CURRENT_BINARY_DIR}/study_tiny/runs.csv ${CMAKE_CURRENT_BINARY_DIR}/study_tiny_jobs/runs.csv)
   set_tests_properties(gsph_study.tiny_jobs_same_rows PROPERTIES LABELS integration
                        FIXTURES_REQUIRED "study_tiny;study_tiny_jobs" TIMEOUT 60)
+  # --resume keeps measured rows and runs the rest.
+  add_test(NAME gsph_study.tiny_resume
+           COMMAND ${GSPH_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/resume_check.py $<TARGET_FILE:gsph_study> tiny
+                   ${CMAKE_CURRENT_BINARY_DIR}/study_tiny/runs.csv ${CMAKE_CURRENT_BINARY_DIR}/study_tiny_resume --jobs 2)
+  set_tests_properties(gsph_study.tiny_resume PROPERTIES LABELS integration FIXTURES_REQUIRED study_tiny TIMEOUT 120)
 endif()
