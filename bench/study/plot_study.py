@@ -79,9 +79,34 @@ def styles(keys):
     return out
 
 
+def signed_error(row):
+    """Plate: T / T_thin - 1 (its sign says stiffer or softer); wave: the L2 error (positive)."""
+    if row["scene"] == "wave":
+        return accuracy(row)
+    return fnum(row["period"]) / fnum(row["period_analytic"]) - 1.0
+
+
+def asymptotic(rows):
+    """The completed runs from the finest towards coarser ones while the error keeps its sign
+    and grows: a plate two particles thick is stiffer than thin-plate theory and the resolved
+    ones softer, and a wave at its error floor does not converge; such runs lie outside the
+    asymptotic range and would spoil the fitted order."""
+    ok = sorted((r for r in rows if good(r)), key=lambda r: fnum(r["dx"]))
+    if not ok:
+        return ok
+    sign = signed_error(ok[0]) > 0
+    kept = [ok[0]]
+    for r in ok[1:]:
+        if (signed_error(r) > 0) != sign or not accuracy(r) > accuracy(kept[-1]):
+            break
+        kept.append(r)
+    return kept
+
+
 def fit_order(rows):
-    """Least-squares slope of log(error) against log(dx) over the completed runs (>= 3 points)."""
-    pts = sorted((fnum(r["dx"]), accuracy(r)) for r in rows if good(r))
+    """Least-squares slope of log(error) against log(dx) over the completed runs of the
+    asymptotic range (>= 3 points)."""
+    pts = sorted((fnum(r["dx"]), accuracy(r)) for r in asymptotic(rows))
     if len(pts) < 3:
         return None
     x = np.log([p[0] for p in pts])
@@ -138,7 +163,7 @@ def chart_resolution(scene, rows, out):
     ax.set_xlabel("particle spacing Delta x")
     ax.set_ylabel(ACCURACY[scene][1])
     ax.set_title(TITLES[scene] + ": accuracy against resolution (completed runs)\n"
-                 "order: least-squares slope of log error against log Delta x")
+                 "order: least-squares slope of log error against log Delta x from the finest run while the error keeps its sign and grows")
     ax.grid(True, which="both", alpha=0.3)
     ax.legend(fontsize=6, ncol=1, loc="center left", bbox_to_anchor=(1.01, 0.5))
     fig.tight_layout()
@@ -187,14 +212,26 @@ def summary(rows, threads, orders, charts, growth_note, out):
         if not rs:
             continue
         L += [f"## {TITLES[scene]}", ""]
-        L.append("Fastest completed run reaching each accuracy:")
+        L.append("Fastest completed run reaching each accuracy (and, where that run lies outside the "
+                 "asymptotic range of its method, the fastest inside it):")
         L.append("")
+        inside = {id(r) for k in {series_key(r) for r in rs}
+                  for r in asymptotic([x for x in rs if series_key(x) == k])}
+
+        def describe(b):
+            return (f"{b['method']} (kappa {fnum(b['kappa']):g}, resolution {b['resolution']}), "
+                    f"{fnum(b['cpu_s']):.3g} CPU s, error {accuracy(b):.3g}")
+
         for th in THRESHOLDS[scene]:
             ok = [r for r in rs if good(r) and accuracy(r) <= th]
             if ok:
                 b = min(ok, key=lambda r: fnum(r["cpu_s"]))
-                L.append(f"- error <= {th:g}: {b['method']} (kappa {fnum(b['kappa']):g}, resolution {b['resolution']}), "
-                         f"{fnum(b['cpu_s']):.3g} CPU s, error {accuracy(b):.3g}")
+                line = f"- error <= {th:g}: {describe(b)}"
+                if id(b) not in inside:
+                    ok_in = [r for r in ok if id(r) in inside]
+                    line += " (outside the asymptotic range); inside it: " + (
+                        describe(min(ok_in, key=lambda r: fnum(r["cpu_s"]))) if ok_in else "none")
+                L.append(line)
             else:
                 L.append(f"- error <= {th:g}: no completed run reached it")
         L.append("")
@@ -208,7 +245,7 @@ def summary(rows, threads, orders, charts, growth_note, out):
             L.append("")
         ords = [(k, p) for (s, k), p in orders.items() if s == scene and p is not None]
         if ords:
-            L.append("Fitted convergence order (slope of log error against log Delta x): " +
+            L.append("Fitted convergence order (slope of log error against log Delta x, over the asymptotic range: from the finest run towards coarser ones while the error keeps its sign and grows; at least 3 runs): " +
                      "; ".join(f"{label(k)} {p:.2f}" for k, p in sorted(ords)))
             L.append("")
         L.append("| method | kappa | res | particles | steps | pair evals | CPU s | wall s | outcome | fail t | accuracy |"

@@ -94,9 +94,9 @@ Preset makePreset(const std::string& name) {
     p.blocks.push_back({SceneKind::Wave, all, {50, 100, 200, 400, 800, 1600}, {3.0, 4.0, 5.0}, 5.0, 0, 900});
     p.blocks.push_back({SceneKind::Plate2D, all, {4, 6, 8, 10}, {3.0, 4.0}, 0, 1.1, 900});
     p.blocks.push_back({SceneKind::Plate3D, all, {2, 3, 4, 5}, {3.0}, 0, 1.1, 1500});
-    p.scaling.scene = SceneKind::Plate3D;
+    p.scaling.scene = SceneKind::Plate3D;  // the largest case of the preset
     p.scaling.variant = findVariant("godunov_auto_riemann");
-    p.scaling.resolution = 4;
+    p.scaling.resolution = 5;
     p.scaling.tEnd = 0.01;
     p.hasScaling = true;
     return p;
