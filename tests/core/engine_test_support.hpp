@@ -1,9 +1,11 @@
-// Shared helpers of the engine tests: every scheme the engine offers, and lattice setups.
+// Shared helpers of the engine tests: every scheme the engine offers, lattice and sound-wave setups.
 #pragma once
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "gsph/engine.hpp"
+#include "gsph/scenes/scenes.hpp"
 
 namespace gsph::testing {
 
@@ -40,6 +42,23 @@ inline RunSpec latticeSpec(int dimension, const SchemeCase& s, double p0, double
   spec.kappa = 3.0;
   spec.allowUnstable = true;
   return spec;
+}
+
+// A Godunov SPH run of the 1-D sound_wave scene, and the scene's parameters as it resolves them.
+inline RunSpec soundWaveSpec(ParameterValues sceneParameters, Interpolation interpolation, InterfacePressure pstar,
+                             double kappa) {
+  RunSpec spec;
+  spec.scene = "sound_wave";
+  spec.sceneParameters = std::move(sceneParameters);
+  spec.method = Method::GodunovSPH;
+  spec.interpolation = interpolation;
+  spec.interfacePressure = pstar;
+  spec.kappa = kappa;
+  return spec;
+}
+
+inline ParameterValues soundWaveParameters(const RunSpec& spec) {
+  return resolveParameters(findScene("sound_wave").info.parameters, spec.sceneParameters, "scene_parameters");
 }
 
 // Smallest lattice (particles per axis) whose periodic box holds twice the Godunov cut-off.

@@ -11,6 +11,7 @@
 
 #include <Eigen/Dense>
 
+#include "engine_test_support.hpp"
 #include "gsph/analysis/dispersion.hpp"
 #include "gsph/diagnostics/scene_diagnostics.hpp"
 #include "gsph/engine.hpp"
@@ -28,15 +29,10 @@ constexpr double kKappa = 5.0;
 // rides along and modulates the phase by eps sin(2kct + phi); the fit carries those two terms:
 // phase = a + k c t + b1 sin(2kt) + b2 cos(2kt) (Cs = 1), least squares.
 double simulatedPhaseSpeed(double p0, double eta) {
-  RunSpec spec;
-  spec.scene = "sound_wave";
-  spec.sceneParameters = {{"n", kParticles}, {"p0", p0}, {"eta", eta}, {"amplitude", 1e-4}, {"noise", 0}};
-  spec.method = Method::GodunovSPH;
-  spec.interpolation = Interpolation::Quintic;
-  spec.interfacePressure = InterfacePressure::Mean;
-  spec.kappa = kKappa;
-  const ParameterValues params =
-      resolveParameters(findScene("sound_wave").info.parameters, spec.sceneParameters, "scene_parameters");
+  const RunSpec spec =
+      testing::soundWaveSpec({{"n", kParticles}, {"p0", p0}, {"eta", eta}, {"amplitude", 1e-4}, {"noise", 0}},
+                             Interpolation::Quintic, InterfacePressure::Mean, kKappa);
+  const ParameterValues params = testing::soundWaveParameters(spec);
   SimulationSetup<1> setup = std::get<SimulationSetup<1>>(buildSetup(spec));
   const double rhoBar = latticeDensity(1, setup.dx, setup.particles.m[0], setup.kernel.h, setup.kernel.kappa);
   Simulation<1> sim(std::move(setup));

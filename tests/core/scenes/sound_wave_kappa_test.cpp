@@ -6,6 +6,7 @@
 
 #include <cmath>
 
+#include "engine_test_support.hpp"
 #include "gsph/engine.hpp"
 #include "gsph/scenes/scenes.hpp"
 
@@ -14,15 +15,9 @@ namespace {
 
 // L2 error of rho/rho_mean - 1 against the linear solution, in units of the amplitude.
 double waveError(double kappa, double tEnd) {
-  RunSpec spec;
-  spec.scene = "sound_wave";
-  spec.sceneParameters = {{"n", 100}, {"p0", -0.5}, {"amplitude", 1e-3}};
-  spec.method = Method::GodunovSPH;
-  spec.interpolation = Interpolation::Auto;
-  spec.interfacePressure = InterfacePressure::Riemann;
-  spec.kappa = kappa;
-  const ParameterValues params =
-      resolveParameters(findScene("sound_wave").info.parameters, spec.sceneParameters, "scene_parameters");
+  const RunSpec spec = testing::soundWaveSpec({{"n", 100}, {"p0", -0.5}, {"amplitude", 1e-3}}, Interpolation::Auto,
+                                              InterfacePressure::Riemann, kappa);
+  const ParameterValues params = testing::soundWaveParameters(spec);
   Simulation<1> sim(std::get<SimulationSetup<1>>(buildSetup(spec)));
   while (sim.time() < tEnd - 1e-12) sim.advance(tEnd - sim.time());
   const auto& p = sim.particles();
