@@ -47,7 +47,7 @@ struct SimulationSetup {
   // Elastic solids (physics.md §5): the material (its shear modulus enters Hooke's law); set
   // exactly when particles.S is non-empty. Restart also needs the last rates of S and rhoEvolved.
   std::optional<ElasticMaterial> material;
-  int velocityGradientCorrection = 0;  // ForceEvaluator's gradientCorrection (solids): 0, 1, 2
+  int velocityGradientCorrection = 0;  // ForceEvaluator's gradientCorrection (solids): 0-4
   std::vector<Mat<D>> restartStressRate;
   std::vector<double> restartDensityRate;
 };

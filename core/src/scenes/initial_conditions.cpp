@@ -6,7 +6,8 @@
 //                   ids [N] (unique), fixed [N] (0 or 1), stress_deviatoric [N, D, D] (symmetric;
 //                   makes the run an elastic solid), density [N] (initial continuity density)
 //   attributes      h, cs, rho0_eos (required); dx, box_lower [D], box_length [D], box_periodic [D],
-//   (root or /run)  continuity_density (0 / 1), gradient_correction (0-3; solids, default 3),
+//   (root or /run)  continuity_density (0 / 1), gradient_correction (0-4; solids, default 4),
+//                   shear_damping (0-10; solids, default 5),
 //                   youngs_modulus, poisson_ratio (required with stress)
 #include <hdf5.h>
 
@@ -230,11 +231,19 @@ SimulationSetup<D> buildFromFile(const RunSpec& spec, const InputFile& f) {
     }
   }
   // Free-surface velocity gradient of solids (docs/elastic.md), as the plate's parameter.
-  const double correction = f.scalarOr("gradient_correction", p.S.empty() ? 0.0 : 3.0);
-  if (!(correction == 0 || correction == 1 || correction == 2 || correction == 3))
-    fail("attribute 'gradient_correction' must be 0, 1, 2 or 3");
+  const double correction = f.scalarOr("gradient_correction", p.S.empty() ? 0.0 : 4.0);
+  if (!(correction == 0 || correction == 1 || correction == 2 || correction == 3 || correction == 4))
+    fail("attribute 'gradient_correction' must be 0, 1, 2, 3 or 4");
   s.velocityGradientCorrection = static_cast<int>(correction);
   s.scheme = schemeFromSpec<D>(spec, s.dx);
+  // Grid-scale shear damping of solids (docs/elastic.md), as the plate's parameter and limit.
+  const double damping = f.scalarOr("shear_damping", p.S.empty() ? 0.0 : 5.0);
+  if (!(damping >= 0 && damping <= 10)) fail("attribute 'shear_damping' must be in [0, 10]");
+  if (s.material && damping * spec.cfl * s.material->shearSpeed() / s.material->longitudinalSpeed() > 2.2)
+    fail("attribute 'shear_damping': shear_damping cfl c_T / c_L must be at most 2.2 (explicit limit)");
+  if (damping > 0 && correction == 0)
+    fail("attribute 'shear_damping' must be 0 with gradient_correction = 0 (it needs a surface-corrected gradient)");
+  s.scheme.shearDamping = damping;
   s.cfl = spec.cfl;
   return s;
 }

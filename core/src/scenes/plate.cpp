@@ -29,10 +29,14 @@ const std::vector<ParameterInfo>& plateParameters() {
       {"width", 0.0, 0.0, 1e6, "m",
        "3-D only. Width along y; 0: the narrowest periodic strip the cut-off allows (free_sides = 0) or L (free_sides = 1)"},
       {"continuity_density", 1, 0, 1, "", "1: rho by the continuity equation from rho0 (§5), 0: by summation", true},
-      {"gradient_correction", 3, 0, 3, "",
+      {"gradient_correction", 4, 0, 4, "",
        "velocity gradient at free surfaces: 0 plain SPH sum (§5), 1 exact for linear fields, 2 exact for "
-       "quadratic fields (bending), 3 = 2 where P > 0 and 1 where P <= 0; the force is its adjoint",
+       "quadratic fields, 3 = 2 where P > 0 and 1 where P <= 0, 4 exact for bilinear fields (linear plus "
+       "the products x_a x_b, a != b; bending); the force is its adjoint",
        true},
+      {"shear_damping", 5.0, 0.0, 10.0, "",
+       "Godunov SPH: factor alpha_s of the grid-scale shear damping (1 = the acoustic shear impedance, 0 off); "
+       "explicit steps need alpha_s C_cfl c_T / c_L <= 2.2; must be 0 with gradient_correction = 0"},
       {"artificial_stress_eps", 0.3, 0.0, 10.0, "", "epsilon of the tensor artificial stress (method artificial_stress)"},
   };
   return p;
@@ -123,7 +127,24 @@ SimulationSetup<D> buildPlate(const RunSpec& spec, const ParameterValues& p) {
       }
   s.scheme = schemeFromSpec<D>(spec, dx);
   s.scheme.artificialStressEpsilon = p.at("artificial_stress_eps");
+  s.scheme.shearDamping = p.at("shear_damping");
+  // The damping is integrated explicitly: on the 2-D plate (n = 6, V_f = 0.05) alpha_s C_cfl c_T / c_L
+  // = 2.07 ran and 2.48 blew up within 3 ms; refuse what is beyond 2.2.
+  const double dampingNumber = s.scheme.shearDamping * spec.cfl * mat.shearSpeed() / mat.longitudinalSpeed();
+  if (dampingNumber > 2.2)
+    throw InvalidArgument("scene_parameters.shear_damping",
+                          "alpha_s C_cfl c_T / c_L = " + std::to_string(dampingNumber) +
+                              " exceeds 2.2 (the explicit limit); allowed shear_damping <= " +
+                              std::to_string(2.2 * mat.longitudinalSpeed() / (spec.cfl * mat.shearSpeed())) +
+                              " at cfl " + std::to_string(spec.cfl));
   s.velocityGradientCorrection = static_cast<int>(p.at("gradient_correction"));
+  // The damping removes the pair's velocity jump beyond the gradient's field; the plain sum gets
+  // that field wrong at the surfaces (bending), so there it damps the oscillation itself (the
+  // coarse plate of plate_test.cpp never crosses zero at alpha_s = 5).
+  if (s.scheme.shearDamping > 0 && s.velocityGradientCorrection == 0)
+    throw InvalidArgument("scene_parameters.shear_damping",
+                          "must be 0 with gradient_correction = 0 (the damping needs a surface-corrected "
+                          "gradient, gradient_correction 1-4)");
   s.dx = dx;
   s.cfl = spec.cfl;
   return s;

@@ -307,7 +307,10 @@ void ForceEvaluator<D>::fillPairCache(const SolidPairs& sp, const ParticleSet<D>
 // Order 3 is sign-aware, like the interpolation (§3): order 2 where P_i > 0, order 1 where
 // P_i <= 0. Under tension the quadratic weights bring the tensile instability back (2-D plate,
 // 10 particles across H, V_f = 0.05: particles pair in the stretched layers near the root from
-// t = 0.026, with linear, cubic or auto alike); order 1 there stays intact.
+// t = 0.026, with linear, cubic or auto alike); order 1 there stays intact. Order 4 (bilinear,
+// the default of solids) keeps of the quadratic terms only the mixed products r_a r_b, a != b:
+// bending, v_x = -z theta(x), is such a field, so it is exact where order 1 is not, and the plate
+// stays intact under tension (docs/elastic.md).
 template <int D>
 ForceStats ForceEvaluator<D>::computeSolidRates(ParticleSet<D>& p) {
   const SolidPairs sp(*this, p);
@@ -355,7 +358,20 @@ ForceStats ForceEvaluator<D>::computeSolidRates(ParticleSet<D>& p) {
       Eigen::Matrix<double, D, K> Q = Eigen::Matrix<double, D, K>::Zero();
       Q.template leftCols<D>() = Mat<D>::Identity() * h;  // plain weights: u = gamma r = g
       bool done = false;
-      if (gradientCorrection_ == 2 || (gradientCorrection_ == 3 && p.P[i] > 0.0)) {
+      // Order 4 (bilinear): the diagonal quadratic moments are decoupled, so that the basis is
+      // [r, r_a r_b (a < b)] and the fit is exact for v = v0 + B r + sum_{a<b} c_ab r_a r_b.
+      const bool bilinear = gradientCorrection_ == 4;
+      if (gradientCorrection_ == 2 || (gradientCorrection_ == 3 && p.P[i] > 0.0) || bilinear) {
+        if (bilinear) {
+          int q = D;
+          for (int a = 0; a < D; ++a)
+            for (int b = a; b < D; ++b, ++q)
+              if (a == b) {
+                M.row(q).setZero();
+                M.col(q).setZero();
+                M(q, q) = 1.0;
+              }
+        }
         const Eigen::FullPivLU<Eigen::Matrix<double, K, K>> lu(M);
         // The quadratic fit needs three layers of neighbours along every axis: the estimated
         // reciprocal condition number of the (h-scaled) moments is 5e-3 to 9e-3 in plates of 3 or
@@ -412,6 +428,7 @@ ForceStats ForceEvaluator<D>::computeSolidForces(ParticleSet<D>& p) {
       if (!sp.godunov) sigmaHat[i] /= p.rho[i] * p.rho[i];
     }
   }
+  const double shearDamping = sp.godunov ? scheme_.shearDamping : 0.0;
   std::vector<double> minDist(N, std::numeric_limits<double>::infinity());
   std::uint64_t pairs = 0;
 #pragma omp parallel for schedule(static) reduction(+ : pairs)
@@ -429,6 +446,10 @@ ForceStats ForceEvaluator<D>::computeSolidForces(ParticleSet<D>& p) {
       dmin2 = std::min(dmin2, r2);
       if (sp.godunov) {
         const GodunovSolidScalars& s = pairCache_[base + k].scalars;
+        if (shearDamping > 0.0)
+          acc += p.m[j] * shearDampingAcceleration<D>(p.v[i], p.v[j], p.gradVel[i], p.gradVel[j], xij,
+                                                      s.gradientFactor, 0.5 * (p.rho[i] + p.rho[j]), shearModulus_,
+                                                      shearDamping);
         if (!corrected) {
           acc += p.m[j] * godunovSolidPairTerm<D>(s, p.S[i], p.S[j], xij).acceleration;
           continue;

@@ -1,10 +1,11 @@
-// Corrected velocity gradient for free surfaces (ForceEvaluator gradientCorrection = 1, 2, 3;
-// see computeSolidRates in force_evaluator.cpp): exact for linear (1) and quadratic (2) fields
-// at every particle, 3 choosing 2 where P > 0 and 1 elsewhere; force the adjoint of the gradient
+// Corrected velocity gradient for free surfaces (ForceEvaluator gradientCorrection = 1-4;
+// see computeSolidRates in force_evaluator.cpp): exact for linear (1), quadratic (2) and
+// bilinear (4) fields at every particle, 3 choosing 2 where P > 0 and 1 elsewhere; force the adjoint of the gradient
 // (stress power = minus the kinetic-energy rate), momentum conserved; and the extensional and
 // flexural waves of a free strip against the exact plane-strain Rayleigh-Lamb modes.
 #include <gtest/gtest.h>
 
+#include <iostream>
 #include <random>
 
 #include "elastic/elastic_test_support.hpp"
@@ -77,6 +78,29 @@ void fieldsAreExact(int n) {
         if (compression > 0 || !quadratic) EXPECT_LT(err, 1e-9) << what << " order 3, P sign " << compression;
         else EXPECT_GT(err, 0.05) << what << " order 3 under tension";
       }
+      // Order 4 (bilinear): exact for the field without its diagonal quadratic terms
+      // (v^a = A x + sum_{b<c} H^a_bc x_b x_c), not for the full quadratic one.
+      for (bool diagonal : {false, true}) {
+        ParticleSet<D> p = s.particles;
+        std::array<Mat<D>, D> Hb = Hq;
+        if (!diagonal)
+          for (auto& Hm : Hb) Hm.diagonal().setZero();
+        for (std::size_t i = 0; i < p.size(); ++i) {
+          Vec<D> v = A * p.x[i];
+          for (int a = 0; a < D; ++a) v[a] += 0.5 * p.x[i].dot(Hb[a] * p.x[i]);
+          p.v[i] = v;
+        }
+        ForceEvaluator<D> fe(s.box, s.kernel, s.eos, s.scheme, mat.shearModulus(), 4);
+        fe.evaluate(p);
+        double err = 0;
+        for (std::size_t i = 0; i < p.size(); ++i) {
+          Mat<D> exact = A;
+          for (int a = 0; a < D; ++a) exact.row(a) += (Hb[a] * p.x[i]).transpose();
+          err = std::max(err, (p.gradVel[i] - exact).norm() / A.norm());
+        }
+        if (!diagonal || !quadratic) EXPECT_LT(err, 1e-9) << what << " order 4, bilinear part";
+        else EXPECT_GT(err, 0.01) << what << " order 4 with diagonal quadratic terms";
+      }
     }
 }
 
@@ -93,7 +117,7 @@ void forceIsAdjoint(int n) {
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   for (auto method : {Method::GodunovSPH, Method::StandardSPH})
     for (auto interp : {Interpolation::Linear, Interpolation::Cubic, Interpolation::Auto})
-      for (int correction : {0, 1, 2, 3}) {
+      for (int correction : {0, 1, 2, 3, 4}) {
         if (method == Method::StandardSPH && interp != Interpolation::Linear) continue;
         auto s = testing::elasticBlock<D>(n, mat, interp, method);
         ParticleSet<D> p = s.particles;
@@ -129,7 +153,7 @@ void forceIsAdjoint(int n) {
 // they get no weight, and every rate and force stays finite, for Godunov with the Riemann P*.
 TEST(GradientCorrection, CoincidentParticlesGiveFiniteRatesAndForces) {
   const ElasticMaterial mat{1.0, 1.0, 0.3};
-  for (int correction : {0, 1, 2, 3}) {
+  for (int correction : {0, 1, 2, 3, 4}) {
     auto s = testing::elasticBlock<2>(6, mat, Interpolation::Auto);
     s.scheme.interfacePressure = InterfacePressure::Riemann;
     ParticleSet<2> p = s.particles;
@@ -270,12 +294,15 @@ TEST(GradientCorrectionIntegration, FlexuralStripWaveHasTheRayleighLambPeriodWit
   const double Texact = 2 * M_PI / lambMode(true, k, 0.02, cL(), cT());
   const double Ep = kE / (1 - kNu * kNu), Tthin = 2 * M_PI / (k * k * 0.02 * std::sqrt(Ep / (12 * kRho0)));
   EXPECT_NEAR(Texact / Tthin, 1.019, 0.002);  // the reference itself: A0 is below thin-plate theory
-  std::array<double, 3> ratio{};
-  for (int correction : {0, 2}) {
+  std::array<double, 5> ratio{};
+  for (int correction : {0, 2, 4}) {
     ratio[correction] = stripPeriod(strip(4, lambda, true, correction), true, 1.6 * Texact, Texact / 50) / Texact;
   }
+  std::cout << "flexural strip period / exact: plain " << ratio[0] << ", quadratic " << ratio[2] << ", bilinear "
+            << ratio[4] << "\n";
   EXPECT_GT(ratio[0], 1.3);
   EXPECT_NEAR(ratio[2], 1.0, 0.06);
+  EXPECT_NEAR(ratio[4], 1.0, 0.06);
 }
 
 // Stress update (Simulation::advance) with the corrected gradient: without the Riemann
@@ -288,7 +315,7 @@ TEST(GradientCorrectionIntegration, FlexuralStripWaveHasTheRayleighLambPeriodWit
 // sign-aware order 3 switches weights when P changes sign and with the mean P* drifts up slowly
 // (max |v| 1.11e-3 by t = 0.06, 1.22e-3 by t = 0.24); with the Riemann P* it is damped.
 TEST(GradientCorrectionIntegration, MeanInterfacePressureStripStaysBounded) {
-  for (int correction : {1, 2}) {
+  for (int correction : {1, 2, 4}) {
     SimulationSetup<2> s = strip(4, 0.4, true, correction);
     s.scheme.interfacePressure = InterfacePressure::Mean;
     s.scheme.interpolation = Interpolation::Linear;

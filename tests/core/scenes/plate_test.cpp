@@ -126,12 +126,12 @@ TEST(PlateScene, ClampedParticlesNeverMove) {
 // half the thin-plate period (physics.md §9) of this short plate (L/H = 5, where shear, the
 // clamp and the coarse thickness lengthen the period a lot at 4 particles across; the
 // convergence is in docs/elastic.md), and the default surface-corrected gradient must be stiffer
-// than the plain one (gradient_correction = 0).
+// than the plain one (gradient_correction = 0, which runs without the shear damping).
 TEST(PlateSceneIntegration, ShortPlateRunOscillatesWithTheRightSignAndNoCrack) {
   std::map<int, double> crossing;
-  for (int correction : {0, 3}) {
+  for (int correction : {0, 4}) {
     ParameterValues params{{"n_thickness", 4}, {"vf", 0.01}, {"length", 0.1}, {"clamp", 0.02}};
-    if (correction == 0) params["gradient_correction"] = 0;
+    if (correction == 0) params["gradient_correction"] = 0, params["shear_damping"] = 0;
     const auto s = std::get<SimulationSetup<2>>(buildSetup(plateSpec(2, params)));
     const double T0 = platePeriodPlaneStrain(resolveParameters(findScene("plate").info.parameters, params, "p"));
     Simulation<2> sim(s);
@@ -162,9 +162,10 @@ TEST(PlateSceneIntegration, ShortPlateRunOscillatesWithTheRightSignAndNoCrack) {
     EXPECT_LT(bond, 1.3) << what;
   }
   // Never shorter than thin-plate theory (which neglects shear); the correction is stiffer.
-  // Measured crossing / (T0 / 2): 1.389 with the default, larger with the plain gradient.
-  EXPECT_GT(crossing[3], 1.0);
-  EXPECT_LT(crossing[3], crossing[0]);
+  // Measured crossing / (T0 / 2): 1.172 with the default (bilinear correction, alpha_s = 5),
+  // 1.696 with the plain gradient (undamped).
+  EXPECT_GT(crossing[4], 1.0);
+  EXPECT_LT(crossing[4], crossing[0]);
 }
 
 }  // namespace

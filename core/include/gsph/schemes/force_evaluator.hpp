@@ -28,8 +28,8 @@ class ForceEvaluator {
   // sets with a non-empty rhoEvolved get rho from it and drho/dt by continuity.
   // gradientCorrection: 0 the plain velocity gradient of §5; 1 or 2 corrected weights that make
   // linear (1) or quadratic (2) velocity fields give the exact gradient also where a free
-  // surface cuts the kernel support, 3 choosing 2 where P > 0 and 1 where P <= 0; the force
-  // is their adjoint and drho/dt = -rho tr(L)
+  // surface cuts the kernel support, 3 choosing 2 where P > 0 and 1 where P <= 0, 4 exact for
+  // bilinear fields (linear plus x_a x_b, a != b); the force is their adjoint and drho/dt = -rho tr(L)
   // (computeSolidRates and computeSolidForces in force_evaluator.cpp).
   ForceEvaluator(const Box<D>& box, KernelParams kernel, LinearEos eos, SchemeOptions scheme, double shearModulus,
                  int gradientCorrection = 0);

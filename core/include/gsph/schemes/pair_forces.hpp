@@ -187,6 +187,26 @@ SolidPairTerm<D> godunovSolidPair(const PairParticle<D>& i, const Mat<D>& Si, co
   return godunovSolidPairTerm<D>(godunovSolidScalars<D>(i, j, xij, kernel2, h, o, eos, detail), Si, Sj, xij);
 }
 
+// Grid-scale shear damping for solids (Godunov SPH): the tangential traction jump rho c_T |dv_t| / 2
+// of the acoustic shear Riemann problem (c_T = sqrt(mu / rho)), times alpha, applied to the part of
+// the relative velocity that the two particles' linear reconstructions do not explain,
+// dv = v_j - v_i + (L_i + L_j) x_ij / 2, projected normal to x_ij. It vanishes for every linear
+// velocity field (rigid rotation included), so the smooth motion is not damped, and acts on the
+// particle-scale shear noise that no elastic force resists (its SPH gradient is zero). With the
+// plain pair weight g_ij = F x_ij (F < 0) the acceleration of i per unit m_j is
+// -alpha rho c_T |x_ij| F dv_t, along dv_t; antisymmetric in (i, j), so momentum is conserved.
+template <int D>
+Vec<D> shearDampingAcceleration(const Vec<D>& vi, const Vec<D>& vj, const Mat<D>& Li, const Mat<D>& Lj,
+                                const Vec<D>& xij, double gradientFactor, double rhoBar, double shearModulus,
+                                double alpha) {
+  const double r2 = xij.squaredNorm();
+  if (r2 == 0.0) return Vec<D>::Zero();
+  Vec<D> dv = vj - vi + 0.5 * ((Li + Lj) * xij);
+  dv -= (dv.dot(xij) / r2) * xij;
+  const double cT = std::sqrt(shearModulus / rhoBar);
+  return (-alpha * rhoBar * cT * std::sqrt(r2) * gradientFactor) * dv;
+}
+
 // Standard SPH for solids (§7; GMS01 eq. 9): a_i = sum_j m_j (sigma_i/rho_i^2 + sigma_j/rho_j^2
 // + f_ij^n (R_i + R_j) - Pi_ij I) grad_i W(x_ij, h), R the tensor artificial stress
 // (artificialStressTensor, zero unless Method::ArtificialStressSPH), f_ij = W(ds)/W(Delta p).

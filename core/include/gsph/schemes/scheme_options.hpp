@@ -39,6 +39,9 @@ struct SchemeOptions {
   double artificialStressEpsilon = 0.2;  // fluid form, physics.md §7
   int artificialStressExponent = 4;
   double initialSpacing = 0.0;  // Delta p for f_ij = W(r)/W(Delta p); set by the scene
+  // Solids, Godunov SPH: factor alpha_s of the grid-scale shear damping (shearDampingAcceleration;
+  // 0 off, 1 the acoustic shear impedance).
+  double shearDamping = 0.0;
 };
 
 struct KernelParams {
