@@ -241,7 +241,7 @@ SimulationSetup<D> buildFromFile(const RunSpec& spec, const InputFile& f) {
   if (!(damping >= 0 && damping <= 10)) fail("attribute 'shear_damping' must be in [0, 10]");
   if (s.material && damping * spec.cfl * s.material->shearSpeed() / s.material->longitudinalSpeed() > 2.2)
     fail("attribute 'shear_damping': shear_damping cfl c_T / c_L must be at most 2.2 (explicit limit)");
-  if (damping > 0 && correction == 0)
+  if (s.scheme.method == Method::GodunovSPH && damping > 0 && correction == 0)
     fail("attribute 'shear_damping' must be 0 with gradient_correction = 0 (it needs a surface-corrected gradient)");
   s.scheme.shearDamping = damping;
   s.cfl = spec.cfl;

@@ -141,7 +141,7 @@ SimulationSetup<D> buildPlate(const RunSpec& spec, const ParameterValues& p) {
   // The damping removes the pair's velocity jump beyond the gradient's field; the plain sum gets
   // that field wrong at the surfaces (bending), so there it damps the oscillation itself (the
   // coarse plate of plate_test.cpp never crosses zero at alpha_s = 5).
-  if (s.scheme.shearDamping > 0 && s.velocityGradientCorrection == 0)
+  if (s.scheme.method == Method::GodunovSPH && s.scheme.shearDamping > 0 && s.velocityGradientCorrection == 0)
     throw InvalidArgument("scene_parameters.shear_damping",
                           "must be 0 with gradient_correction = 0 (the damping needs a surface-corrected "
                           "gradient, gradient_correction 1-4)");

@@ -157,6 +157,10 @@ TEST(ShearDampingEngine, PlainGradientWithDampingIsRefusedWithTheField) {
   }
   spec.sceneParameters["shear_damping"] = 0.0;
   EXPECT_NO_THROW(buildSetup(spec));
+  // Standard SPH has no shear damping, so its default factor does not matter there.
+  spec.sceneParameters.erase("shear_damping");
+  spec.method = Method::StandardSPH;
+  EXPECT_NO_THROW(buildSetup(spec));
 }
 
 }  // namespace
