@@ -362,8 +362,8 @@ int runSingle(const std::map<std::string, std::string>& f) {
   r.vf = numberFlag(f, "vf", r.vf);
   if (f.count("gradient-correction")) {
     const double g = numberFlag(f, "gradient-correction", 0);
-    if (!(g >= 0 && g <= 3) || g != std::floor(g))
-      throw InvalidArgument("gradient-correction", "must be 0, 1, 2 or 3 (the plate scene's gradient_correction)");
+    if (!(g >= 0 && g <= 4) || g != std::floor(g))
+      throw InvalidArgument("gradient-correction", "must be 0, 1, 2, 3 or 4 (the plate scene's gradient_correction)");
     r.gradientCorrection = static_cast<int>(g);
   }
   r.p0 = numberFlag(f, "p0", r.p0);

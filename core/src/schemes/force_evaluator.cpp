@@ -5,6 +5,7 @@
 #include "gsph/schemes/force_evaluator.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 
@@ -358,20 +359,28 @@ ForceStats ForceEvaluator<D>::computeSolidRates(ParticleSet<D>& p) {
       Eigen::Matrix<double, D, K> Q = Eigen::Matrix<double, D, K>::Zero();
       Q.template leftCols<D>() = Mat<D>::Identity() * h;  // plain weights: u = gamma r = g
       bool done = false;
-      // Order 4 (bilinear): the diagonal quadratic moments are decoupled, so that the basis is
-      // [r, r_a r_b (a < b)] and the fit is exact for v = v0 + B r + sum_{a<b} c_ab r_a r_b.
-      const bool bilinear = gradientCorrection_ == 4;
-      if (gradientCorrection_ == 2 || (gradientCorrection_ == 3 && p.P[i] > 0.0) || bilinear) {
-        if (bilinear) {
-          int q = D;
-          for (int a = 0; a < D; ++a)
-            for (int b = a; b < D; ++b, ++q)
-              if (a == b) {
-                M.row(q).setZero();
-                M.col(q).setZero();
-                M(q, q) = 1.0;
-              }
+      // Order 4 (bilinear): the fit on the basis [r, r_a r_b (a < b)] only, exact for
+      // v = v0 + B r + sum_{a<b} c_ab r_a r_b; its moments are the sub-matrix of M on those
+      // monomials (D + D(D-1)/2 of them: 3 in 2-D, 6 in 3-D), and the diagonal monomials get no weight.
+      if (gradientCorrection_ == 4) {
+        constexpr int KB = D + D * (D - 1) / 2;
+        std::array<int, KB> index{};
+        int q = D, n = 0;
+        for (int a = 0; a < D; ++a) index[n++] = a;
+        for (int a = 0; a < D; ++a)
+          for (int b = a; b < D; ++b, ++q)
+            if (a != b) index[n++] = q;
+        Eigen::Matrix<double, KB, KB> MB;
+        for (int r = 0; r < KB; ++r)
+          for (int c = 0; c < KB; ++c) MB(r, c) = M(index[r], index[c]);
+        const Eigen::FullPivLU<Eigen::Matrix<double, KB, KB>> lu(MB);
+        if (lu.rank() == KB && lu.rcond() > 1e-4) {  // threshold as for order 2 below
+          const Eigen::Matrix<double, D, KB> QB = lu.inverse().template topRows<D>() / (s * h);
+          Q.setZero();
+          for (int c = 0; c < KB; ++c) Q.col(index[c]) = QB.col(c);
+          done = true;
         }
+      } else if (gradientCorrection_ == 2 || (gradientCorrection_ == 3 && p.P[i] > 0.0)) {
         const Eigen::FullPivLU<Eigen::Matrix<double, K, K>> lu(M);
         // The quadratic fit needs three layers of neighbours along every axis: the estimated
         // reciprocal condition number of the (h-scaled) moments is 5e-3 to 9e-3 in plates of 3 or
