@@ -4,6 +4,7 @@
 // Every other key=value is passed to the scene (scene_parameters) or the spec (kappa, cfl,
 // interface_pressure, artificial_viscosity). Writes CSV time series and particle dumps to DIR and
 // prints a summary with the measured figures.
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <ctime>
@@ -159,6 +160,16 @@ int runPlateD(const Args& a, const RunSpec& spec) {
   const double t0 = cpuSeconds();
   const auto w0 = std::chrono::steady_clock::now();
   RunOutcome r{};
+  // The series starts at t = 0, where the tip is at rest position: periodFromZeroCrossings
+  // measures the crossings from its first sample.
+  ts.push_back(sim.time());
+  tips.push_back(probe.tipDisplacement(sim.particles()));
+  {
+    const auto& p = sim.particles();
+    const auto [pmin, pmax] = std::minmax_element(p.P.begin(), p.P.end());
+    series << sim.time() << "," << tips.back() << "," << probe.bondStretch(p) << ","
+           << PlateProbe<D>::nearestNeighbourGap(p, sim.setup().box, dx) << "," << *pmin << "," << *pmax << "\n";
+  }
   while (sim.time() < spec.tEnd - 1e-12) {
     r = sim.run(std::min(spec.tEnd, sim.time() + sample), 0.0, {}, {});
     const auto& p = sim.particles();
