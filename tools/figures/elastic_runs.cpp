@@ -160,24 +160,21 @@ int runPlateD(const Args& a, const RunSpec& spec) {
   const double t0 = cpuSeconds();
   const auto w0 = std::chrono::steady_clock::now();
   RunOutcome r{};
-  // The series starts at t = 0, where the tip is at rest position: periodFromZeroCrossings
-  // measures the crossings from its first sample.
-  ts.push_back(sim.time());
-  tips.push_back(probe.tipDisplacement(sim.particles()));
-  {
-    const auto& p = sim.particles();
+  // One row of the series per sample, from t = 0 (the tip at rest): periodFromZeroCrossings
+  // measures the crossings from the first sample. Returns the tip displacement and bond stretch.
+  auto record = [&](const ParticleSet<D>& p) {
+    const double tip = probe.tipDisplacement(p), bond = probe.bondStretch(p);
     const auto [pmin, pmax] = std::minmax_element(p.P.begin(), p.P.end());
-    series << sim.time() << "," << tips.back() << "," << probe.bondStretch(p) << ","
-           << PlateProbe<D>::nearestNeighbourGap(p, sim.setup().box, dx) << "," << *pmin << "," << *pmax << "\n";
-  }
+    const double gap = PlateProbe<D>::nearestNeighbourGap(p, sim.setup().box, dx);
+    series << sim.time() << "," << tip << "," << bond << "," << gap << "," << *pmin << "," << *pmax << "\n"
+           << std::flush;
+    return std::pair{tip, bond};
+  };
+  ts.push_back(sim.time());
+  tips.push_back(record(sim.particles()).first);
   while (sim.time() < spec.tEnd - 1e-12) {
     r = sim.run(std::min(spec.tEnd, sim.time() + sample), 0.0, {}, {});
-    const auto& p = sim.particles();
-    const double tip = probe.tipDisplacement(p), bond = probe.bondStretch(p);
-    double pmin = 1e300, pmax = -1e300;
-    for (double P : p.P) pmin = std::min(pmin, P), pmax = std::max(pmax, P);
-    const double gap = PlateProbe<D>::nearestNeighbourGap(p, sim.setup().box, dx);
-    series << sim.time() << "," << tip << "," << bond << "," << gap << "," << pmin << "," << pmax << "\n" << std::flush;
+    const auto [tip, bond] = record(sim.particles());
     ts.push_back(sim.time());
     tips.push_back(tip);
     maxBond = std::max(maxBond, bond);

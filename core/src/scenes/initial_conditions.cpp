@@ -239,11 +239,11 @@ SimulationSetup<D> buildFromFile(const RunSpec& spec, const InputFile& f) {
   // Grid-scale shear damping of solids (docs/elastic.md), as the plate's parameter and limit.
   const double damping = f.scalarOr("shear_damping", p.S.empty() ? 0.0 : 5.0);
   if (!(damping >= 0 && damping <= 10)) fail("attribute 'shear_damping' must be in [0, 10]");
-  if (s.material && damping * spec.cfl * s.material->shearSpeed() / s.material->longitudinalSpeed() > 2.2)
-    fail("attribute 'shear_damping': shear_damping cfl c_T / c_L must be at most 2.2 (explicit limit)");
-  if (s.scheme.method == Method::GodunovSPH && damping > 0 && correction == 0)
-    fail("attribute 'shear_damping' must be 0 with gradient_correction = 0 (it needs a surface-corrected gradient)");
   s.scheme.shearDamping = damping;
+  if (s.material)
+    if (const std::string why = shearDampingProblem(s.scheme, s.velocityGradientCorrection, spec.cfl, *s.material);
+        !why.empty())
+      fail("attribute 'shear_damping': " + why);
   s.cfl = spec.cfl;
   return s;
 }

@@ -128,23 +128,9 @@ SimulationSetup<D> buildPlate(const RunSpec& spec, const ParameterValues& p) {
   s.scheme = schemeFromSpec<D>(spec, dx);
   s.scheme.artificialStressEpsilon = p.at("artificial_stress_eps");
   s.scheme.shearDamping = p.at("shear_damping");
-  // The damping is integrated explicitly: on the 2-D plate (n = 6, V_f = 0.05) alpha_s C_cfl c_T / c_L
-  // = 2.07 ran and 2.48 blew up within 3 ms; refuse what is beyond 2.2.
-  const double dampingNumber = s.scheme.shearDamping * spec.cfl * mat.shearSpeed() / mat.longitudinalSpeed();
-  if (dampingNumber > 2.2)
-    throw InvalidArgument("scene_parameters.shear_damping",
-                          "alpha_s C_cfl c_T / c_L = " + std::to_string(dampingNumber) +
-                              " exceeds 2.2 (the explicit limit); allowed shear_damping <= " +
-                              std::to_string(2.2 * mat.longitudinalSpeed() / (spec.cfl * mat.shearSpeed())) +
-                              " at cfl " + std::to_string(spec.cfl));
   s.velocityGradientCorrection = static_cast<int>(p.at("gradient_correction"));
-  // The damping removes the pair's velocity jump beyond the gradient's field; the plain sum gets
-  // that field wrong at the surfaces (bending), so there it damps the oscillation itself (the
-  // coarse plate of plate_test.cpp never crosses zero at alpha_s = 5).
-  if (s.scheme.method == Method::GodunovSPH && s.scheme.shearDamping > 0 && s.velocityGradientCorrection == 0)
-    throw InvalidArgument("scene_parameters.shear_damping",
-                          "must be 0 with gradient_correction = 0 (the damping needs a surface-corrected "
-                          "gradient, gradient_correction 1-4)");
+  if (const std::string why = shearDampingProblem(s.scheme, s.velocityGradientCorrection, spec.cfl, mat); !why.empty())
+    throw InvalidArgument("scene_parameters.shear_damping", why);
   s.dx = dx;
   s.cfl = spec.cfl;
   return s;

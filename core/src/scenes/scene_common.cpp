@@ -1,5 +1,6 @@
 // Spec validation shared by every scene and the scene table lookup.
 #include <cmath>
+#include <string>
 
 #include "gsph/analysis/stability_table.hpp"
 #include "gsph/errors.hpp"
@@ -96,6 +97,25 @@ AnySetup buildSetup(const RunSpec& given) {
   std::visit([](const auto& s) { checkBox(s); }, setup);
   std::visit([&](auto& s) { resolveAutoRule(s, spec); }, setup);
   return setup;
+}
+
+std::string shearDampingProblem(const SchemeOptions& scheme, int gradientCorrection, double cfl,
+                                const ElasticMaterial& material) {
+  // Integrated explicitly: on the 2-D plate (n = 6, V_f = 0.05) alpha_s C_cfl c_T / c_L = 2.07 ran
+  // and 2.48 blew up within 3 ms; refuse what is beyond 2.2.
+  const double speedRatio = material.shearSpeed() / material.longitudinalSpeed();
+  const double dampingNumber = scheme.shearDamping * cfl * speedRatio;
+  if (dampingNumber > 2.2)
+    return "alpha_s C_cfl c_T / c_L = " + std::to_string(dampingNumber) +
+           " exceeds 2.2 (the explicit limit); allowed shear_damping <= " + std::to_string(2.2 / (cfl * speedRatio)) +
+           " at cfl " + std::to_string(cfl);
+  // The damping removes the pair's velocity jump beyond the gradient's field; the plain sum gets
+  // that field wrong at the surfaces (bending), so there it damps the oscillation itself (the
+  // coarse plate of plate_test.cpp never crosses zero at alpha_s = 5).
+  if (scheme.method == Method::GodunovSPH && scheme.shearDamping > 0 && gradientCorrection == 0)
+    return "must be 0 with gradient_correction = 0 (the damping needs a surface-corrected gradient, "
+           "gradient_correction 1-4)";
+  return "";
 }
 
 template <int D>

@@ -2,6 +2,7 @@
 // lists them (scene_table.cpp). A scene builds a SimulationSetup for the requested dimension.
 #pragma once
 #include <functional>
+#include <string>
 #include <string_view>
 #include <variant>
 #include <vector>
@@ -52,6 +53,11 @@ std::size_t particleCount(const RunSpec& spec);
 // Scene helpers shared by the scene files.
 template <int D>
 SchemeOptions schemeFromSpec(const RunSpec& spec, double dx);
+// Why a solid's grid-scale shear damping alpha_s (SchemeOptions::shearDamping) cannot run, or ""
+// if it can: the explicit limit alpha_s C_cfl c_T / c_L <= 2.2, and for Godunov SPH a
+// surface-corrected velocity gradient (gradientCorrection > 0). Shared by plate and initial_conditions.
+std::string shearDampingProblem(const SchemeOptions& scheme, int gradientCorrection, double cfl,
+                                const ElasticMaterial& material);
 // SPH density sum at a site of the unperturbed periodic lattice of spacing dx, mass m.
 double latticeDensity(int dimension, double dx, double mass, double h, double kappa);
 
