@@ -14,6 +14,7 @@ Simulation<D>::Simulation(SimulationSetup<D> setup)
       time_(setup_.time), step_(setup_.step) {
   p_.resizeDerived();
   for (auto& x : p_.x) setup_.box.wrap(x);
+  forces_.setClampGhosts(setup_.clampGhosts);
   stats_ = forces_.evaluate(p_);
   if (setup_.restartAcceleration.size() == p_.size()) p_.a = setup_.restartAcceleration;
   if (setup_.restartMaxDivV >= 0) stats_.maxDivV = setup_.restartMaxDivV;

@@ -48,6 +48,7 @@ struct SimulationSetup {
   // exactly when particles.S is non-empty. Restart also needs the last rates of S and rhoEvolved.
   std::optional<ElasticMaterial> material;
   int velocityGradientCorrection = 0;  // ForceEvaluator's gradientCorrection (solids): 0-4
+  ClampGhosts<D> clampGhosts;          // fixed particles acting as mirrored ghosts (solids; empty: none)
   std::vector<Mat<D>> restartStressRate;
   std::vector<double> restartDensityRate;
 };

@@ -5,6 +5,8 @@
 // k = 1.875 / L, F(x) = (cos kL + cosh kL)(cosh kx - cos kx) + (sin kL - sinh kL)(sinh kx - sin kx).
 // Layouts: 3-D periodic strip along y (default; plane strain), 3-D plate of finite width with
 // free sides, 2-D plane strain. Particles on a cubic lattice, Delta x = H / (particles across H).
+// clamp_ghosts = 1 turns the clamp layers within reach into ghosts of the mirrored free layers
+// (elastic/clamp_ghosts.hpp): a stiffer root, for small amplitudes (docs/elastic.md).
 #include <cmath>
 
 #include "gsph/elastic/material.hpp"
@@ -37,6 +39,11 @@ const std::vector<ParameterInfo>& plateParameters() {
       {"shear_damping", 5.0, 0.0, 10.0, "",
        "Godunov SPH: factor alpha_s of the grid-scale shear damping (1 = the acoustic shear impedance, 0 off); "
        "explicit steps need alpha_s C_cfl c_T / c_L <= 2.2; must be 0 with gradient_correction = 0"},
+      {"clamp_ghosts", 0, 0, 1, "",
+       "0 clamped particles at rest carrying the stress their neighbours give them; 1 the clamp layers "
+       "within the cut-off are stress-free ghosts taking the velocity field mirrored across the clamp face "
+       "(stiffer root; cracks at large amplitude, docs/elastic.md)",
+       true},
       {"artificial_stress_eps", 0.3, 0.0, 10.0, "", "epsilon of the tensor artificial stress (method artificial_stress)"},
   };
   return p;
@@ -125,6 +132,25 @@ SimulationSetup<D> buildPlate(const RunSpec& spec, const ParameterValues& p) {
         s.particles.S.push_back(Mat<D>::Zero());
         if (continuity) s.particles.rhoEvolved.push_back(mat.rho0);
       }
+  if (p.at("clamp_ghosts") != 0) {
+    // Ghosts in the clamp layers within reach of the free part (the Godunov cut-off kappa sqrt2 h
+    // plus one spacing); layer a < 0 mirrors layer -a - 1, whose particles start at the mirror points.
+    // Particle (a, w, c) has index ((a + nClamp) nWidth + w) nThick + c.
+    auto index = [&g](int a, int w, int c) {
+      return static_cast<std::uint32_t>((static_cast<std::int64_t>(a + g.nClamp) * g.nWidth + w) * g.nThick + c);
+    };
+    const double reach = std::sqrt(2.0) * spec.kappa * s.kernel.h + dx;
+    for (int a = -g.nClamp; a < 0; ++a) {
+      if (-a - 1 >= g.nLength || (-a - 0.5) * dx > reach) continue;
+      for (int w = 0; w < g.nWidth; ++w)
+        for (int c = 0; c < g.nThick; ++c) {
+          const std::uint32_t ghost = index(a, w, c), anchor = index(-a - 1, w, c);
+          s.clampGhosts.ghost.push_back(ghost);
+          s.clampGhosts.anchor.push_back(anchor);
+          s.clampGhosts.mirrorPoint.push_back(s.particles.x[anchor]);
+        }
+    }
+  }
   s.scheme = schemeFromSpec<D>(spec, dx);
   s.scheme.artificialStressEpsilon = p.at("artificial_stress_eps");
   s.scheme.shearDamping = p.at("shear_damping");

@@ -112,7 +112,9 @@ template <int D>
 ForceStats ForceEvaluator<D>::evaluate(ParticleSet<D>& p) {
   if (p.isSolid()) {
     const ForceStats rates = evaluateSolidRates(p);
+    setGhostVelocities(p);
     ForceStats st = computeSolidForces(p);
+    clearGhostVelocities(p);
     st.pairEvaluations += rates.pairEvaluations;
     st.maxDivV = rates.maxDivV;
     return st;
@@ -126,7 +128,68 @@ ForceStats ForceEvaluator<D>::evaluate(ParticleSet<D>& p) {
 template <int D>
 ForceStats ForceEvaluator<D>::evaluateSolidRates(ParticleSet<D>& p) {
   prepare(p);
-  return computeSolidRates(p);
+  updateGhostStencils(p);
+  setGhostVelocities(p);
+  const ForceStats st = computeSolidRates(p);
+  clearGhostVelocities(p);
+  for (std::uint32_t g : clampGhosts_.ghost) {  // ghosts carry no stress
+    p.dSdt[g].setZero();
+    if (p.evolvesDensity()) p.drhodt[g] = 0.0;
+  }
+  return st;
+}
+
+// Clamp ghosts (elastic/clamp_ghosts.hpp): the free particles within kappa h of each mirror point
+// y_g, searched among the anchor and its neighbours, and their bilinear interpolation weights.
+template <int D>
+void ForceEvaluator<D>::updateGhostStencils(const ParticleSet<D>& p) {
+  if (clampGhosts_.empty()) return;
+  const GaussianKernel<D> W(kernel_.h, kernel_.kappa);
+  const std::size_t G = clampGhosts_.ghost.size();
+  ghostStart_.assign(G + 1, 0);
+  ghostSource_.clear();
+  ghostWeight_.clear();
+  std::vector<Vec<D>> samples;
+  std::vector<std::uint32_t> source;
+  for (std::size_t q = 0; q < G; ++q) {
+    const Vec<D>& y = clampGhosts_.mirrorPoint[q];
+    const std::uint32_t anchor = clampGhosts_.anchor[q];
+    samples.clear();
+    source.clear();
+    auto consider = [&](std::uint32_t j) {
+      if (p.isFixed(j)) return;
+      const Vec<D> d = box_.minimumImage(p.x[j] - y);
+      if (d.squaredNorm() > W.cutoff2()) return;
+      samples.push_back(y + d);
+      source.push_back(j);
+    };
+    consider(anchor);
+    for (std::uint32_t j : neighbors_.of(anchor)) consider(j);
+    const std::vector<double> w = bilinearInterpolationWeights<D>(y, samples, W);
+    for (std::size_t k = 0; k < w.size(); ++k) {
+      ghostSource_.push_back(source[k]);
+      ghostWeight_.push_back(w[k]);
+    }
+    ghostStart_[q + 1] = ghostSource_.size();
+  }
+}
+
+// v_g = -sum_j w_gj v_j and P_g = 0 for the solid passes; clearGhostVelocities puts the ghosts
+// back at rest, as the integrator (which never moves fixed particles) keeps them.
+template <int D>
+void ForceEvaluator<D>::setGhostVelocities(ParticleSet<D>& p) const {
+  for (std::size_t q = 0; q < clampGhosts_.ghost.size(); ++q) {
+    const std::uint32_t g = clampGhosts_.ghost[q];
+    Vec<D> v = Vec<D>::Zero();
+    for (std::size_t k = ghostStart_[q]; k < ghostStart_[q + 1]; ++k) v += ghostWeight_[k] * p.v[ghostSource_[k]];
+    p.v[g] = -v;
+    p.P[g] = 0.0;
+  }
+}
+
+template <int D>
+void ForceEvaluator<D>::clearGhostVelocities(ParticleSet<D>& p) const {
+  for (std::uint32_t g : clampGhosts_.ghost) p.v[g].setZero();
 }
 
 template <int D>
@@ -137,7 +200,10 @@ ForceStats ForceEvaluator<D>::evaluateSolidForces(ParticleSet<D>& p) {
     p.rho[i] = p.rhoEvolved[i];
     p.P[i] = eos_.pressure(p.rhoEvolved[i]);
   }
-  return computeSolidForces(p);
+  setGhostVelocities(p);
+  const ForceStats st = computeSolidForces(p);
+  clearGhostVelocities(p);
+  return st;
 }
 
 namespace {
@@ -453,6 +519,7 @@ ForceStats ForceEvaluator<D>::computeSolidForces(ParticleSet<D>& p) {
       if (r2 > rc2) continue;  // in the Verlet skin
       ++pairs;
       dmin2 = std::min(dmin2, r2);
+      if (p.isFixed(i) && p.isFixed(j)) continue;  // moves nothing (and ghost pairs carry no stress)
       if (sp.godunov) {
         const GodunovSolidScalars& s = pairCache_[base + k].scalars;
         if (shearDamping > 0.0)
@@ -488,6 +555,16 @@ ForceStats ForceEvaluator<D>::computeSolidForces(ParticleSet<D>& p) {
     }
     p.a[i] = acc;
     minDist[i] = std::sqrt(dmin2);
+  }
+  // A ghost's velocity is -sum_j w_gj v_j, so the force on it acts on those j with the weights
+  // transposed and the opposite sign: the stress power of the ghost pairs is that of real particles.
+  for (std::size_t q = 0; q < clampGhosts_.ghost.size(); ++q) {
+    const std::uint32_t g = clampGhosts_.ghost[q];
+    for (std::size_t k = ghostStart_[q]; k < ghostStart_[q + 1]; ++k) {
+      const std::uint32_t j = ghostSource_[k];
+      p.a[j] -= (ghostWeight_[k] * p.m[g] / p.m[j]) * p.a[g];
+    }
+    p.a[g].setZero();
   }
   ForceStats st;
   st.pairEvaluations = pairs;

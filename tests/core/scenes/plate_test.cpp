@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <map>
 
 #include "gsph/diagnostics/scene_diagnostics.hpp"
 #include "gsph/engine.hpp"
@@ -166,6 +167,55 @@ TEST(PlateSceneIntegration, ShortPlateRunOscillatesWithTheRightSignAndNoCrack) {
   // 1.696 with the plain gradient (undamped).
   EXPECT_GT(crossing[4], 1.0);
   EXPECT_LT(crossing[4], crossing[0]);
+}
+
+// clamp_ghosts = 1: the clamp layers within the Godunov cut-off (plus one spacing) of the free
+// part become ghosts of the mirrored free layers (elastic/clamp_ghosts.hpp), deeper ones stay
+// plain clamped particles.
+TEST(PlateScene, GhostClampMirrorsTheLayersWithinReach) {
+  const auto s = std::get<SimulationSetup<2>>(buildSetup(plateSpec(2, {{"n_thickness", 4}, {"clamp_ghosts", 1}})));
+  const double dx = 0.005, reach = std::sqrt(2.0) * 3.0 * dx + dx;  // kappa = 3, h = dx
+  std::size_t expected = 0;
+  for (std::size_t i = 0; i < s.particles.size(); ++i)
+    if (s.particles.x[i][0] < 0 && -s.particles.x[i][0] <= reach) ++expected;
+  ASSERT_EQ(s.clampGhosts.ghost.size(), expected);
+  EXPECT_EQ(expected, std::size_t(5 * 4));  // layers at -0.5 ... -4.5 dx
+  for (std::size_t q = 0; q < expected; ++q) {
+    const Vec<2>& xg = s.particles.x[s.clampGhosts.ghost[q]];
+    EXPECT_TRUE(s.particles.isFixed(s.clampGhosts.ghost[q]));
+    EXPECT_FALSE(s.particles.isFixed(s.clampGhosts.anchor[q]));
+    EXPECT_EQ(s.clampGhosts.mirrorPoint[q], Vec<2>(-xg[0], xg[1]));
+    EXPECT_EQ(s.particles.x[s.clampGhosts.anchor[q]], s.clampGhosts.mirrorPoint[q]);
+  }
+  EXPECT_TRUE(std::get<SimulationSetup<2>>(buildSetup(plateSpec(2, {{"n_thickness", 4}}))).clampGhosts.empty());
+}
+
+// The coarse plane-strain plate (4 across H, V_f = 0.001, to t = 0.3, about one period) against
+// the thin-plate period 2 pi / omega of physics.md §9: the plain clamp's smeared root makes it
+// long (measured +9.73 %), the ghost clamp removes most of that (measured +3.99 %); Timoshenko's
+// shear correction alone is about +0.6 %, so neither may come out short.
+TEST(PlateSceneIntegration, GhostClampBringsTheCoarsePlatePeriodCloseToPlaneStrain) {
+  std::map<int, double> error;
+  for (int ghosts : {0, 1}) {
+    const ParameterValues params{{"n_thickness", 4}, {"vf", 0.001}, {"clamp_ghosts", double(ghosts)}};
+    const auto s = std::get<SimulationSetup<2>>(buildSetup(plateSpec(2, params)));
+    const double T0 = platePeriodPlaneStrain(resolveParameters(findScene("plate").info.parameters, params, "p"));
+    Simulation<2> sim(s);
+    PlateProbe<2> probe(sim.particles(), sim.setup().box, sim.setup().dx);
+    std::vector<double> t{0}, y{0};
+    double bond = 1;
+    while (sim.time() < 0.3 - 1e-12) {
+      sim.run(std::min(0.3, sim.time() + T0 / 200), 0.0, {}, {});
+      t.push_back(sim.time());
+      y.push_back(probe.tipDisplacement(sim.particles()));
+      bond = std::max(bond, probe.bondStretch(sim.particles()));
+    }
+    error[ghosts] = periodFromZeroCrossings(t, y) / T0 - 1.0;
+    EXPECT_LT(bond, 1.05) << "clamp_ghosts " << ghosts;
+  }
+  EXPECT_GT(error[0], 0.08);
+  EXPECT_GT(error[1], 0.006);
+  EXPECT_LT(error[1], 0.05);
 }
 
 }  // namespace

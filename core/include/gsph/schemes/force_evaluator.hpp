@@ -5,6 +5,7 @@
 #include <cstdint>
 
 #include "gsph/box.hpp"
+#include "gsph/elastic/clamp_ghosts.hpp"
 #include "gsph/eos/linear_eos.hpp"
 #include "gsph/neighbors/neighbor_list.hpp"
 #include "gsph/particles.hpp"
@@ -53,6 +54,8 @@ class ForceEvaluator {
   const LinearEos& eos() const { return eos_; }
   const SchemeOptions& scheme() const { return scheme_; }
   double shearModulus() const { return shearModulus_; }
+  // Clamped particles that act as mirrored ghosts in the solid passes (elastic/clamp_ghosts.hpp).
+  void setClampGhosts(ClampGhosts<D> ghosts) { clampGhosts_ = std::move(ghosts); }
 
   // Whether the derivative estimates of §2 are needed (splines) and the Hessian (quintic).
   bool needsGradient() const;
@@ -81,6 +84,9 @@ class ForceEvaluator {
     double kernelFactor;
   };
   void fillPairCache(const SolidPairs& sp, const ParticleSet<D>& p, bool withKernelFactor);
+  void updateGhostStencils(const ParticleSet<D>& p);
+  void setGhostVelocities(ParticleSet<D>& p) const;
+  void clearGhostVelocities(ParticleSet<D>& p) const;
 
   // Monomials of the corrected gradient: [r/h; upper triangle of r r^T / h^2].
   static constexpr int kBasisSize = D + D * (D + 1) / 2;
@@ -103,6 +109,10 @@ class ForceEvaluator {
   int gradientCorrection_ = 0;
   std::vector<Eigen::Matrix<double, D, kBasisSize>> correctionQ_;  // weights Q_i of the last rates pass
   std::vector<SolidPairCache> pairCache_;                           // per neighbour entry, the current pass
+  ClampGhosts<D> clampGhosts_;
+  std::vector<std::size_t> ghostStart_;  // ghost q interpolates from ghostSource_[ghostStart_[q] .. ghostStart_[q+1])
+  std::vector<std::uint32_t> ghostSource_;
+  std::vector<double> ghostWeight_;
 };
 
 }  // namespace gsph
