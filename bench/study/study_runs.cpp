@@ -65,6 +65,8 @@ RunSpec makeSpec(const RunRequest& r) {
       s.dimension = r.scene == SceneKind::Plate2D ? 2 : 3;
       s.sceneParameters = {{"n_thickness", r.resolution}, {"vf", r.vf}};
       if (r.gradientCorrection >= 0) s.sceneParameters["gradient_correction"] = r.gradientCorrection;
+      // The plain gradient goes with the plain clamp and no shear damping (both need a corrected one).
+      if (r.gradientCorrection == 0) s.sceneParameters["clamp_ghosts"] = 0, s.sceneParameters["shear_damping"] = 0;
       // The standard schemes carry Monaghan viscosity on the plate, as the peers' plate runs do
       // (physics.md §7); Godunov SPH relies on the Riemann solver instead.
       s.artificialViscosity = r.variant.method != Method::GodunovSPH;

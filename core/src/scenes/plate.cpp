@@ -5,8 +5,8 @@
 // k = 1.875 / L, F(x) = (cos kL + cosh kL)(cosh kx - cos kx) + (sin kL - sinh kL)(sinh kx - sin kx).
 // Layouts: 3-D periodic strip along y (default; plane strain), 3-D plate of finite width with
 // free sides, 2-D plane strain. Particles on a cubic lattice, Delta x = H / (particles across H).
-// clamp_ghosts = 1 turns the clamp layers within reach into ghosts of the mirrored free layers
-// (elastic/clamp_ghosts.hpp): a stiffer root, for small amplitudes (docs/elastic.md).
+// The clamp layers within reach are, for the free particles' velocity gradients, ghosts of the
+// velocity field mirrored across the clamp face (clamp_ghosts = 1, elastic/clamp_ghosts.hpp).
 #include <cmath>
 
 #include "gsph/elastic/material.hpp"
@@ -39,10 +39,12 @@ const std::vector<ParameterInfo>& plateParameters() {
       {"shear_damping", 5.0, 0.0, 10.0, "",
        "Godunov SPH: factor alpha_s of the grid-scale shear damping (1 = the acoustic shear impedance, 0 off); "
        "explicit steps need alpha_s C_cfl c_T / c_L <= 2.2; must be 0 with gradient_correction = 0"},
-      {"clamp_ghosts", 0, 0, 1, "",
-       "0 clamped particles at rest carrying the stress their neighbours give them; 1 the clamp layers "
-       "within the cut-off are stress-free ghosts taking the velocity field mirrored across the clamp face "
-       "(stiffer root; cracks at large amplitude, docs/elastic.md)",
+      {"clamp_ghosts", -1, -1, 1, "",
+       "1: the free particles' velocity gradients see the clamp layers within the cut-off as ghosts of the "
+       "velocity field mirrored across the clamp face (docs/elastic.md); 0: as clamped particles at rest; "
+       "-1: 1 for Godunov SPH, 0 for the standard methods (standard_as cracks with 1). Either way clamped "
+       "particles never move and carry the stress their moving neighbours give them; 1 needs "
+       "gradient_correction 1-4",
        true},
       {"artificial_stress_eps", 0.3, 0.0, 10.0, "", "epsilon of the tensor artificial stress (method artificial_stress)"},
   };
@@ -132,7 +134,18 @@ SimulationSetup<D> buildPlate(const RunSpec& spec, const ParameterValues& p) {
         s.particles.S.push_back(Mat<D>::Zero());
         if (continuity) s.particles.rhoEvolved.push_back(mat.rho0);
       }
-  if (p.at("clamp_ghosts") != 0) {
+  s.scheme = schemeFromSpec<D>(spec, dx);
+  s.scheme.artificialStressEpsilon = p.at("artificial_stress_eps");
+  s.scheme.shearDamping = p.at("shear_damping");
+  s.velocityGradientCorrection = static_cast<int>(p.at("gradient_correction"));
+  if (const std::string why = shearDampingProblem(s.scheme, s.velocityGradientCorrection, spec.cfl, mat); !why.empty())
+    throw InvalidArgument("scene_parameters.shear_damping", why);
+  const double clampGhosts = p.at("clamp_ghosts");
+  if (clampGhosts == 1 || (clampGhosts == -1 && s.scheme.method == Method::GodunovSPH)) {
+    if (p.at("gradient_correction") == 0)
+      throw InvalidArgument("scene_parameters.clamp_ghosts",
+                            "must be 0 with gradient_correction = 0 (the default -1 means 1 for Godunov SPH; the "
+                            "ghosts need a corrected gradient, gradient_correction 1-4)");
     // Ghosts in the clamp layers within reach of the free part (the Godunov cut-off kappa sqrt2 h
     // plus one spacing); layer a < 0 mirrors layer -a - 1, whose particles start at the mirror points.
     // Particle (a, w, c) has index ((a + nClamp) nWidth + w) nThick + c.
@@ -151,12 +164,6 @@ SimulationSetup<D> buildPlate(const RunSpec& spec, const ParameterValues& p) {
         }
     }
   }
-  s.scheme = schemeFromSpec<D>(spec, dx);
-  s.scheme.artificialStressEpsilon = p.at("artificial_stress_eps");
-  s.scheme.shearDamping = p.at("shear_damping");
-  s.velocityGradientCorrection = static_cast<int>(p.at("gradient_correction"));
-  if (const std::string why = shearDampingProblem(s.scheme, s.velocityGradientCorrection, spec.cfl, mat); !why.empty())
-    throw InvalidArgument("scene_parameters.shear_damping", why);
   s.dx = dx;
   s.cfl = spec.cfl;
   return s;

@@ -8,6 +8,7 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
 
 #include <Eigen/LU>
 
@@ -24,6 +25,13 @@ ForceEvaluator<D>::ForceEvaluator(const Box<D>& box, KernelParams kernel, Linear
                                   double shearModulus, int gradientCorrection)
     : box_(box), kernel_(kernel), eos_(eos), scheme_(scheme), shearModulus_(shearModulus),
       gradientCorrection_(gradientCorrection) {}
+
+template <int D>
+void ForceEvaluator<D>::setClampGhosts(ClampGhosts<D> ghosts) {
+  if (!ghosts.empty() && gradientCorrection_ == 0)
+    throw std::invalid_argument("clamp ghosts need a corrected velocity gradient (gradient correction 1-4)");
+  clampGhosts_ = std::move(ghosts);
+}
 
 template <int D>
 double ForceEvaluator<D>::cutoff() const {
@@ -112,9 +120,7 @@ template <int D>
 ForceStats ForceEvaluator<D>::evaluate(ParticleSet<D>& p) {
   if (p.isSolid()) {
     const ForceStats rates = evaluateSolidRates(p);
-    setGhostVelocities(p);
     ForceStats st = computeSolidForces(p);
-    clearGhostVelocities(p);
     st.pairEvaluations += rates.pairEvaluations;
     st.maxDivV = rates.maxDivV;
     return st;
@@ -130,21 +136,18 @@ ForceStats ForceEvaluator<D>::evaluateSolidRates(ParticleSet<D>& p) {
   prepare(p);
   updateGhostStencils(p);
   setGhostVelocities(p);
-  const ForceStats st = computeSolidRates(p);
-  clearGhostVelocities(p);
-  for (std::uint32_t g : clampGhosts_.ghost) {  // ghosts carry no stress
-    p.dSdt[g].setZero();
-    if (p.evolvesDensity()) p.drhodt[g] = 0.0;
-  }
-  return st;
+  return computeSolidRates(p);
 }
 
-// Clamp ghosts (elastic/clamp_ghosts.hpp): the free particles within kappa h of each mirror point
+// Clamp ghosts (elastic/clamp_ghosts.hpp): the free particles within 3 h of each mirror point
 // y_g, searched among the anchor and its neighbours, and their bilinear interpolation weights.
 template <int D>
 void ForceEvaluator<D>::updateGhostStencils(const ParticleSet<D>& p) {
   if (clampGhosts_.empty()) return;
-  const GaussianKernel<D> W(kernel_.h, kernel_.kappa);
+  // The fit is wider than the kernel (1.5 h, cut at 3 h): the ghosts continue the smooth field,
+  // not its grid-scale modes. With the kernel's own h they continued the pairing of the first two
+  // free layers under compression, and the root of the plate cracked at V_f = 0.05 (docs/elastic.md).
+  const GaussianKernel<D> W(kGhostFitWidth * kernel_.h, 3.0 / kGhostFitWidth);
   const std::size_t G = clampGhosts_.ghost.size();
   ghostStart_.assign(G + 1, 0);
   ghostSource_.clear();
@@ -174,22 +177,20 @@ void ForceEvaluator<D>::updateGhostStencils(const ParticleSet<D>& p) {
   }
 }
 
-// v_g = -sum_j w_gj v_j and P_g = 0 for the solid passes; clearGhostVelocities puts the ghosts
-// back at rest, as the integrator (which never moves fixed particles) keeps them.
+// The ghost view v_g = -sum_j w_gj v_j of every ghost (zero for other particles), for the free
+// particles' velocity gradients.
 template <int D>
-void ForceEvaluator<D>::setGhostVelocities(ParticleSet<D>& p) const {
+void ForceEvaluator<D>::setGhostVelocities(const ParticleSet<D>& p) {
+  if (clampGhosts_.empty()) return;
+  ghostVelocity_.assign(p.size(), Vec<D>::Zero());
+  isGhost_.assign(p.size(), 0);
   for (std::size_t q = 0; q < clampGhosts_.ghost.size(); ++q) {
     const std::uint32_t g = clampGhosts_.ghost[q];
     Vec<D> v = Vec<D>::Zero();
     for (std::size_t k = ghostStart_[q]; k < ghostStart_[q + 1]; ++k) v += ghostWeight_[k] * p.v[ghostSource_[k]];
-    p.v[g] = -v;
-    p.P[g] = 0.0;
+    ghostVelocity_[g] = -v;
+    isGhost_[g] = 1;
   }
-}
-
-template <int D>
-void ForceEvaluator<D>::clearGhostVelocities(ParticleSet<D>& p) const {
-  for (std::uint32_t g : clampGhosts_.ghost) p.v[g].setZero();
 }
 
 template <int D>
@@ -200,10 +201,7 @@ ForceStats ForceEvaluator<D>::evaluateSolidForces(ParticleSet<D>& p) {
     p.rho[i] = p.rhoEvolved[i];
     p.P[i] = eos_.pressure(p.rhoEvolved[i]);
   }
-  setGhostVelocities(p);
-  const ForceStats st = computeSolidForces(p);
-  clearGhostVelocities(p);
-  return st;
+  return computeSolidForces(p);
 }
 
 namespace {
@@ -387,6 +385,7 @@ ForceStats ForceEvaluator<D>::computeSolidRates(ParticleSet<D>& p) {
   const double rc2 = cutoff() * cutoff(), h = kernel_.h, invH = 1.0 / h;
   if (corrected) correctionQ_.resize(N);
   if (sp.godunov) fillPairCache(sp, p, true);
+  const bool ghosts = !clampGhosts_.empty();
   std::uint64_t pairs = 0;
 #pragma omp parallel for schedule(static) reduction(+ : pairs)
   for (std::size_t i = 0; i < N; ++i) {
@@ -404,7 +403,9 @@ ForceStats ForceEvaluator<D>::computeSolidRates(ParticleSet<D>& p) {
       ++pairs;
       const SolidPairCache* c = sp.godunov ? &pairCache_[base + k] : nullptr;
       const Vec<D> g = c ? Vec<D>(c->scalars.gradientFactor * xij) : sp.from(i, j, xij).gradientWeight;
-      const Vec<D> dv = p.v[j] - p.v[i];
+      // A free particle sees a ghost's mirrored velocity, every other pair the particles' own.
+      const bool viewGhost = ghosts && isGhost_[j] && !p.isFixed(i);
+      const Vec<D> dv = (viewGhost ? ghostVelocity_[j] : p.v[j]) - p.v[i];
       if (corrected) {
         // g = gamma r with r = x_j - x_i; for Godunov gamma = -V2 F (as in computeSolidForces).
         const double gamma = c ? -c->scalars.gradientFactor : (r2 > 0 ? -g.dot(xij) / r2 : 0.0);
@@ -504,11 +505,13 @@ ForceStats ForceEvaluator<D>::computeSolidForces(ParticleSet<D>& p) {
     }
   }
   const double shearDamping = sp.godunov ? scheme_.shearDamping : 0.0;
+  const bool ghosts = !clampGhosts_.empty();
+  if (ghosts) ghostViewAcc_.assign(N, Vec<D>::Zero());
   std::vector<double> minDist(N, std::numeric_limits<double>::infinity());
   std::uint64_t pairs = 0;
 #pragma omp parallel for schedule(static) reduction(+ : pairs)
   for (std::size_t i = 0; i < N; ++i) {
-    Vec<D> acc = Vec<D>::Zero();
+    Vec<D> acc = Vec<D>::Zero(), viewAcc = Vec<D>::Zero();
     double dmin2 = std::numeric_limits<double>::infinity();
     const auto nbrs = neighbors_.of(i);
     const std::size_t base = neighbors_.offset(i);
@@ -519,7 +522,8 @@ ForceStats ForceEvaluator<D>::computeSolidForces(ParticleSet<D>& p) {
       if (r2 > rc2) continue;  // in the Verlet skin
       ++pairs;
       dmin2 = std::min(dmin2, r2);
-      if (p.isFixed(i) && p.isFixed(j)) continue;  // moves nothing (and ghost pairs carry no stress)
+      if (p.isFixed(i) && p.isFixed(j)) continue;  // moves nothing
+      const bool ghostRow = ghosts && isGhost_[i];      // then j is free: j's gradient sees the ghost view
       if (sp.godunov) {
         const GodunovSolidScalars& s = pairCache_[base + k].scalars;
         if (shearDamping > 0.0)
@@ -540,6 +544,7 @@ ForceStats ForceEvaluator<D>::computeSolidForces(ParticleSet<D>& p) {
         const Vec<D> uji = gamma * (correctionQ_[j] * phiJI);
         acc += p.m[j] * (sigmaHat[i] * uij - sigmaHat[j] * uji +
                          ((p.P[i] + p.P[j] - 2.0 * s.Pstar) * s.gradientFactor) * xij);
+        if (ghostRow) viewAcc -= p.m[j] * (sigmaHat[j] * uji);
         continue;
       }
       const SolidPairTerm<D> t = sp.from(i, j, xij);
@@ -549,22 +554,24 @@ ForceStats ForceEvaluator<D>::computeSolidForces(ParticleSet<D>& p) {
         const Vec<D> uji = gamma * (correctionQ_[j] * basis(xij, invH));
         const Mat<D> remainder = t.stressFactor - sigmaHat[i] - sigmaHat[j];
         acc += p.m[j] * (sigmaHat[i] * uij - sigmaHat[j] * uji + remainder * t.gradientWeight);
+        if (ghostRow) viewAcc -= p.m[j] * (sigmaHat[j] * uji);
       } else {
         acc += p.m[j] * t.acceleration;
       }
     }
     p.a[i] = acc;
+    if (ghosts) ghostViewAcc_[i] = viewAcc;
     minDist[i] = std::sqrt(dmin2);
   }
-  // A ghost's velocity is -sum_j w_gj v_j, so the force on it acts on those j with the weights
-  // transposed and the opposite sign: the stress power of the ghost pairs is that of real particles.
+  // The free particles' gradients see the ghost view v_g = -sum_l w_gl v_l, so the force their
+  // stresses put on a ghost (-sum_j m_j sigmaHat_j u_jg) acts on those l with the weights
+  // transposed and the opposite sign: the stress power stays sum_i V_i sigma_i : L_i.
   for (std::size_t q = 0; q < clampGhosts_.ghost.size(); ++q) {
     const std::uint32_t g = clampGhosts_.ghost[q];
     for (std::size_t k = ghostStart_[q]; k < ghostStart_[q + 1]; ++k) {
-      const std::uint32_t j = ghostSource_[k];
-      p.a[j] -= (ghostWeight_[k] * p.m[g] / p.m[j]) * p.a[g];
+      const std::uint32_t l = ghostSource_[k];
+      p.a[l] -= (ghostWeight_[k] * p.m[g] / p.m[l]) * ghostViewAcc_[g];
     }
-    p.a[g].setZero();
   }
   ForceStats st;
   st.pairEvaluations = pairs;

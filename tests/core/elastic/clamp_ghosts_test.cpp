@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <random>
+#include <stdexcept>
 
 #include "elastic/elastic_test_support.hpp"
 #include "gsph/elastic/clamp_ghosts.hpp"
@@ -68,11 +69,13 @@ ClampedBlock clampedBlock(const ElasticMaterial& mat) {
 // A field that vanishes on the clamp face and is bilinear, v = x (c + d z), continues through
 // the ghosts: with the bilinear-exact weights (gradient_correction 4) every free particle gets
 // the exact gradient, those next to the face included; with the clamped particles at rest the
-// face particles do not. Ghosts stay at rest and carry no stress rate.
+// face particles do not. The clamped particles themselves stay at rest and keep the gradient
+// (and so the stress rate) of plain clamped particles.
 TEST(ClampGhosts, FieldVanishingOnTheFaceContinuesThroughTheGhosts) {
   const ElasticMaterial mat{1.0, 1.0, 0.3};
   const Vec<2> c(2e-3, -1e-3), d(5e-4, 7e-4);
   double worst[2] = {0, 0};
+  std::vector<Mat<2>> clampGradient[2];
   for (int withGhosts : {0, 1}) {
     ClampedBlock b = clampedBlock(mat);
     ParticleSet<2> p = b.s.particles;
@@ -84,7 +87,7 @@ TEST(ClampGhosts, FieldVanishingOnTheFaceContinuesThroughTheGhosts) {
     for (std::size_t i = 0; i < p.size(); ++i) {
       if (p.isFixed(i)) {
         EXPECT_EQ(p.v[i], Vec<2>::Zero());
-        if (withGhosts) EXPECT_EQ(p.dSdt[i], Mat<2>::Zero());
+        clampGradient[withGhosts].push_back(p.gradVel[i]);
         continue;
       }
       Mat<2> exact;
@@ -95,46 +98,56 @@ TEST(ClampGhosts, FieldVanishingOnTheFaceContinuesThroughTheGhosts) {
   }
   EXPECT_LT(worst[1], 1e-9);
   EXPECT_GT(worst[0], 0.1);
+  EXPECT_EQ(clampGradient[0], clampGradient[1]);
+  double clampMax = 0;
+  for (const auto& L : clampGradient[0]) clampMax = std::max(clampMax, L.norm());
+  EXPECT_GT(clampMax, 0.1 * c.norm());  // the clamp's own gradient is not trivially zero
+  // Ghosts need the corrected gradient, whose force separates into the two stresses.
+  ClampedBlock b = clampedBlock(mat);
+  ForceEvaluator<2> plain(b.s.box, b.s.kernel, b.s.eos, b.s.scheme, mat.shearModulus(), 0);
+  EXPECT_THROW(plain.setClampGhosts(b.ghosts), std::invalid_argument);
 }
 
-// Random v, S and density on the free half (ghosts at rest, stress-free): the force is the
-// adjoint of the gradient over the free particles, sum_free m v . a = -sum_free V sigma : L (mean
-// P*, no damping), since the ghosts' velocities are linear in the free ones and their forces act
-// on them through the transposed weights; the Riemann P* and the shear damping only take energy out.
+// Random v on the free half, random S and density everywhere (the clamped particles at rest):
+// the force is the adjoint of the gradients, sum_free m v . a = -sum_all V sigma : L (mean P*, no
+// damping), since the ghost views are linear in the free velocities and the force on them acts
+// through the transposed weights; the Riemann P* and the shear damping only take energy out.
 TEST(ClampGhosts, GhostForcesKeepTheStressPowerBalance) {
   const ElasticMaterial mat{1.0, 1.0, 0.3};
   std::mt19937_64 rng(5);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
-  for (int correction : {0, 1, 4})
-    for (bool dissipative : {false, true}) {
-      ClampedBlock b = clampedBlock(mat);
-      ParticleSet<2> p = b.s.particles;
-      for (std::size_t i = 0; i < p.size(); ++i) {
-        if (p.isFixed(i)) continue;
-        p.v[i] = Vec<2>(1e-2 * u(rng), 1e-2 * u(rng));
-        const double sxx = 1e-2 * u(rng), sxz = 1e-2 * u(rng);
-        p.S[i] << sxx, sxz, sxz, -sxx;  // symmetric, traceless
-        p.rhoEvolved[i] = mat.rho0 * (1.0 + 0.02 * u(rng));
+  for (auto method : {Method::GodunovSPH, Method::StandardSPH})
+    for (int correction : {1, 4})
+      for (bool dissipative : {false, true}) {
+        if (method == Method::StandardSPH && dissipative) continue;
+        ClampedBlock b = clampedBlock(mat);
+        ParticleSet<2> p = b.s.particles;
+        for (std::size_t i = 0; i < p.size(); ++i) {
+          if (!p.isFixed(i)) p.v[i] = Vec<2>(1e-2 * u(rng), 1e-2 * u(rng));
+          const double sxx = 1e-2 * u(rng), sxz = 1e-2 * u(rng);
+          p.S[i] << sxx, sxz, sxz, -sxx;  // symmetric, traceless
+          p.rhoEvolved[i] = mat.rho0 * (1.0 + 0.02 * u(rng));
+        }
+        SchemeOptions scheme = b.s.scheme;
+        scheme.method = method;
+        if (dissipative) {
+          scheme.interfacePressure = InterfacePressure::Riemann;
+          scheme.shearDamping = 1.0;
+        }
+        ForceEvaluator<2> fe(b.s.box, b.s.kernel, b.s.eos, scheme, mat.shearModulus(), correction);
+        fe.setClampGhosts(b.ghosts);
+        fe.evaluate(p);
+        double kinetic = 0, power = 0, scale = 0;
+        for (std::size_t i = 0; i < p.size(); ++i) {
+          kinetic += p.m[i] * p.v[i].dot(p.a[i]);
+          power += p.m[i] / p.rho[i] * (totalStress<2>(p.P[i], p.S[i]).array() * p.gradVel[i].array()).sum();
+          scale += std::abs(p.m[i] * p.v[i].dot(p.a[i]));
+        }
+        const std::string what = std::string(toString(method)) + " correction " + std::to_string(correction) +
+                                 (dissipative ? " Riemann + damping" : " mean");
+        if (dissipative) EXPECT_LT(kinetic + power, -1e-6 * scale) << what;
+        else EXPECT_LT(std::abs(kinetic + power), 1e-12 * scale) << what;
       }
-      SchemeOptions scheme = b.s.scheme;
-      if (dissipative) {
-        scheme.interfacePressure = InterfacePressure::Riemann;
-        scheme.shearDamping = correction > 0 ? 1.0 : 0.0;
-      }
-      ForceEvaluator<2> fe(b.s.box, b.s.kernel, b.s.eos, scheme, mat.shearModulus(), correction);
-      fe.setClampGhosts(b.ghosts);
-      fe.evaluate(p);
-      double kinetic = 0, power = 0, scale = 0;
-      for (std::size_t i = 0; i < p.size(); ++i) {
-        if (p.isFixed(i)) continue;
-        kinetic += p.m[i] * p.v[i].dot(p.a[i]);
-        power += p.m[i] / p.rho[i] * (totalStress<2>(p.P[i], p.S[i]).array() * p.gradVel[i].array()).sum();
-        scale += std::abs(p.m[i] * p.v[i].dot(p.a[i]));
-      }
-      const std::string what = "correction " + std::to_string(correction) + (dissipative ? " Riemann" : " mean");
-      if (dissipative) EXPECT_LT(kinetic + power, -1e-6 * scale) << what;
-      else EXPECT_LT(std::abs(kinetic + power), 1e-12 * scale) << what;
-    }
 }
 
 }  // namespace

@@ -156,8 +156,10 @@ TEST(ShearDampingEngine, PlainGradientWithDampingIsRefusedWithTheField) {
     EXPECT_EQ(e.field(), "scene_parameters.shear_damping");
   }
   spec.sceneParameters["shear_damping"] = 0.0;
+  spec.sceneParameters["clamp_ghosts"] = 0.0;  // the ghost clamp needs the corrected gradient too
   EXPECT_NO_THROW(buildSetup(spec));
-  // Standard SPH has no shear damping, so its default factor does not matter there.
+  // Standard SPH has no shear damping (and by default no ghost clamp), so neither default matters there.
+  spec.sceneParameters.erase("clamp_ghosts");
   spec.sceneParameters.erase("shear_damping");
   spec.method = Method::StandardSPH;
   EXPECT_NO_THROW(buildSetup(spec));

@@ -127,12 +127,12 @@ TEST(PlateScene, ClampedParticlesNeverMove) {
 // half the thin-plate period (physics.md §9) of this short plate (L/H = 5, where shear, the
 // clamp and the coarse thickness lengthen the period a lot at 4 particles across; the
 // convergence is in docs/elastic.md), and the default surface-corrected gradient must be stiffer
-// than the plain one (gradient_correction = 0, which runs without the shear damping).
+// than the plain one (gradient_correction = 0, which runs without the shear damping and the ghost clamp).
 TEST(PlateSceneIntegration, ShortPlateRunOscillatesWithTheRightSignAndNoCrack) {
   std::map<int, double> crossing;
   for (int correction : {0, 4}) {
     ParameterValues params{{"n_thickness", 4}, {"vf", 0.01}, {"length", 0.1}, {"clamp", 0.02}};
-    if (correction == 0) params["gradient_correction"] = 0, params["shear_damping"] = 0;
+    if (correction == 0) params["gradient_correction"] = 0, params["shear_damping"] = 0, params["clamp_ghosts"] = 0;
     const auto s = std::get<SimulationSetup<2>>(buildSetup(plateSpec(2, params)));
     const double T0 = platePeriodPlaneStrain(resolveParameters(findScene("plate").info.parameters, params, "p"));
     Simulation<2> sim(s);
@@ -163,8 +163,8 @@ TEST(PlateSceneIntegration, ShortPlateRunOscillatesWithTheRightSignAndNoCrack) {
     EXPECT_LT(bond, 1.3) << what;
   }
   // Never shorter than thin-plate theory (which neglects shear); the correction is stiffer.
-  // Measured crossing / (T0 / 2): 1.172 with the default (bilinear correction, alpha_s = 5),
-  // 1.696 with the plain gradient (undamped).
+  // Measured crossing / (T0 / 2): 1.056 with the defaults (bilinear correction, alpha_s = 5, ghost
+  // clamp), 1.696 with the plain gradient (undamped, plain clamp).
   EXPECT_GT(crossing[4], 1.0);
   EXPECT_LT(crossing[4], crossing[0]);
 }
@@ -187,12 +187,28 @@ TEST(PlateScene, GhostClampMirrorsTheLayersWithinReach) {
     EXPECT_EQ(s.clampGhosts.mirrorPoint[q], Vec<2>(-xg[0], xg[1]));
     EXPECT_EQ(s.particles.x[s.clampGhosts.anchor[q]], s.clampGhosts.mirrorPoint[q]);
   }
-  EXPECT_TRUE(std::get<SimulationSetup<2>>(buildSetup(plateSpec(2, {{"n_thickness", 4}}))).clampGhosts.empty());
+  // The default (-1): ghosts for Godunov SPH, the clamp at rest for the standard methods.
+  EXPECT_EQ(std::get<SimulationSetup<2>>(buildSetup(plateSpec(2, {{"n_thickness", 4}}))).clampGhosts.ghost.size(),
+            expected);
+  EXPECT_TRUE(std::get<SimulationSetup<2>>(buildSetup(plateSpec(2, {{"n_thickness", 4}, {"clamp_ghosts", 0}})))
+                  .clampGhosts.empty());
+  for (Method m : {Method::StandardSPH, Method::ArtificialStressSPH}) {
+    RunSpec spec = plateSpec(2, {{"n_thickness", 4}});
+    spec.method = m;
+    EXPECT_TRUE(std::get<SimulationSetup<2>>(buildSetup(spec)).clampGhosts.empty()) << toString(m);
+  }
+  // The ghosts need the corrected gradient.
+  try {
+    buildSetup(plateSpec(2, {{"n_thickness", 4}, {"gradient_correction", 0}, {"shear_damping", 0}}));
+    FAIL() << "clamp ghosts with gradient_correction 0 must be refused";
+  } catch (const InvalidArgument& e) {
+    EXPECT_NE(std::string(e.what()).find("scene_parameters.clamp_ghosts"), std::string::npos) << e.what();
+  }
 }
 
 // The coarse plane-strain plate (4 across H, V_f = 0.001, to t = 0.3, about one period) against
 // the thin-plate period 2 pi / omega of physics.md §9: the plain clamp's smeared root makes it
-// long (measured +9.73 %), the ghost clamp removes most of that (measured +3.99 %); Timoshenko's
+// long (measured +9.73 %), the ghost clamp (the default) removes most of that (measured +3.60 %); Timoshenko's
 // shear correction alone is about +0.6 %, so neither may come out short.
 TEST(PlateSceneIntegration, GhostClampBringsTheCoarsePlatePeriodCloseToPlaneStrain) {
   std::map<int, double> error;

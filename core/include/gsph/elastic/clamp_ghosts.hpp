@@ -1,12 +1,14 @@
-// Clamp ghosts (docs/elastic.md, "The clamp"): clamped particles that stand for the velocity
-// field mirrored across the clamp face, as a no-slip wall's ghosts do. Ghost g sits at x_g and
-// takes v_g = -v(y_g), y_g = x_g reflected across the face, with v(y_g) interpolated from the
-// free particles near y_g by the bilinear moving-least-squares fit below: a field that vanishes
-// on the face and is bilinear in the distance to it (bending near a clamp, v_x = -z x theta')
-// continues through the ghosts unchanged, so the surface-corrected gradients see no kink at the
-// face. Ghosts carry no stress; the force on a ghost acts on the free particles it was
-// interpolated from, with the weights transposed and the opposite sign, so that the stress power
-// of the ghost pairs is that of real particles (ForceEvaluator).
+// Clamp ghosts (docs/elastic.md, "The ghost clamp"): clamped particles whose velocity, as the
+// free particles' velocity gradients see it, is that of the field mirrored across the clamp face,
+// as a no-slip wall's ghosts: ghost g at x_g shows v_g = -v~(y_g), y_g = x_g reflected across the
+// face, v~ the bilinear moving-least-squares interpolant of the free particles near y_g. A field
+// that vanishes on the face and is bilinear in the distance to it (bending near a clamp,
+// v_x = -z x theta') then continues through the face without a kink. For its own gradient and
+// stress a ghost stays a plain clamped particle (at rest, the stress its moving neighbours give
+// it). The force that the free particles' stresses put on the ghost views acts on the free
+// particles they were interpolated from, with the weights transposed and the opposite sign, so
+// that the force stays the adjoint of the gradients: the stress power is sum_i V_i sigma_i : L_i
+// over all particles (ForceEvaluator).
 #pragma once
 #include <cstdint>
 #include <span>

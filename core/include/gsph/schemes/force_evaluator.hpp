@@ -54,8 +54,10 @@ class ForceEvaluator {
   const LinearEos& eos() const { return eos_; }
   const SchemeOptions& scheme() const { return scheme_; }
   double shearModulus() const { return shearModulus_; }
-  // Clamped particles that act as mirrored ghosts in the solid passes (elastic/clamp_ghosts.hpp).
-  void setClampGhosts(ClampGhosts<D> ghosts) { clampGhosts_ = std::move(ghosts); }
+  // Clamped particles whose mirrored velocity view the free particles' gradients take
+  // (elastic/clamp_ghosts.hpp); they need a corrected gradient (gradientCorrection > 0), whose
+  // force is separable into the two particles' stresses.
+  void setClampGhosts(ClampGhosts<D> ghosts);
 
   // Whether the derivative estimates of §2 are needed (splines) and the Hessian (quintic).
   bool needsGradient() const;
@@ -85,8 +87,7 @@ class ForceEvaluator {
   };
   void fillPairCache(const SolidPairs& sp, const ParticleSet<D>& p, bool withKernelFactor);
   void updateGhostStencils(const ParticleSet<D>& p);
-  void setGhostVelocities(ParticleSet<D>& p) const;
-  void clearGhostVelocities(ParticleSet<D>& p) const;
+  void setGhostVelocities(const ParticleSet<D>& p);
 
   // Monomials of the corrected gradient: [r/h; upper triangle of r r^T / h^2].
   static constexpr int kBasisSize = D + D * (D + 1) / 2;
@@ -109,10 +110,14 @@ class ForceEvaluator {
   int gradientCorrection_ = 0;
   std::vector<Eigen::Matrix<double, D, kBasisSize>> correctionQ_;  // weights Q_i of the last rates pass
   std::vector<SolidPairCache> pairCache_;                           // per neighbour entry, the current pass
+  static constexpr double kGhostFitWidth = 1.5;  // width of the ghosts' interpolation kernel, in h
   ClampGhosts<D> clampGhosts_;
   std::vector<std::size_t> ghostStart_;  // ghost q interpolates from ghostSource_[ghostStart_[q] .. ghostStart_[q+1])
   std::vector<std::uint32_t> ghostSource_;
   std::vector<double> ghostWeight_;
+  std::vector<Vec<D>> ghostVelocity_;  // per particle: the ghost view (zero for non-ghosts)
+  std::vector<std::uint8_t> isGhost_;
+  std::vector<Vec<D>> ghostViewAcc_;   // per particle: force per unit mass of the free stresses on a ghost
 };
 
 }  // namespace gsph
