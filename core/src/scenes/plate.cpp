@@ -142,7 +142,7 @@ SimulationSetup<D> buildPlate(const RunSpec& spec, const ParameterValues& p) {
     throw InvalidArgument("scene_parameters.shear_damping", why);
   const double clampGhosts = p.at("clamp_ghosts");
   if (clampGhosts == 1 || (clampGhosts == -1 && s.scheme.method == Method::GodunovSPH)) {
-    if (p.at("gradient_correction") == 0)
+    if (s.velocityGradientCorrection == 0)
       throw InvalidArgument("scene_parameters.clamp_ghosts",
                             "must be 0 with gradient_correction = 0 (the default -1 means 1 for Godunov SPH; the "
                             "ghosts need a corrected gradient, gradient_correction 1-4)");

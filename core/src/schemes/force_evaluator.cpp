@@ -31,6 +31,7 @@ void ForceEvaluator<D>::setClampGhosts(ClampGhosts<D> ghosts) {
   if (!ghosts.empty() && gradientCorrection_ == 0)
     throw std::invalid_argument("clamp ghosts need a corrected velocity gradient (gradient correction 1-4)");
   clampGhosts_ = std::move(ghosts);
+  ghostSlot_.clear();  // rebuilt by the next rates pass
 }
 
 template <int D>
@@ -149,6 +150,10 @@ void ForceEvaluator<D>::updateGhostStencils(const ParticleSet<D>& p) {
   // free layers under compression, and the root of the plate cracked at V_f = 0.05 (docs/elastic.md).
   const GaussianKernel<D> W(kGhostFitWidth * kernel_.h, 3.0 / kGhostFitWidth);
   const std::size_t G = clampGhosts_.ghost.size();
+  if (ghostSlot_.size() != p.size()) {  // topology: built once
+    ghostSlot_.assign(p.size(), -1);
+    for (std::size_t q = 0; q < G; ++q) ghostSlot_[clampGhosts_.ghost[q]] = static_cast<std::int32_t>(q);
+  }
   ghostStart_.assign(G + 1, 0);
   ghostSource_.clear();
   ghostWeight_.clear();
@@ -177,20 +182,14 @@ void ForceEvaluator<D>::updateGhostStencils(const ParticleSet<D>& p) {
   }
 }
 
-// The ghost view v_g = -sum_j w_gj v_j of every ghost (zero for other particles), for the free
-// particles' velocity gradients.
+// The ghost view v_g = -sum_j w_gj v_j of every ghost, for the free particles' velocity gradients.
 template <int D>
 void ForceEvaluator<D>::setGhostVelocities(const ParticleSet<D>& p) {
-  if (clampGhosts_.empty()) return;
-  ghostVelocity_.assign(p.size(), Vec<D>::Zero());
-  isGhost_.assign(p.size(), 0);
-  for (std::size_t q = 0; q < clampGhosts_.ghost.size(); ++q) {
-    const std::uint32_t g = clampGhosts_.ghost[q];
-    Vec<D> v = Vec<D>::Zero();
-    for (std::size_t k = ghostStart_[q]; k < ghostStart_[q + 1]; ++k) v += ghostWeight_[k] * p.v[ghostSource_[k]];
-    ghostVelocity_[g] = -v;
-    isGhost_[g] = 1;
-  }
+  const std::size_t G = clampGhosts_.ghost.size();
+  ghostVelocity_.assign(G, Vec<D>::Zero());
+  for (std::size_t q = 0; q < G; ++q)
+    for (std::size_t k = ghostStart_[q]; k < ghostStart_[q + 1]; ++k)
+      ghostVelocity_[q] -= ghostWeight_[k] * p.v[ghostSource_[k]];
 }
 
 template <int D>
@@ -389,6 +388,7 @@ ForceStats ForceEvaluator<D>::computeSolidRates(ParticleSet<D>& p) {
   std::uint64_t pairs = 0;
 #pragma omp parallel for schedule(static) reduction(+ : pairs)
   for (std::size_t i = 0; i < N; ++i) {
+    const bool seesGhosts = ghosts && !p.isFixed(i);  // a free particle sees the ghosts' view
     Mat<D> L = Mat<D>::Zero();
     Eigen::Matrix<double, K, K> M = Eigen::Matrix<double, K, K>::Zero();
     Eigen::Matrix<double, D, K> Y = Eigen::Matrix<double, D, K>::Zero();
@@ -404,8 +404,8 @@ ForceStats ForceEvaluator<D>::computeSolidRates(ParticleSet<D>& p) {
       const SolidPairCache* c = sp.godunov ? &pairCache_[base + k] : nullptr;
       const Vec<D> g = c ? Vec<D>(c->scalars.gradientFactor * xij) : sp.from(i, j, xij).gradientWeight;
       // A free particle sees a ghost's mirrored velocity, every other pair the particles' own.
-      const bool viewGhost = ghosts && isGhost_[j] && !p.isFixed(i);
-      const Vec<D> dv = (viewGhost ? ghostVelocity_[j] : p.v[j]) - p.v[i];
+      const std::int32_t slot = seesGhosts ? ghostSlot_[j] : -1;
+      const Vec<D> dv = (slot >= 0 ? ghostVelocity_[slot] : p.v[j]) - p.v[i];
       if (corrected) {
         // g = gamma r with r = x_j - x_i; for Godunov gamma = -V2 F (as in computeSolidForces).
         const double gamma = c ? -c->scalars.gradientFactor : (r2 > 0 ? -g.dot(xij) / r2 : 0.0);
@@ -506,7 +506,7 @@ ForceStats ForceEvaluator<D>::computeSolidForces(ParticleSet<D>& p) {
   }
   const double shearDamping = sp.godunov ? scheme_.shearDamping : 0.0;
   const bool ghosts = !clampGhosts_.empty();
-  if (ghosts) ghostViewAcc_.assign(N, Vec<D>::Zero());
+  ghostViewAcc_.assign(clampGhosts_.ghost.size(), Vec<D>::Zero());
   std::vector<double> minDist(N, std::numeric_limits<double>::infinity());
   std::uint64_t pairs = 0;
 #pragma omp parallel for schedule(static) reduction(+ : pairs)
@@ -515,6 +515,8 @@ ForceStats ForceEvaluator<D>::computeSolidForces(ParticleSet<D>& p) {
     double dmin2 = std::numeric_limits<double>::infinity();
     const auto nbrs = neighbors_.of(i);
     const std::size_t base = neighbors_.offset(i);
+    const bool fixedRow = p.isFixed(i);
+    const std::int32_t ghostRow = ghosts ? ghostSlot_[i] : -1;  // a ghost's free neighbours j see its view
     for (std::size_t k = 0; k < nbrs.size(); ++k) {
       const std::uint32_t j = nbrs[k];
       const Vec<D> xij = box_.minimumImage(p.x[i] - p.x[j]);
@@ -522,8 +524,7 @@ ForceStats ForceEvaluator<D>::computeSolidForces(ParticleSet<D>& p) {
       if (r2 > rc2) continue;  // in the Verlet skin
       ++pairs;
       dmin2 = std::min(dmin2, r2);
-      if (p.isFixed(i) && p.isFixed(j)) continue;  // moves nothing
-      const bool ghostRow = ghosts && isGhost_[i];      // then j is free: j's gradient sees the ghost view
+      if (fixedRow && p.isFixed(j)) continue;  // moves nothing
       if (sp.godunov) {
         const GodunovSolidScalars& s = pairCache_[base + k].scalars;
         if (shearDamping > 0.0)
@@ -544,7 +545,7 @@ ForceStats ForceEvaluator<D>::computeSolidForces(ParticleSet<D>& p) {
         const Vec<D> uji = gamma * (correctionQ_[j] * phiJI);
         acc += p.m[j] * (sigmaHat[i] * uij - sigmaHat[j] * uji +
                          ((p.P[i] + p.P[j] - 2.0 * s.Pstar) * s.gradientFactor) * xij);
-        if (ghostRow) viewAcc -= p.m[j] * (sigmaHat[j] * uji);
+        if (ghostRow >= 0) viewAcc -= p.m[j] * (sigmaHat[j] * uji);
         continue;
       }
       const SolidPairTerm<D> t = sp.from(i, j, xij);
@@ -554,13 +555,13 @@ ForceStats ForceEvaluator<D>::computeSolidForces(ParticleSet<D>& p) {
         const Vec<D> uji = gamma * (correctionQ_[j] * basis(xij, invH));
         const Mat<D> remainder = t.stressFactor - sigmaHat[i] - sigmaHat[j];
         acc += p.m[j] * (sigmaHat[i] * uij - sigmaHat[j] * uji + remainder * t.gradientWeight);
-        if (ghostRow) viewAcc -= p.m[j] * (sigmaHat[j] * uji);
+        if (ghostRow >= 0) viewAcc -= p.m[j] * (sigmaHat[j] * uji);
       } else {
         acc += p.m[j] * t.acceleration;
       }
     }
     p.a[i] = acc;
-    if (ghosts) ghostViewAcc_[i] = viewAcc;
+    if (ghostRow >= 0) ghostViewAcc_[ghostRow] = viewAcc;
     minDist[i] = std::sqrt(dmin2);
   }
   // The free particles' gradients see the ghost view v_g = -sum_l w_gl v_l, so the force their
@@ -570,7 +571,7 @@ ForceStats ForceEvaluator<D>::computeSolidForces(ParticleSet<D>& p) {
     const std::uint32_t g = clampGhosts_.ghost[q];
     for (std::size_t k = ghostStart_[q]; k < ghostStart_[q + 1]; ++k) {
       const std::uint32_t l = ghostSource_[k];
-      p.a[l] -= (ghostWeight_[k] * p.m[g] / p.m[l]) * ghostViewAcc_[g];
+      p.a[l] -= (ghostWeight_[k] * p.m[g] / p.m[l]) * ghostViewAcc_[q];
     }
   }
   ForceStats st;

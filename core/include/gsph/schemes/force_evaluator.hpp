@@ -57,7 +57,7 @@ class ForceEvaluator {
   // Clamped particles whose mirrored velocity view the free particles' gradients take
   // (elastic/clamp_ghosts.hpp); they need a corrected gradient (gradientCorrection > 0), whose
   // force is separable into the two particles' stresses.
-  void setClampGhosts(ClampGhosts<D> ghosts);
+  void setClampGhosts(ClampGhosts<D> ghosts);  // before the first evaluation
 
   // Whether the derivative estimates of §2 are needed (splines) and the Hessian (quintic).
   bool needsGradient() const;
@@ -115,9 +115,9 @@ class ForceEvaluator {
   std::vector<std::size_t> ghostStart_;  // ghost q interpolates from ghostSource_[ghostStart_[q] .. ghostStart_[q+1])
   std::vector<std::uint32_t> ghostSource_;
   std::vector<double> ghostWeight_;
-  std::vector<Vec<D>> ghostVelocity_;  // per particle: the ghost view (zero for non-ghosts)
-  std::vector<std::uint8_t> isGhost_;
-  std::vector<Vec<D>> ghostViewAcc_;   // per particle: force per unit mass of the free stresses on a ghost
+  std::vector<std::int32_t> ghostSlot_;  // per particle: its ghost index q, -1 for non-ghosts
+  std::vector<Vec<D>> ghostVelocity_;    // per ghost: the view v_g
+  std::vector<Vec<D>> ghostViewAcc_;     // per ghost: force per unit mass of the free stresses on the view
 };
 
 }  // namespace gsph
