@@ -1,4 +1,4 @@
-// gsph-stability: the linear stability analyser offline (physics.md §6; docs/stability.md).
+// gsph-stability: the linear stability analyser offline (docs/equations.md §6; docs/stability.md).
 //   table    the stability table (text, JSON, CSV)
 //   omega2   omega^2(k) of one scheme as JSON, for scripted studies
 //   rule     the sign rule `auto` uses for a dimension, h/dx and kappa

@@ -5,7 +5,7 @@ Plate: PySPH's Gray-Monaghan-Swift oscillating plate (pysph.examples.solid_mech.
 standard SPH with artificial stress, cubic spline, h = 1.3 dx, fixed dt = 1e-5) against gsph's 2-D
 plane-strain plate at the same spacing dx = H/10 = 0.002, the same V_f and end time. Both periods
 come from the zero crossings of the tip displacement (the same rule as gsph's
-periodFromZeroCrossings), the error against the thin-plate value of physics.md §9.
+periodFromZeroCrossings), the error against the thin-plate value of docs/equations.md §9.
 
 Wave: PySPH's 1-D acoustic wave (pysph.examples.gas_dynamics.acoustic_wave, GSPH scheme, ideal
 gas gamma = 1.4, P0 = 1, rho0 = 1.4, c = 1, relative amplitude 1e-6/1.4) against gsph's sound wave

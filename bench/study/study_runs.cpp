@@ -68,7 +68,7 @@ RunSpec makeSpec(const RunRequest& r) {
       // The plain gradient goes with the plain clamp and no shear damping (both need a corrected one).
       if (r.gradientCorrection == 0) s.sceneParameters["clamp_ghosts"] = 0, s.sceneParameters["shear_damping"] = 0;
       // The standard schemes carry Monaghan viscosity on the plate, as the peers' plate runs do
-      // (physics.md §7); Godunov SPH relies on the Riemann solver instead.
+      // (docs/equations.md §7); Godunov SPH relies on the Riemann solver instead.
       s.artificialViscosity = r.variant.method != Method::GodunovSPH;
       break;
   }

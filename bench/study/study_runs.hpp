@@ -1,7 +1,7 @@
 // Speed-against-accuracy study: one run of a scene with one method at one resolution, with its
 // cost (CPU and wall seconds, steps, pair evaluations), its accuracy measure and its stability
-// outcome (docs/speed_accuracy.md). Scenes: the 1-D sound wave (physics.md §9), the plate as a
-// 3-D periodic strip and the plate in 2-D plane strain (physics.md §9, seed §4.2).
+// outcome (docs/speed_accuracy.md). Scenes: the 1-D sound wave (docs/equations.md §9), the plate as a
+// 3-D periodic strip and the plate in 2-D plane strain (docs/equations.md §9, seed §4.2).
 #pragma once
 #include <cstdint>
 #include <string>

@@ -1,4 +1,4 @@
-// Kick-drift-kick leapfrog (physics.md §8) and the run loop.
+// Kick-drift-kick leapfrog (docs/equations.md §8) and the run loop.
 #include "gsph/simulation.hpp"
 
 #include <algorithm>

@@ -133,7 +133,7 @@ std::complex<double> firstHarmonic(const ParticleSet<1>& p) {
 TEST(EngineSoundWave, PositivePressureWavePropagatesAtCsAndKeepsItsShape) {
   // kappa = 4: with h = Delta x a cut-off of 3h sits exactly on a lattice shell, and neighbours
   // crossing it make the density sum jump by 2 m W(3h)/rho ~ 1.4e-4, a square wave of 8 % of a
-  // 1e-3 amplitude; at 4h the jump is 2e-7 (physics.md §1: kappa is an accuracy knob).
+  // 1e-3 amplitude; at 4h the jump is 2e-7 (docs/equations.md §1: kappa is an accuracy knob).
   RunSpec spec;
   spec.scene = "sound_wave";
   spec.sceneParameters = {{"n", 100}, {"p0", 0.5}, {"amplitude", 1e-3}};

@@ -1,4 +1,4 @@
-// Gaussian kernel: normalisation, derivative identities and the convolution identity (physics.md §1).
+// Gaussian kernel: normalisation, derivative identities and the convolution identity (docs/equations.md §1).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -62,7 +62,7 @@ void checkDerivatives() {
   }
   // Trace of the Hessian is the Laplacian: (4 r^2/h^4 - 2 D/h^2) W.
   EXPECT_NEAR(H.trace(), (4 * r.squaredNorm() / std::pow(h, 4) - 2.0 * D / (h * h)) * W.W(r), 1e-12);
-  // Self term of the Hessian: -2 W(0)/h^2 I (physics.md §2).
+  // Self term of the Hessian: -2 W(0)/h^2 I (docs/equations.md §2).
   const Mat<D> H0 = W.hessW(Vec<D>::Zero());
   EXPECT_TRUE(H0.isApprox(-2.0 * W.W0() / (h * h) * Mat<D>::Identity(), 1e-15));
   // Truncation: zero beyond kappa h.

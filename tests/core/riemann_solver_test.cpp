@@ -1,4 +1,4 @@
-// Exact Riemann solver for P = Cs^2 (rho - rho0) (physics.md §4).
+// Exact Riemann solver for P = Cs^2 (rho - rho0) (docs/equations.md §4).
 #include <gtest/gtest.h>
 
 #include <cmath>

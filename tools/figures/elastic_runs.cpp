@@ -1,4 +1,4 @@
-// Long runs of the seed's two test problems (physics.md §9), for docs/elastic.md and the figures:
+// Long runs of the seed's two test problems (docs/equations.md §9), for docs/elastic.md and the figures:
 //   gsph_elastic_runs wave  interpolation=quintic p0=-0.5 n=100 t_end=10 out=DIR [profiles=1.15,5.25,10]
 //   gsph_elastic_runs plate interpolation=auto method=godunov dimension=3 n_thickness=10 vf=0.05 t_end=0.6 out=DIR
 // Every other key=value is passed to the scene (scene_parameters) or the spec (kappa, cfl,

@@ -8,7 +8,7 @@ WHAT="${3:-all}"
 export OMP_NUM_THREADS="${OMP_NUM_THREADS:-1}"
 mkdir -p "$OUT"
 if [ "$WHAT" = wave ] || [ "$WHAT" = all ]; then
-  # Sound wave at P0 = -0.5 rho Cs^2 (and the +0.5 control), N = 100, to t = 10 (physics.md §9).
+  # Sound wave at P0 = -0.5 rho Cs^2 (and the +0.5 control), N = 100, to t = 10 (docs/equations.md §9).
   for i in quintic auto cubic linear; do
     timeout 1200 nice "$B" wave interpolation=$i p0=-0.5 t_end=10 profiles=1.155,5.25,10 out="$OUT" || true
   done

@@ -1,4 +1,4 @@
-// The time loop: kick-drift-kick leapfrog with a CFL time step (physics.md §8), per-step
+// The time loop: kick-drift-kick leapfrog with a CFL time step (docs/equations.md §8), per-step
 // diagnostics, a stop request and an observer, so a server can drive it.
 #pragma once
 #include <cstdint>
@@ -44,7 +44,7 @@ struct SimulationSetup {
   // half-step velocities when forces depend on v), so a checkpoint stores them; empty = fresh start.
   std::vector<Vec<D>> restartAcceleration;
   double restartMaxDivV = -1.0;
-  // Elastic solids (physics.md §5): the material (its shear modulus enters Hooke's law); set
+  // Elastic solids (docs/equations.md §5): the material (its shear modulus enters Hooke's law); set
   // exactly when particles.S is non-empty. Restart also needs the last rates of S and rhoEvolved.
   std::optional<ElasticMaterial> material;
   int velocityGradientCorrection = 0;  // ForceEvaluator's gradientCorrection (solids): 0-4

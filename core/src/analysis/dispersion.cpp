@@ -1,5 +1,5 @@
 // Dispersion relation by linearisation of the engine's forces and by lattice sums
-// (see analysis/dispersion.hpp; physics.md §6).
+// (see analysis/dispersion.hpp; docs/equations.md §6).
 #include "gsph/analysis/dispersion.hpp"
 
 #include <cmath>

@@ -1,4 +1,4 @@
-// Stability table and the sign rule of `auto` (see analysis/stability_table.hpp; physics.md §6).
+// Stability table and the sign rule of `auto` (see analysis/stability_table.hpp; docs/equations.md §6).
 #include "gsph/analysis/stability_table.hpp"
 
 #include <chrono>

@@ -1,4 +1,4 @@
-// Scene diagnostics (see diagnostics/scene_diagnostics.hpp; physics.md §9).
+// Scene diagnostics (see diagnostics/scene_diagnostics.hpp; docs/equations.md §9).
 #include "gsph/diagnostics/scene_diagnostics.hpp"
 
 #include <algorithm>

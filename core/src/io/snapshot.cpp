@@ -188,16 +188,16 @@ std::vector<ParticleField<D>> particleFields() {
   std::vector<ParticleField<D>> t = {
       field<D>("position", &P::x, "length", "particle positions x_i", true),
       field<D>("velocity", &P::v, "length/time", "particle velocities v_i", true),
-      field<D>("density", &P::rho, "mass/length^D", "SPH density rho_i (physics.md §1)", false),
+      field<D>("density", &P::rho, "mass/length^D", "SPH density rho_i (docs/equations.md §1)", false),
       field<D>("pressure", &P::P, "mass/(length^(D-2) time^2)", "P_i = Cs^2 (rho_i - rho0)", false),
       field<D>("mass", &P::m, "mass", "particle masses m_i", false),
       field<D>("ids", &P::id, "", "particle ids", false),
   };
   // Optional fields: written when the particle set carries them (sized like x).
   t.push_back(field<D>("stress_deviatoric", &P::S, "mass/(length^(D-2) time^2)",
-                       "deviatoric stress S_i [N, D, D] (elastic solids, physics.md §5)", true));
+                       "deviatoric stress S_i [N, D, D] (elastic solids, docs/equations.md §5)", true));
   t.push_back(field<D>("density_evolved", &P::rhoEvolved, "mass/length^D",
-                       "continuity density (physics.md §5), when the run evolves it", true));
+                       "continuity density (docs/equations.md §5), when the run evolves it", true));
   return t;
 }
 

@@ -1,5 +1,5 @@
 // Periodic square/cubic lattice with tiny random displacements, under background pressure P0:
-// the configuration of the linear stability analysis (physics.md §6), run as a simulation.
+// the configuration of the linear stability analysis (docs/equations.md §6), run as a simulation.
 #include <cmath>
 #include <random>
 

@@ -1,4 +1,4 @@
-// Cantilever plate vibration (physics.md §9; seed §4.2; Gray, Monaghan & Swift 2001 §6.2).
+// Cantilever plate vibration (docs/equations.md §9; seed §4.2; Gray, Monaghan & Swift 2001 §6.2).
 // A plate of length L along x and thickness H along the last axis (y in 2-D, z in 3-D) is clamped
 // over a root region x in [-clamp, 0) of fixed particles and started with the first bending
 // mode's velocity profile v(x) = V_f c0 F(x) / F(L), c0 = sqrt(K / rho0) the bulk sound speed,
@@ -173,7 +173,7 @@ SimulationSetup<D> buildPlate(const RunSpec& spec, const ParameterValues& p) {
 double platePeriodPlaneStrain(const ParameterValues& p) {
   const double E = p.at("youngs_modulus"), nu = p.at("poisson_ratio"), rho0 = p.at("rho0");
   const double H = p.at("thickness"), k = 1.875 / p.at("length");
-  const double omega2 = E * H * H * k * k * k * k / (12.0 * rho0 * (1.0 - nu * nu));  // physics.md §9
+  const double omega2 = E * H * H * k * k * k * k / (12.0 * rho0 * (1.0 - nu * nu));  // docs/equations.md §9
   return 2.0 * M_PI / std::sqrt(omega2);
 }
 

@@ -51,7 +51,7 @@ void checkBox(const SimulationSetup<D>& s) {
 }
 
 // Interpolation::Auto: the sign rule comes from the stability table for the run's dimension,
-// h/dx and kappa (analysis/stability_table.hpp, physics.md §3 and §6), computed once per
+// h/dx and kappa (analysis/stability_table.hpp, docs/equations.md §3 and §6), computed once per
 // process for each such triple. A run for which some pressure sign has no acceptable
 // interpolation is refused, unless allow_unstable (then that sign keeps the paper's choice).
 template <int D>

@@ -1,4 +1,4 @@
-// Sound wave in a 1-D periodic box of length 1 under background pressure P0 (physics.md §9;
+// Sound wave in a 1-D periodic box of length 1 under background pressure P0 (docs/equations.md §9;
 // seed §4.1). A travelling (or standing) wave of relative amplitude A and wavelength = box,
 // plus random position noise of `noise` Delta x to seed short-wavelength modes.
 #include <cmath>

@@ -99,7 +99,7 @@ void ForceEvaluator<D>::densityAt(ParticleSet<D>& p, std::size_t i, std::span<co
   p.gradV[i] = -gradRho / (rho * rho);
   p.hessV[i] = hess ? Mat<D>(2.0 * gradRho * gradRho.transpose() / (rho * rho * rho) - hessRho / (rho * rho))
                     : Mat<D>::Zero();
-  // Evolved (continuity) density, physics.md §5: rho and P from it; grad V and grad grad V
+  // Evolved (continuity) density, docs/equations.md §5: rho and P from it; grad V and grad grad V
   // above stay those of the kernel sum (§2).
   if (p.evolvesDensity()) {
     p.rho[i] = p.rhoEvolved[i];
@@ -195,7 +195,7 @@ void ForceEvaluator<D>::setGhostVelocities(const ParticleSet<D>& p) {
 template <int D>
 ForceStats ForceEvaluator<D>::evaluateSolidForces(ParticleSet<D>& p) {
   // Positions are those of evaluateSolidRates, so the kernel sums stand; rho and P follow the
-  // advanced continuity density (physics.md §5).
+  // advanced continuity density (docs/equations.md §5).
   for (std::size_t i = 0; i < p.rhoEvolved.size(); ++i) {
     p.rho[i] = p.rhoEvolved[i];
     p.P[i] = eos_.pressure(p.rhoEvolved[i]);
@@ -268,7 +268,7 @@ ForceStats ForceEvaluator<D>::computeStandard(ParticleSet<D>& p) const {
   });
 }
 
-// Continuity density rate (physics.md §5): drho_i/dt = sum_j m_j (v_i - v_j) . grad_i W(x_ij, h).
+// Continuity density rate (docs/equations.md §5): drho_i/dt = sum_j m_j (v_i - v_j) . grad_i W(x_ij, h).
 template <int D>
 void ForceEvaluator<D>::computeContinuity(ParticleSet<D>& p) const {
   const GaussianKernel<D> Wh(kernel_.h, kernel_.kappa);
@@ -284,7 +284,7 @@ void ForceEvaluator<D>::computeContinuity(ParticleSet<D>& p) const {
   }
 }
 
-// Elastic solids (physics.md §5, §7) in two passes over the same positions: the rates (velocity
+// Elastic solids (docs/equations.md §5, §7) in two passes over the same positions: the rates (velocity
 // gradient L, Hooke + Jaumann dS/dt, continuity drho/dt, div v) and then the accelerations, so
 // that a step can advance S and rho between them (Simulation::advance). Pair terms are
 // evaluated with the lower index first, as for fluids.
@@ -580,7 +580,7 @@ ForceStats ForceEvaluator<D>::computeSolidForces(ParticleSet<D>& p) {
   return st;
 }
 
-// Accelerations of a few target particles only (linear stability analysis, physics.md §6):
+// Accelerations of a few target particles only (linear stability analysis, docs/equations.md §6):
 // neighbours by direct search among the particles within cutoff + kappa h of a target, the
 // densities of the targets and their neighbours by densityAt, the pair terms by the same pair
 // functions as evaluate(), lower index first.

@@ -1,4 +1,4 @@
-// Dispersion relation (physics.md §6): the engine linearisation against closed-form lattice sums,
+// Dispersion relation (docs/equations.md §6): the engine linearisation against closed-form lattice sums,
 // the continuum sound speed, omega^2 linear in P0 with A(pi/dx) = 0, and input validation.
 #include <gtest/gtest.h>
 
@@ -78,7 +78,7 @@ TEST(Dispersion, AcousticLimitIsTheSoundSpeed) {
       }
 }
 
-// physics.md §6: omega^2 = A(k) + P0 B(k) at fixed rho_bar, and A(pi/dx) = 0.
+// docs/equations.md §6: omega^2 = A(k) + P0 B(k) at fixed rho_bar, and A(pi/dx) = 0.
 TEST(Dispersion, LinearInP0WithNoPressureFreeTermAtTheZoneBoundary) {
   for (Interpolation i : {Interpolation::Linear, Interpolation::Cubic, Interpolation::Quintic}) {
     for (int d : {1, 2}) {

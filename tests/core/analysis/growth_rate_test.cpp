@@ -1,4 +1,4 @@
-// Theory against simulation, coarse version (physics.md §6): perturbed-lattice runs with
+// Theory against simulation, coarse version (docs/equations.md §6): perturbed-lattice runs with
 // P* = mean measure growth rates that match the dispersion relation's prediction within 10 %,
 // and stable cells do not grow. The full version is `gsph-stability confirm` (docs/stability.md).
 #include <gtest/gtest.h>

@@ -1,4 +1,4 @@
-// The stability table against the seed's statements (seed §3, physics.md §6), the auto rule
+// The stability table against the seed's statements (seed §3, docs/equations.md §6), the auto rule
 // against the table, its use at job start, and the output formats.
 #include <gtest/gtest.h>
 

@@ -1,5 +1,5 @@
 // The sound wave's phase speed in a simulation equals the long-wave sound speed of the dispersion
-// relation (physics.md §6) at the same h / dx, kappa and P0, including its departure from Cs at
+// relation (docs/equations.md §6) at the same h / dx, kappa and P0, including its departure from Cs at
 // h = dx: there the lattice sums of the Gaussian kernel alias (the unperturbed density is already
 // 1.0001 rho_bar), the scheme's own sound speed differs from Cs by about 1e-3 whatever N, and this
 // sets the floor of the wave's error against linear acoustics (docs/speed_accuracy.md).

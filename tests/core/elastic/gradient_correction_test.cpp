@@ -207,7 +207,7 @@ double lambMode(bool flexural, double k, double H, double cL, double cT) {
 }
 
 // Strip of n particles across H = 0.02 m, periodic along x over one wavelength, free faces at
-// y = +-H/2; the plate material of physics.md §9; Godunov auto, Riemann P*, continuity density;
+// y = +-H/2; the plate material of docs/equations.md §9; Godunov auto, Riemann P*, continuity density;
 // started in a standing wave v = 1e-3 m/s sin(kx) e_x (extensional) or e_y (flexural).
 SimulationSetup<2> strip(int n, double wavelength, bool flexural, int correction) {
   const ElasticMaterial mat{1000.0, 2e6, 0.3975};
@@ -310,7 +310,7 @@ TEST(GradientCorrectionIntegration, FlexuralStripWaveHasTheRayleighLambPeriodWit
 // of the gradient and drho/dt = -rho tr L. Kicking S like v with rates from two half steps grew
 // every mode by (1 + (omega dt)^4 / 4)^(1/2) per step (measured: max |v| 2.2x the initial by
 // t = 0.023 on this strip). The plain gradient (correction 0) still grows here under the
-// Stoermer-Verlet update (max |v| 0.13 m/s by t = 0.06): its continuity rate of physics.md §5
+// Stoermer-Verlet update (max |v| 0.13 m/s by t = 0.06): its continuity rate of docs/equations.md §5
 // uses W(h), its force W(sqrt2 h), so the two are not adjoint (docs/elastic.md). The
 // sign-aware order 3 switches weights when P changes sign and with the mean P* drifts up slowly
 // (max |v| 1.11e-3 by t = 0.06, 1.22e-3 by t = 0.24); with the Riemann P* it is damped.

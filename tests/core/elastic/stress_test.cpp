@@ -1,5 +1,5 @@
 // Elastic solids: Hooke + Jaumann rate, material constants, tensor artificial stress, solid pair
-// functions (physics.md §5, §7), and the stress response of SPH bodies under prescribed motion.
+// functions (docs/equations.md §5, §7), and the stress response of SPH bodies under prescribed motion.
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>

@@ -1,4 +1,4 @@
-// Plate scene (physics.md §9; seed §4.2): geometry and initial state, a plate at rest with the
+// Plate scene (docs/equations.md §9; seed §4.2): geometry and initial state, a plate at rest with the
 // continuity density, clamped particles, and a short run that bends the right way without a crack.
 #include <gtest/gtest.h>
 
@@ -57,7 +57,7 @@ TEST(PlateScene, DefaultIsAPeriodicStripWithTheFirstModeVelocity) {
   ASSERT_TRUE(s.material.has_value());
   EXPECT_DOUBLE_EQ(s.signalSpeed, mat.longitudinalSpeed());
   EXPECT_DOUBLE_EQ(s.eos.Cs, mat.bulkSoundSpeed());
-  // Thin-plate period of physics.md §9 for the default parameters.
+  // Thin-plate period of docs/equations.md §9 for the default parameters.
   EXPECT_NEAR(platePeriodPlaneStrain(resolveParameters(findScene("plate").info.parameters, {}, "p")), 0.254, 0.0005);
 }
 
@@ -77,7 +77,7 @@ TEST(PlateScene, PlaneStrainAndFreeSidedLayouts) {
   }
 }
 
-// physics.md §5: with the continuity density a plate at rest stays at rest with P = 0 everywhere,
+// docs/equations.md §5: with the continuity density a plate at rest stays at rest with P = 0 everywhere,
 // surface layers included; the summation density would put its surface under tension.
 TEST(PlateScene, PlateAtRestStaysAtRestWithContinuityDensity) {
   for (int D : {2, 3}) {
@@ -124,7 +124,7 @@ TEST(PlateScene, ClampedParticlesNeverMove) {
 // About one period of the coarse plane-strain plate with the sign-aware switch: the tip first
 // moves along +y (the sign of the initial velocity), turns back near a quarter period, crosses
 // zero near half a period and turns again; the bonds stay intact. The crossing is compared with
-// half the thin-plate period (physics.md §9) of this short plate (L/H = 5, where shear, the
+// half the thin-plate period (docs/equations.md §9) of this short plate (L/H = 5, where shear, the
 // clamp and the coarse thickness lengthen the period a lot at 4 particles across; the
 // convergence is in docs/elastic.md), and the default surface-corrected gradient must be stiffer
 // than the plain one (gradient_correction = 0, which runs without the shear damping and the ghost clamp).
@@ -207,7 +207,7 @@ TEST(PlateScene, GhostClampMirrorsTheLayersWithinReach) {
 }
 
 // The coarse plane-strain plate (4 across H, V_f = 0.001, to t = 0.3, about one period) against
-// the thin-plate period 2 pi / omega of physics.md §9: the plain clamp's smeared root makes it
+// the thin-plate period 2 pi / omega of docs/equations.md §9: the plain clamp's smeared root makes it
 // long (measured +9.73 %), the ghost clamp (the default) removes most of that (measured +3.60 %); Timoshenko's
 // shear correction alone is about +0.6 %, so neither may come out short.
 TEST(PlateSceneIntegration, GhostClampBringsTheCoarsePlatePeriodCloseToPlaneStrain) {

@@ -1,4 +1,4 @@
-// Dispersion relation omega^2(k) of small lattice perturbations (physics.md §6; seed §3, eqs. 8-11).
+// Dispersion relation omega^2(k) of small lattice perturbations (docs/equations.md §6; seed §3, eqs. 8-11).
 // Two paths: (a) numerical linearisation of the engine's own force code (ForceEvaluator) on a
 // periodic slab holding a whole number of wavelengths, by a central difference in the
 // displacement amplitude; (b) closed-form lattice sums for standard SPH and linear Godunov SPH.

@@ -1,4 +1,4 @@
-// Theory against simulation (physics.md §6): runs the perturbed_lattice scene (tiny random
+// Theory against simulation (docs/equations.md §6): runs the perturbed_lattice scene (tiny random
 // displacements, P* = mean) and measures the exponential growth rate of the displacement from
 // the lattice, for comparison with the largest rate sqrt(-min omega^2) that the dispersion
 // relation predicts over every branch and every k the periodic box holds.

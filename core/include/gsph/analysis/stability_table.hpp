@@ -1,4 +1,4 @@
-// The stability table (physics.md §6; seed §3, Figure 1): for each method, dimension and sign of
+// The stability table (docs/equations.md §6; seed §3, Figure 1): for each method, dimension and sign of
 // P0, the minimum of omega^2(k) over k in (0, zone boundary] and over the branches, with the k
 // and branch where it occurs; and the sign rule of the `auto` interpolation found from it.
 #pragma once

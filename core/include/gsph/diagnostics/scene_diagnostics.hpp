@@ -1,4 +1,4 @@
-// Diagnostics of the reference scenes (physics.md §9).
+// Diagnostics of the reference scenes (docs/equations.md §9).
 // Sound wave: L2 error of rho against the linear acoustic solution, the amplitude of the
 // short-wavelength content (noise) and the phase of the fundamental (for the phase speed).
 // Plate: tip displacement, period from zero crossings, crack indicators.
@@ -37,7 +37,7 @@ class PlateProbe {
   // Largest current length of the initial nearest-neighbour bonds (length dx), over dx: stays
   // near 1 for an intact elastic body, and jumps where a crack opens in any direction.
   double bondStretch(const ParticleSet<D>& p) const;
-  // Largest distance from a particle to its nearest neighbour, over dx (physics.md §9 wording;
+  // Largest distance from a particle to its nearest neighbour, over dx (docs/equations.md §9 wording;
   // detects isolated particles, not planar cracks, whose faces keep in-plane neighbours).
   static double nearestNeighbourGap(const ParticleSet<D>& p, const Box<D>& box, double dx);
   const std::vector<std::size_t>& tipParticles() const { return tip_; }

@@ -1,4 +1,4 @@
-// Isotropic linear-elastic material (physics.md §5; SI17 §2): density rho0, Young's modulus E,
+// Isotropic linear-elastic material (docs/equations.md §5; SI17 §2): density rho0, Young's modulus E,
 // Poisson ratio nu give the bulk modulus K = E / (3 (1 - 2 nu)), the shear modulus
 // mu = E / (2 (1 + nu)), the bulk sound speed Cs = sqrt(K / rho0) of the EoS P = Cs^2 (rho - rho0)
 // and the longitudinal wave speed sqrt((K + 4 mu / 3) / rho0) that sets the time step (§8).

@@ -1,8 +1,8 @@
-// Deviatoric stress of an elastic solid as free functions (physics.md §5, §7; SI17 eqs. 2-4;
+// Deviatoric stress of an elastic solid as free functions (docs/equations.md §5, §7; SI17 eqs. 2-4;
 // Gray, Monaghan & Swift 2001, "GMS01").
 //   Hooke's law with the Jaumann rate:  dS/dt = 2 mu (eps_dot - tr(eps_dot) I / 3) + S Omega^T + Omega S
 //   eps_dot = sym(L), Omega = antisym(L), with L^{ab} = d v^a / d x^b, so that
-//   Omega^{ab} = (d_b v^a - d_a v^b) / 2 as physics.md §5 writes it.
+//   Omega^{ab} = (d_b v^a - d_a v^b) / 2 as docs/equations.md §5 writes it.
 //   Total stress sigma = -P I + S.
 #pragma once
 #include <Eigen/Eigenvalues>
@@ -20,7 +20,7 @@ Mat<D> spinTensor(const Mat<D>& L) {
   return 0.5 * (L - L.transpose());
 }
 
-// dS/dt of physics.md §5. In 2-D (plane strain) the out-of-plane strain rate is zero, so the
+// dS/dt of docs/equations.md §5. In 2-D (plane strain) the out-of-plane strain rate is zero, so the
 // trace is over the in-plane components, as in 3-D with eps_dot_zz = 0; the out-of-plane
 // deviatoric component S_zz = -(S_xx + S_yy) is implied and not needed by the in-plane forces.
 template <int D>
@@ -36,7 +36,7 @@ Mat<D> totalStress(double P, const Mat<D>& S) {
   return S - P * Mat<D>::Identity();
 }
 
-// Tensor artificial stress of GMS01 (physics.md §7): in the principal frame of sigma,
+// Tensor artificial stress of GMS01 (docs/equations.md §7): in the principal frame of sigma,
 // R'^{aa} = -eps sigma'^{aa} / rho^2 where sigma'^{aa} > 0 (tension), else 0; rotated back.
 template <int D>
 Mat<D> artificialStressTensor(const Mat<D>& sigma, double rho, double eps) {

@@ -1,4 +1,4 @@
-// Equation of state P = Cs^2 (rho - rho0) (seed eq. 7; physics.md §3).
+// Equation of state P = Cs^2 (rho - rho0) (seed eq. 7; docs/equations.md §3).
 #pragma once
 
 namespace gsph {

@@ -1,5 +1,5 @@
 // Gaussian kernel W(r, h) = (h sqrt(pi))^-d exp(-|r|^2/h^2), truncated at |r| <= kappa h
-// (physics.md §1; I02 eq. 2). The only kernel Godunov SPH is derived for.
+// (docs/equations.md §1; I02 eq. 2). The only kernel Godunov SPH is derived for.
 #pragma once
 #include <cmath>
 #include <numbers>

@@ -1,4 +1,4 @@
-// Exact Riemann solver for P = Cs^2 (rho - rho0) (physics.md §4).
+// Exact Riemann solver for P = Cs^2 (rho - rho0) (docs/equations.md §4).
 // In y = ln rho the wave curves are u* = u_L - Cs g(y* - y_L), u* = u_R + Cs g(y* - y_R) with
 // g(z) = z (rarefaction, z <= 0) and g(z) = 2 sinh(z/2) (shock, z > 0): the shock relation
 // u* - u_K = -+ (P* - P_K)/W_K with W_K = Cs sqrt(rho_K rho*) and the rarefaction relation
@@ -22,7 +22,7 @@ struct RiemannSolution {
   int iterations;
 };
 
-// Left = particle j, right = particle i (physics.md §4). Cs > 0, densities > 0.
+// Left = particle j, right = particle i (docs/equations.md §4). Cs > 0, densities > 0.
 RiemannSolution solveRiemann(const RiemannState& left, const RiemannState& right, double Cs);
 
 // The same in y = ln rho, for callers that keep ln rho per particle (the pair loop).

@@ -21,7 +21,7 @@ struct SceneInfo {
   std::vector<int> dimensions;  // allowed; the first is the default
   std::vector<ParameterInfo> parameters;
   double defaultTEnd;
-  // Kernel truncation used when the spec leaves kappa at 0. 3 (physics.md §1) except where the
+  // Kernel truncation used when the spec leaves kappa at 0. 3 (docs/equations.md §1) except where the
   // scene's accuracy needs more: on an h = dx lattice the cut-off 3h lies on a lattice shell, and
   // neighbours crossing it make the kernel sums of rho, grad rho and grad grad rho jump by
   // m W(3h) times (1, 6/h, 36/h^2): for grad grad rho that is far above the signal of a 1e-3

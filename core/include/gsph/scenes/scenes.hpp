@@ -1,4 +1,4 @@
-// The scenes of the table (physics.md §9 and the stability checks).
+// The scenes of the table (docs/equations.md §9 and the stability checks).
 #pragma once
 #include "gsph/scenes/scene.hpp"
 
@@ -9,7 +9,7 @@ SceneEntry perturbedLatticeScene();  // periodic lattice with tiny random displa
 SceneEntry plateScene();              // cantilever elastic plate (seed §4.2), 3-D strip / free sides, 2-D
 SceneEntry initialConditionsScene();  // particles from a user's HDF5 file (docs/elastic.md)
 
-// Thin-plate (plane-strain) period of the plate scene's first bending mode (physics.md §9).
+// Thin-plate (plane-strain) period of the plate scene's first bending mode (docs/equations.md §9).
 double platePeriodPlaneStrain(const ParameterValues& params);
 
 // Linear acoustic solution of the sound_wave scene: rho(x, t) / rho_bar - 1.

@@ -1,4 +1,4 @@
-// One force evaluation: neighbours, density by summation and its derivatives (physics.md §1-2),
+// One force evaluation: neighbours, density by summation and its derivatives (docs/equations.md §1-2),
 // pressure from the EoS, accelerations of the chosen scheme (§3, §4, §7). The parallel loop
 // lives here; the pair mathematics is pure (godunov_pair.hpp, pair_forces.hpp).
 #pragma once
@@ -24,7 +24,7 @@ template <int D>
 class ForceEvaluator {
  public:
   ForceEvaluator(const Box<D>& box, KernelParams kernel, LinearEos eos, SchemeOptions scheme);
-  // Elastic solids (physics.md §5): shear modulus mu of Hooke's law. Particle sets with a
+  // Elastic solids (docs/equations.md §5): shear modulus mu of Hooke's law. Particle sets with a
   // non-empty S then get the solid equation of motion, the velocity gradient and dS/dt;
   // sets with a non-empty rhoEvolved get rho from it and drho/dt by continuity.
   // gradientCorrection: 0 the plain velocity gradient of §5; 1 or 2 corrected weights that make

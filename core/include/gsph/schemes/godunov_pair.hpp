@@ -1,6 +1,6 @@
 // Pure pair mathematics of Godunov SPH: the interpolants of V = 1/rho along the pair axis and
 // V^2_ij = <V(s)^2>, the mean over a 1-D Gaussian of variance h^2/4 centred on the pair
-// midpoint (physics.md §3; seed eqs. 3-6; I02 eqs. 2.29-2.35). Particle i sits at s = +ds/2,
+// midpoint (docs/equations.md §3; seed eqs. 3-6; I02 eqs. 2.29-2.35). Particle i sits at s = +ds/2,
 // j at s = -ds/2. Gaussian moments: <s^2q> = (2q-1)!! (h^2/4)^q, odd moments vanish.
 #pragma once
 #include <array>
@@ -9,7 +9,7 @@ namespace gsph {
 
 enum class Interpolation { Linear, Cubic, Quintic, Auto };
 
-// V and its first two derivatives along e_ij at one particle (physics.md §2).
+// V and its first two derivatives along e_ij at one particle (docs/equations.md §2).
 struct AxisState {
   double V = 0, dV = 0, d2V = 0;
 };
@@ -71,7 +71,7 @@ inline double firstMomentOfSquare(const AxisPolynomial& a, double h) {
   return sum;
 }
 
-// Closed forms of physics.md §3.
+// Closed forms of docs/equations.md §3.
 inline double V2Linear(double Vi, double Vj, double ds, double h) {
   const double C = (Vi - Vj) / ds, D = 0.5 * (Vi + Vj);
   return 0.25 * C * C * h * h + D * D;  // seed eq. 5
@@ -102,7 +102,7 @@ inline double V2ij(Interpolation interp, const AxisState& i, const AxisState& j,
   }
 }
 
-// Interface position s* = <s V^2> / V^2 (physics.md §3), for second-order states and S*.
+// Interface position s* = <s V^2> / V^2 (docs/equations.md §3), for second-order states and S*.
 inline double interfacePosition(const AxisPolynomial& a, double h) { return firstMomentOfSquare(a, h) / meanSquare(a, h); }
 
 }  // namespace gsph

@@ -1,6 +1,6 @@
 // Pure pair functions of the equations of motion. Each returns the acceleration of particle i
 // due to j per unit mass m_j, from the two particles' states and x_ij = x_i - x_j only.
-//   Godunov SPH (physics.md §3; seed eq. 2):   -2 P*_ij V2_ij(h) grad_i W(x_ij, sqrt(2) h)
+//   Godunov SPH (docs/equations.md §3; seed eq. 2):   -2 P*_ij V2_ij(h) grad_i W(x_ij, sqrt(2) h)
 //   Standard SPH (§7):  -(P_i/rho_i^2 + P_j/rho_j^2 + AS_ij + Pi_ij) grad_i W(x_ij, h)
 // Antisymmetry: f(i, j, x_ij) = -f(j, i, x_ji) (checked in the tests).
 #pragma once
@@ -31,7 +31,7 @@ PairParticle<D> makePairParticle(const Vec<D>& v, double rho, double P, const Ve
   return {v, rho, P, gradV, hessV, std::log(rho), 1.0 / rho};
 }
 
-// P*_ij with left state j and right state i along e_ij (physics.md §4). The Riemann P* is
+// P*_ij with left state j and right state i along e_ij (docs/equations.md §4). The Riemann P* is
 // Cs^2 (rho* - rho0) written as P(rho_i) + Cs^2 rho_i (e^(y* - y_i) - 1): rho* - rho0 without
 // the cancellation of two nearly equal densities.
 template <int D>
@@ -54,7 +54,7 @@ struct GodunovPairDetail {
 };
 
 // V2_ij(h) of the pair with the interpolation resolved from the sign of the pair pressure
-// (physics.md §3, incl. the safeguard); shared by the fluid and solid Godunov pair terms.
+// (docs/equations.md §3, incl. the safeguard); shared by the fluid and solid Godunov pair terms.
 template <int D>
 double godunovPairV2(const PairParticle<D>& i, const PairParticle<D>& j, const Vec<D>& e, double ds, double h,
                      const SchemeOptions& o, double pairPressure, Interpolation* used = nullptr) {
@@ -136,7 +136,7 @@ Vec<D> standardPairAcceleration(const PairParticle<D>& i, const PairParticle<D>&
   return (-factor * kernel.gradFactor(r2)) * xij;
 }
 
-// ---- Elastic solids (physics.md §5, §7; seed eq. 12; SI17; GMS01) ----
+// ---- Elastic solids (docs/equations.md §5, §7; seed eq. 12; SI17; GMS01) ----
 // Each solid pair function returns the acceleration of i per unit m_j and the pair weight g_ij
 // of the velocity gradient, L_i = c_i sum_j m_j (v_j - v_i) g_ij^T (c_i = rho_i for Godunov SPH,
 // 1 / rho_i for standard SPH). Both are antisymmetric under (i, j, x_ij) -> (j, i, -x_ij).

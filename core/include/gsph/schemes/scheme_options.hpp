@@ -1,4 +1,4 @@
-// Run-time choice of the equation of motion and its options (physics.md §3, §4, §7).
+// Run-time choice of the equation of motion and its options (docs/equations.md §3, §4, §7).
 #pragma once
 #include <string>
 #include <string_view>
@@ -9,9 +9,9 @@
 namespace gsph {
 
 enum class Method {
-  StandardSPH,          // physics.md §7, a_i = -sum m_j (P_i/rho_i^2 + P_j/rho_j^2) grad W(h)
+  StandardSPH,          // docs/equations.md §7, a_i = -sum m_j (P_i/rho_i^2 + P_j/rho_j^2) grad W(h)
   ArtificialStressSPH,  // standard SPH + Monaghan (2000) artificial stress
-  GodunovSPH,           // I02; physics.md §3
+  GodunovSPH,           // I02; docs/equations.md §3
 };
 
 enum class InterfacePressure { Mean, Riemann };
@@ -22,7 +22,7 @@ struct SignRule {
   Interpolation nonPositive = Interpolation::Cubic;
 };
 
-// The rule the seed's author uses (physics.md §3): 1-D cubic/quintic, 2-D and 3-D linear/cubic.
+// The rule the seed's author uses (docs/equations.md §3): 1-D cubic/quintic, 2-D and 3-D linear/cubic.
 inline SignRule paperSignRule(int dimension) {
   if (dimension == 1) return {Interpolation::Cubic, Interpolation::Quintic};
   return {Interpolation::Linear, Interpolation::Cubic};
@@ -36,7 +36,7 @@ struct SchemeOptions {
   bool autoSafeguard = true;      // Auto falls back to linear when V2 > 10 / rho_bar^2 (§3)
   bool artificialViscosity = false;  // Monaghan viscosity for the standard schemes
   double viscosityAlpha = 1.0, viscosityBeta = 2.0;
-  double artificialStressEpsilon = 0.2;  // fluid form, physics.md §7
+  double artificialStressEpsilon = 0.2;  // fluid form, docs/equations.md §7
   int artificialStressExponent = 4;
   double initialSpacing = 0.0;  // Delta p for f_ij = W(r)/W(Delta p); set by the scene
   // Solids, Godunov SPH: factor alpha_s of the grid-scale shear damping (shearDampingAcceleration;
