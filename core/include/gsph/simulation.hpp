@@ -47,7 +47,7 @@ struct SimulationSetup {
   // Elastic solids (docs/equations.md §5): the material (its shear modulus enters Hooke's law); set
   // exactly when particles.S is non-empty. Restart also needs the last rates of S and rhoEvolved.
   std::optional<ElasticMaterial> material;
-  int velocityGradientCorrection = 0;  // ForceEvaluator's gradientCorrection (solids): 0-4
+  GradientCorrection velocityGradientCorrection = GradientCorrection::Plain;  // solids (elastic/gradient_correction.hpp)
   ClampGhosts<D> clampGhosts;          // fixed particles acting as mirrored ghosts (solids; empty: none)
   std::vector<Mat<D>> restartStressRate;
   std::vector<double> restartDensityRate;

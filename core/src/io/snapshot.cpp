@@ -258,7 +258,7 @@ void writeRunAttributes(hid_t file, const Simulation<D>& sim, const RunSpec& spe
     writeAttr(run, "material_rho0", s.material->rho0);
   }
   writeAttr<std::int64_t>(run, "continuity_density", sim.particles().evolvesDensity() ? 1 : 0);
-  writeAttr<std::int64_t>(run, "gradient_correction", sim.setup().velocityGradientCorrection);
+  writeAttr<std::int64_t>(run, "gradient_correction", static_cast<std::int64_t>(sim.setup().velocityGradientCorrection));
   writeAttr(run, "shear_damping", sim.setup().scheme.shearDamping);
   writeAttr(run, "box_lower", s.box.lower.data(), D);
   writeAttr(run, "box_length", s.box.length.data(), D);

@@ -234,7 +234,7 @@ SimulationSetup<D> buildFromFile(const RunSpec& spec, const InputFile& f) {
   const double correction = f.scalarOr("gradient_correction", p.S.empty() ? 0.0 : 4.0);
   if (!(correction == 0 || correction == 1 || correction == 2 || correction == 3 || correction == 4))
     fail("attribute 'gradient_correction' must be 0, 1, 2, 3 or 4");
-  s.velocityGradientCorrection = static_cast<int>(correction);
+  s.velocityGradientCorrection = static_cast<GradientCorrection>(static_cast<int>(correction));
   s.scheme = schemeFromSpec<D>(spec, s.dx);
   // Grid-scale shear damping of solids (docs/elastic.md), as the plate's parameter and limit.
   const double damping = f.scalarOr("shear_damping", p.S.empty() ? 0.0 : 5.0);

@@ -137,12 +137,12 @@ SimulationSetup<D> buildPlate(const RunSpec& spec, const ParameterValues& p) {
   s.scheme = schemeFromSpec<D>(spec, dx);
   s.scheme.artificialStressEpsilon = p.at("artificial_stress_eps");
   s.scheme.shearDamping = p.at("shear_damping");
-  s.velocityGradientCorrection = static_cast<int>(p.at("gradient_correction"));
+  s.velocityGradientCorrection = static_cast<GradientCorrection>(static_cast<int>(p.at("gradient_correction")));
   if (const std::string why = shearDampingProblem(s.scheme, s.velocityGradientCorrection, spec.cfl, mat); !why.empty())
     throw InvalidArgument("scene_parameters.shear_damping", why);
   const double clampGhosts = p.at("clamp_ghosts");
   if (clampGhosts == 1 || (clampGhosts == -1 && s.scheme.method == Method::GodunovSPH)) {
-    if (s.velocityGradientCorrection == 0)
+    if (!isCorrected(s.velocityGradientCorrection))
       throw InvalidArgument("scene_parameters.clamp_ghosts",
                             "must be 0 with gradient_correction = 0 (the default -1 means 1 for Godunov SPH; the "
                             "ghosts need a corrected gradient, gradient_correction 1-4)");

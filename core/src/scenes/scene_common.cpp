@@ -99,7 +99,7 @@ AnySetup buildSetup(const RunSpec& given) {
   return setup;
 }
 
-std::string shearDampingProblem(const SchemeOptions& scheme, int gradientCorrection, double cfl,
+std::string shearDampingProblem(const SchemeOptions& scheme, GradientCorrection gradientCorrection, double cfl,
                                 const ElasticMaterial& material) {
   // Integrated explicitly: on the 2-D plate (n = 6, V_f = 0.05) alpha_s C_cfl c_T / c_L = 2.07 ran
   // and 2.48 blew up within 3 ms; refuse what is beyond 2.2.
@@ -112,7 +112,7 @@ std::string shearDampingProblem(const SchemeOptions& scheme, int gradientCorrect
   // The damping removes the pair's velocity jump beyond the gradient's field; the plain sum gets
   // that field wrong at the surfaces (bending), so there it damps the oscillation itself (the
   // coarse plate of plate_test.cpp never crosses zero at alpha_s = 5).
-  if (scheme.method == Method::GodunovSPH && scheme.shearDamping > 0 && gradientCorrection == 0)
+  if (scheme.method == Method::GodunovSPH && scheme.shearDamping > 0 && !isCorrected(gradientCorrection))
     return "must be 0 with gradient_correction = 0 (the damping needs a surface-corrected gradient, "
            "gradient_correction 1-4)";
   return "";

@@ -22,13 +22,13 @@ ForceEvaluator<D>::ForceEvaluator(const Box<D>& box, KernelParams kernel, Linear
 
 template <int D>
 ForceEvaluator<D>::ForceEvaluator(const Box<D>& box, KernelParams kernel, LinearEos eos, SchemeOptions scheme,
-                                  double shearModulus, int gradientCorrection)
+                                  double shearModulus, GradientCorrection gradientCorrection)
     : box_(box), kernel_(kernel), eos_(eos), scheme_(scheme), shearModulus_(shearModulus),
       gradientCorrection_(gradientCorrection) {}
 
 template <int D>
 void ForceEvaluator<D>::setClampGhosts(ClampGhosts<D> ghosts) {
-  if (!ghosts.empty() && gradientCorrection_ == 0)
+  if (!ghosts.empty() && !isCorrected(gradientCorrection_))
     throw std::invalid_argument("clamp ghosts need a corrected velocity gradient (gradient correction 1-4)");
   clampGhosts_ = std::move(ghosts);
   ghostSlot_.clear();  // rebuilt by the next rates pass
@@ -379,7 +379,7 @@ template <int D>
 ForceStats ForceEvaluator<D>::computeSolidRates(ParticleSet<D>& p) {
   const SolidPairs sp(*this, p);
   constexpr int K = kBasisSize;
-  const bool cont = p.evolvesDensity(), corrected = gradientCorrection_ > 0;
+  const bool cont = p.evolvesDensity(), corrected = isCorrected(gradientCorrection_);
   const std::size_t N = p.size();
   const double rc2 = cutoff() * cutoff(), h = kernel_.h, invH = 1.0 / h;
   if (corrected) correctionQ_.resize(N);
@@ -429,7 +429,7 @@ ForceStats ForceEvaluator<D>::computeSolidRates(ParticleSet<D>& p) {
       // Order 4 (bilinear): the fit on the basis [r, r_a r_b (a < b)] only, exact for
       // v = v0 + B r + sum_{a<b} c_ab r_a r_b; its moments are the sub-matrix of M on those
       // monomials (D + D(D-1)/2 of them: 3 in 2-D, 6 in 3-D), and the diagonal monomials get no weight.
-      if (gradientCorrection_ == 4) {
+      if (gradientCorrection_ == GradientCorrection::Bilinear) {
         constexpr int KB = D + D * (D - 1) / 2;
         std::array<int, KB> index{};
         int q = D, n = 0;
@@ -447,7 +447,8 @@ ForceStats ForceEvaluator<D>::computeSolidRates(ParticleSet<D>& p) {
           for (int c = 0; c < KB; ++c) Q.col(index[c]) = QB.col(c);
           done = true;
         }
-      } else if (gradientCorrection_ == 2 || (gradientCorrection_ == 3 && p.P[i] > 0.0)) {
+      } else if (gradientCorrection_ == GradientCorrection::Quadratic ||
+                 (gradientCorrection_ == GradientCorrection::SignAware && p.P[i] > 0.0)) {
         const Eigen::FullPivLU<Eigen::Matrix<double, K, K>> lu(M);
         // The quadratic fit needs three layers of neighbours along every axis: the estimated
         // reciprocal condition number of the (h-scaled) moments is 5e-3 to 9e-3 in plates of 3 or
@@ -494,7 +495,7 @@ ForceStats ForceEvaluator<D>::computeSolidForces(ParticleSet<D>& p) {
   const SolidPairs sp(*this, p);
   if (sp.godunov) fillPairCache(sp, p, false);
   const std::size_t N = p.size();
-  const bool corrected = gradientCorrection_ > 0;
+  const bool corrected = isCorrected(gradientCorrection_);
   const double rc2 = cutoff() * cutoff(), invH = 1.0 / kernel_.h;
   std::vector<Mat<D>> sigmaHat;
   if (corrected) {

@@ -81,7 +81,7 @@ TEST(ClampGhosts, FieldVanishingOnTheFaceContinuesThroughTheGhosts) {
     ParticleSet<2> p = b.s.particles;
     for (std::size_t i = 0; i < p.size(); ++i)
       if (!p.isFixed(i)) p.v[i] = p.x[i][0] * (c + d * p.x[i][1]);
-    ForceEvaluator<2> fe(b.s.box, b.s.kernel, b.s.eos, b.s.scheme, mat.shearModulus(), 4);
+    ForceEvaluator<2> fe(b.s.box, b.s.kernel, b.s.eos, b.s.scheme, mat.shearModulus(), GradientCorrection::Bilinear);
     if (withGhosts) fe.setClampGhosts(b.ghosts);
     fe.evaluate(p);
     for (std::size_t i = 0; i < p.size(); ++i) {
@@ -104,7 +104,7 @@ TEST(ClampGhosts, FieldVanishingOnTheFaceContinuesThroughTheGhosts) {
   EXPECT_GT(clampMax, 0.1 * c.norm());  // the clamp's own gradient is not trivially zero
   // Ghosts need the corrected gradient, whose force separates into the two stresses.
   ClampedBlock b = clampedBlock(mat);
-  ForceEvaluator<2> plain(b.s.box, b.s.kernel, b.s.eos, b.s.scheme, mat.shearModulus(), 0);
+  ForceEvaluator<2> plain(b.s.box, b.s.kernel, b.s.eos, b.s.scheme, mat.shearModulus(), GradientCorrection::Plain);
   EXPECT_THROW(plain.setClampGhosts(b.ghosts), std::invalid_argument);
 }
 
@@ -134,7 +134,7 @@ TEST(ClampGhosts, GhostForcesKeepTheStressPowerBalance) {
           scheme.interfacePressure = InterfacePressure::Riemann;
           scheme.shearDamping = 1.0;
         }
-        ForceEvaluator<2> fe(b.s.box, b.s.kernel, b.s.eos, scheme, mat.shearModulus(), correction);
+        ForceEvaluator<2> fe(b.s.box, b.s.kernel, b.s.eos, scheme, mat.shearModulus(), static_cast<GradientCorrection>(correction));
         fe.setClampGhosts(b.ghosts);
         fe.evaluate(p);
         double kinetic = 0, power = 0, scale = 0;

@@ -49,7 +49,7 @@ void fieldsAreExact(int n) {
       }
       std::array<double, 3> worst{};
       for (int correction : {0, 1, 2}) {
-        ForceEvaluator<D> fe(s.box, s.kernel, s.eos, s.scheme, mat.shearModulus(), correction);
+        ForceEvaluator<D> fe(s.box, s.kernel, s.eos, s.scheme, mat.shearModulus(), static_cast<GradientCorrection>(correction));
         ParticleSet<D> p = s.particles;
         fe.evaluate(p);
         for (std::size_t i = 0; i < p.size(); ++i) {
@@ -67,7 +67,7 @@ void fieldsAreExact(int n) {
       for (double compression : {+1e-3, -1e-3}) {
         ParticleSet<D> p = s.particles;
         for (auto& rho : p.rhoEvolved) rho = mat.rho0 * (1.0 + compression);
-        ForceEvaluator<D> fe(s.box, s.kernel, s.eos, s.scheme, mat.shearModulus(), 3);
+        ForceEvaluator<D> fe(s.box, s.kernel, s.eos, s.scheme, mat.shearModulus(), GradientCorrection::SignAware);
         fe.evaluate(p);
         double err = 0;
         for (std::size_t i = 0; i < p.size(); ++i) {
@@ -90,7 +90,7 @@ void fieldsAreExact(int n) {
           for (int a = 0; a < D; ++a) v[a] += 0.5 * p.x[i].dot(Hb[a] * p.x[i]);
           p.v[i] = v;
         }
-        ForceEvaluator<D> fe(s.box, s.kernel, s.eos, s.scheme, mat.shearModulus(), 4);
+        ForceEvaluator<D> fe(s.box, s.kernel, s.eos, s.scheme, mat.shearModulus(), GradientCorrection::Bilinear);
         fe.evaluate(p);
         double err = 0;
         for (std::size_t i = 0; i < p.size(); ++i) {
@@ -130,7 +130,7 @@ void forceIsAdjoint(int n) {
           p.S[i] = 0.5 * (S + S.transpose()) - (S.trace() / D) * Mat<D>::Identity();
           p.rhoEvolved[i] = mat.rho0 * (1.0 + 0.02 * u(rng));
         }
-        ForceEvaluator<D> fe(s.box, s.kernel, s.eos, s.scheme, mat.shearModulus(), correction);
+        ForceEvaluator<D> fe(s.box, s.kernel, s.eos, s.scheme, mat.shearModulus(), static_cast<GradientCorrection>(correction));
         fe.evaluate(p);
         double kinetic = 0, power = 0, scale = 0;
         Vec<D> momentum = Vec<D>::Zero();
@@ -159,7 +159,7 @@ TEST(GradientCorrection, CoincidentParticlesGiveFiniteRatesAndForces) {
     ParticleSet<2> p = s.particles;
     p.x[7] = p.x[8];
     for (std::size_t i = 0; i < p.size(); ++i) p.v[i] = Vec<2>(1e-3 * double(i % 3), -1e-3 * double(i % 2));
-    ForceEvaluator<2> fe(s.box, s.kernel, s.eos, s.scheme, mat.shearModulus(), correction);
+    ForceEvaluator<2> fe(s.box, s.kernel, s.eos, s.scheme, mat.shearModulus(), static_cast<GradientCorrection>(correction));
     fe.evaluate(p);
     for (std::size_t i = 0; i < p.size(); ++i) {
       EXPECT_TRUE(p.a[i].allFinite()) << "correction " << correction << " particle " << i;
@@ -222,7 +222,7 @@ SimulationSetup<2> strip(int n, double wavelength, bool flexural, int correction
   s.scheme.interfacePressure = InterfacePressure::Riemann;
   s.scheme.autoRule = paperSignRule(2);
   s.scheme.initialSpacing = dx;
-  s.velocityGradientCorrection = correction;
+  s.velocityGradientCorrection = static_cast<GradientCorrection>(correction);
   s.dx = dx;
   const int nx = static_cast<int>(std::lround(wavelength / dx));
   s.box.lower = Vec<2>(0.0, -0.5 * H);

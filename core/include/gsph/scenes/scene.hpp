@@ -56,7 +56,7 @@ SchemeOptions schemeFromSpec(const RunSpec& spec, double dx);
 // Why a solid's grid-scale shear damping alpha_s (SchemeOptions::shearDamping) cannot run, or ""
 // if it can: the explicit limit alpha_s C_cfl c_T / c_L <= 2.2, and for Godunov SPH a
 // surface-corrected velocity gradient (gradientCorrection > 0). Shared by plate and initial_conditions.
-std::string shearDampingProblem(const SchemeOptions& scheme, int gradientCorrection, double cfl,
+std::string shearDampingProblem(const SchemeOptions& scheme, GradientCorrection gradientCorrection, double cfl,
                                 const ElasticMaterial& material);
 // SPH density sum at a site of the unperturbed periodic lattice of spacing dx, mass m.
 double latticeDensity(int dimension, double dx, double mass, double h, double kappa);

@@ -6,6 +6,7 @@
 
 #include "gsph/box.hpp"
 #include "gsph/elastic/clamp_ghosts.hpp"
+#include "gsph/elastic/gradient_correction.hpp"
 #include "gsph/eos/linear_eos.hpp"
 #include "gsph/neighbors/neighbor_list.hpp"
 #include "gsph/particles.hpp"
@@ -33,7 +34,7 @@ class ForceEvaluator {
   // bilinear fields (linear plus x_a x_b, a != b); the force is their adjoint and drho/dt = -rho tr(L)
   // (computeSolidRates and computeSolidForces in force_evaluator.cpp).
   ForceEvaluator(const Box<D>& box, KernelParams kernel, LinearEos eos, SchemeOptions scheme, double shearModulus,
-                 int gradientCorrection = 0);
+                 GradientCorrection gradientCorrection = GradientCorrection::Plain);
 
   // Fills rho, P, gradV, hessV, divV and a for the current positions and velocities
   // (and gradVel, dSdt for solids, drhodt for an evolved density).
@@ -107,7 +108,7 @@ class ForceEvaluator {
   SchemeOptions scheme_;
   NeighborList<D> neighbors_;
   double shearModulus_ = 0.0;
-  int gradientCorrection_ = 0;
+  GradientCorrection gradientCorrection_ = GradientCorrection::Plain;
   std::vector<Eigen::Matrix<double, D, kBasisSize>> correctionQ_;  // weights Q_i of the last rates pass
   std::vector<SolidPairCache> pairCache_;                           // per neighbour entry, the current pass
   static constexpr double kGhostFitWidth = 1.5;  // width of the ghosts' interpolation kernel, in h
