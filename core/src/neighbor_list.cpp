@@ -70,14 +70,12 @@ void forEachCandidate(const Grid<D>& g, const std::array<int, D>& c, const std::
   }
 }
 
-}  // namespace
-
+// The cell grid of side >= radius over the box (open axes: over the particles' extent), and the
+// particles sorted into it.
 template <int D>
-void NeighborList<D>::build(std::span<const Vec<D>> x, const Box<D>& box, double radius) {
+Grid<D> sortIntoCells(std::span<const Vec<D>> x, const Box<D>& box, double radius, std::vector<std::uint32_t>& cellStart,
+                      std::vector<std::uint32_t>& cellParticles, std::vector<std::uint32_t>& cellOf) {
   const std::size_t N = x.size();
-  radius_ = radius;
-  ++builds_;
-  xBuilt_.assign(x.begin(), x.end());
   Grid<D> g;
   g.periodic = box.periodic;
   for (int k = 0; k < D; ++k) {
@@ -108,18 +106,30 @@ void NeighborList<D>::build(std::span<const Vec<D>> x, const Box<D>& box, double
     g.cell[k] = std::max(hi - lo, radius) / g.n[k];
   }
   const std::size_t nCells = g.count();
-  cellOf_.resize(N);
-  cellStart_.assign(nCells + 1, 0);
+  cellOf.resize(N);
+  cellStart.assign(nCells + 1, 0);
   for (std::size_t i = 0; i < N; ++i) {
-    cellOf_[i] = static_cast<std::uint32_t>(g.flat(g.coords(x[i])));
-    ++cellStart_[cellOf_[i] + 1];
+    cellOf[i] = static_cast<std::uint32_t>(g.flat(g.coords(x[i])));
+    ++cellStart[cellOf[i] + 1];
   }
-  for (std::size_t c = 0; c < nCells; ++c) cellStart_[c + 1] += cellStart_[c];
-  cellParticles_.resize(N);
+  for (std::size_t c = 0; c < nCells; ++c) cellStart[c + 1] += cellStart[c];
+  cellParticles.resize(N);
   {
-    std::vector<std::uint32_t> fill(cellStart_.begin(), cellStart_.end() - 1);
-    for (std::size_t i = 0; i < N; ++i) cellParticles_[fill[cellOf_[i]]++] = static_cast<std::uint32_t>(i);
+    std::vector<std::uint32_t> fill(cellStart.begin(), cellStart.end() - 1);
+    for (std::size_t i = 0; i < N; ++i) cellParticles[fill[cellOf[i]]++] = static_cast<std::uint32_t>(i);
   }
+  return g;
+}
+
+}  // namespace
+
+template <int D>
+void NeighborList<D>::build(std::span<const Vec<D>> x, const Box<D>& box, double radius) {
+  const std::size_t N = x.size();
+  radius_ = radius;
+  ++builds_;
+  xBuilt_.assign(x.begin(), x.end());
+  const Grid<D> g = sortIntoCells<D>(x, box, radius, cellStart_, cellParticles_, cellOf_);
   const double rc2 = radius * radius;
   offsets_.assign(N + 1, 0);
   // One pass: each thread gathers a contiguous block of particles into its own buffer, each
@@ -156,6 +166,34 @@ void NeighborList<D>::build(std::span<const Vec<D>> x, const Box<D>& box, double
       const auto it = std::lower_bound(first, last, static_cast<std::uint32_t>(i));
       mirror_[e] = it != last && *it == i ? std::uint64_t(it - indices_.begin()) : kNoMirror;
     }
+}
+
+template <int D>
+void NeighborList<D>::buildFor(std::span<const Vec<D>> x, const Box<D>& box, double radius,
+                               std::span<const std::uint32_t> rows) {
+  const std::size_t N = x.size();
+  radius_ = radius;
+  ++builds_;
+  xBuilt_.clear();  // not a Verlet list: the next update() rebuilds
+  const Grid<D> g = sortIntoCells<D>(x, box, radius, cellStart_, cellParticles_, cellOf_);
+  const double rc2 = radius * radius;
+  std::vector<std::vector<std::uint32_t>> lists(rows.size());
+#pragma omp parallel for schedule(dynamic, 16)
+  for (std::size_t q = 0; q < rows.size(); ++q) {
+    const std::uint32_t i = rows[q];
+    const Vec<D> xi = x[i];
+    forEachCandidate<D>(g, g.coords(xi), cellStart_, cellParticles_, [&](std::uint32_t j) {
+      if (j != i && box.minimumImage(xi - x[j]).squaredNorm() <= rc2) lists[q].push_back(j);
+    });
+    std::sort(lists[q].begin(), lists[q].end());
+  }
+  offsets_.assign(N + 1, 0);
+  for (std::size_t q = 0; q < rows.size(); ++q) offsets_[rows[q] + 1] = lists[q].size();
+  for (std::size_t i = 0; i < N; ++i) offsets_[i + 1] += offsets_[i];
+  indices_.resize(offsets_[N]);
+  for (std::size_t q = 0; q < rows.size(); ++q)
+    std::copy(lists[q].begin(), lists[q].end(), indices_.begin() + offsets_[rows[q]]);
+  mirror_.assign(indices_.size(), kNoMirror);
 }
 
 template <int D>

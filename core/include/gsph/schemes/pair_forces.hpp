@@ -96,15 +96,21 @@ GodunovPairDetail godunovPairState(const PairParticle<D>& i, const PairParticle<
   return g;
 }
 
-// Godunov SPH pair term. kernel2 is W(., sqrt(2) h); h the smoothing length of V2_ij(h).
+// Godunov SPH pair term as a scalar c with a_i = c x_ij per unit m_j (§3, seed eq. 2):
+// c = -2 P*_ij V2_ij(h) F_ij, grad_i W(x_ij, sqrt(2) h) = F_ij x_ij. kernel2 is W(., sqrt(2) h);
+// h the smoothing length of V2_ij(h).
+template <int D>
+double godunovPairScalar(const PairParticle<D>& i, const PairParticle<D>& j, const Vec<D>& xij, double r2,
+                         const GaussianKernel<D>& kernel2, double h, const SchemeOptions& o, const LinearEos& eos) {
+  const GodunovPairDetail g = godunovPairState<D>(i, j, xij, r2, h, o, eos);
+  return -2.0 * g.Pstar * g.V2 * kernel2.gradFactor(r2);
+}
+
 template <int D>
 Vec<D> godunovPairAcceleration(const PairParticle<D>& i, const PairParticle<D>& j, const Vec<D>& xij,
                                const GaussianKernel<D>& kernel2, double h, const SchemeOptions& o,
-                               const LinearEos& eos, GodunovPairDetail* detail = nullptr) {
-  const double r2 = xij.squaredNorm();
-  const GodunovPairDetail g = godunovPairState<D>(i, j, xij, r2, h, o, eos);
-  if (detail) *detail = g;
-  return (-2.0 * g.Pstar * g.V2 * kernel2.gradFactor(r2)) * xij;
+                               const LinearEos& eos) {
+  return godunovPairScalar<D>(i, j, xij, xij.squaredNorm(), kernel2, h, o, eos) * xij;
 }
 
 // Monaghan artificial viscosity Pi_ij (Monaghan 1992), zero for receding pairs.
@@ -120,10 +126,10 @@ double artificialViscosity(const PairParticle<D>& i, const PairParticle<D>& j, c
 // Fluid artificial stress R = eps |P|/rho^2 for P < 0, else 0 (Monaghan 2000; §7).
 inline double artificialStressR(double P, double rho, double eps) { return P < 0.0 ? eps * (-P) / (rho * rho) : 0.0; }
 
+// Standard SPH pair term (§7) as a scalar c with a_i = c x_ij per unit m_j.
 template <int D>
-Vec<D> standardPairAcceleration(const PairParticle<D>& i, const PairParticle<D>& j, const Vec<D>& xij,
-                                const GaussianKernel<D>& kernel, const SchemeOptions& o, const LinearEos& eos) {
-  const double r2 = xij.squaredNorm();
+double standardPairScalar(const PairParticle<D>& i, const PairParticle<D>& j, const Vec<D>& xij, double r2,
+                          const GaussianKernel<D>& kernel, const SchemeOptions& o, const LinearEos& eos) {
   double factor = i.P / (i.rho * i.rho) + j.P / (j.rho * j.rho);
   if (o.method == Method::ArtificialStressSPH) {
     const double Ri = artificialStressR(i.P, i.rho, o.artificialStressEpsilon);
@@ -133,7 +139,13 @@ Vec<D> standardPairAcceleration(const PairParticle<D>& i, const PairParticle<D>&
   }
   if (o.artificialViscosity)
     factor += artificialViscosity<D>(i, j, xij, kernel.h(), eos.Cs, o.viscosityAlpha, o.viscosityBeta);
-  return (-factor * kernel.gradFactor(r2)) * xij;
+  return -factor * kernel.gradFactor(r2);
+}
+
+template <int D>
+Vec<D> standardPairAcceleration(const PairParticle<D>& i, const PairParticle<D>& j, const Vec<D>& xij,
+                                const GaussianKernel<D>& kernel, const SchemeOptions& o, const LinearEos& eos) {
+  return standardPairScalar<D>(i, j, xij, xij.squaredNorm(), kernel, o, eos) * xij;
 }
 
 // ---- Elastic solids (docs/equations.md §5, §7; seed eq. 12; SI17; GMS01) ----
@@ -163,10 +175,9 @@ struct GodunovSolidScalars {
 template <int D>
 GodunovSolidScalars godunovSolidScalars(const PairParticle<D>& i, const PairParticle<D>& j, const Vec<D>& xij,
                                         const GaussianKernel<D>& kernel2, double h, const SchemeOptions& o,
-                                        const LinearEos& eos, GodunovPairDetail* detail = nullptr) {
+                                        const LinearEos& eos) {
   const double r2 = xij.squaredNorm();
   const GodunovPairDetail pair = godunovPairState<D>(i, j, xij, r2, h, o, eos);
-  if (detail) *detail = pair;
   return {pair.Pstar, pair.V2 * kernel2.gradFactor(r2)};
 }
 
@@ -182,9 +193,8 @@ SolidPairTerm<D> godunovSolidPairTerm(const GodunovSolidScalars& s, const Mat<D>
 template <int D>
 SolidPairTerm<D> godunovSolidPair(const PairParticle<D>& i, const Mat<D>& Si, const PairParticle<D>& j,
                                   const Mat<D>& Sj, const Vec<D>& xij, const GaussianKernel<D>& kernel2, double h,
-                                  const SchemeOptions& o, const LinearEos& eos,
-                                  GodunovPairDetail* detail = nullptr) {
-  return godunovSolidPairTerm<D>(godunovSolidScalars<D>(i, j, xij, kernel2, h, o, eos, detail), Si, Sj, xij);
+                                  const SchemeOptions& o, const LinearEos& eos) {
+  return godunovSolidPairTerm<D>(godunovSolidScalars<D>(i, j, xij, kernel2, h, o, eos), Si, Sj, xij);
 }
 
 // Grid-scale shear damping for solids (Godunov SPH): the tangential traction jump rho c_T |dv_t| / 2

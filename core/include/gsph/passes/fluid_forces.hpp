@@ -1,0 +1,36 @@
+// Fluid passes (docs/equations.md §3, §4, §7, §8): the pair term once per pair, then each
+// particle's gather of its accelerations and div v; the continuity rate of an evolved density (§5).
+#pragma once
+#include <vector>
+
+#include "gsph/passes/pass_context.hpp"
+#include "gsph/particles.hpp"
+#include "gsph/schemes/pair_forces.hpp"
+
+namespace gsph {
+
+// The pair states (v, rho, P, grad V, grad grad V, ln rho, 1/rho) of every particle.
+template <int D>
+void fillPairStates(const ParticleSet<D>& p, std::vector<PairParticle<D>>& out) {
+  out.resize(p.size());
+  for (std::size_t i = 0; i < p.size(); ++i) out[i] = makePairParticle<D>(p.v[i], p.rho[i], p.P[i], p.gradV[i], p.hessV[i]);
+}
+
+// Per neighbour entry (i, j) within the cut-off: the scalar c_ab of the pair's acceleration
+// a_a = c_ab x_ab per unit m_b, evaluated once with a = min(i, j) (Godunov SPH §3 or standard
+// SPH §7, as the scheme says).
+template <int D>
+void computeFluidPairScalars(const ParticleSet<D>& p, const PassContext<D>& ctx,
+                             const std::vector<PairParticle<D>>& states, std::vector<double>& pairScalar);
+
+// a_i = sum_j m_j c_ij x_ij (c_ji x_ji with the opposite sign where j < i: f_ij = -f_ji bit for
+// bit) and div v_i for the time step (§8), from the pair scalars; the smallest pair distance.
+template <int D>
+ForceStats gatherFluidAccelerations(ParticleSet<D>& p, const PassContext<D>& ctx,
+                                    const std::vector<double>& pairScalar);
+
+// drho_i/dt = sum_j m_j (v_i - v_j) . grad_i W(x_ij, h) (§5).
+template <int D>
+void computeContinuityRate(ParticleSet<D>& p, const PassContext<D>& ctx);
+
+}  // namespace gsph

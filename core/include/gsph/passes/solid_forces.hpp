@@ -1,0 +1,55 @@
+// Solid passes (docs/equations.md §5, §7; seed eq. 12; SI17; GMS01), over the same positions:
+// the Godunov pair state once per pair, the rates (velocity gradient L with its surface
+// correction, Hooke + Jaumann dS/dt, continuity drho/dt, div v) and the accelerations, so that
+// a step can advance S and rho between the rates and the forces (Simulation::advance).
+#pragma once
+#include <vector>
+
+#include "gsph/elastic/clamp_ghost_field.hpp"
+#include "gsph/elastic/corrected_gradient.hpp"
+#include "gsph/passes/pass_context.hpp"
+#include "gsph/particles.hpp"
+#include "gsph/schemes/pair_forces.hpp"
+
+namespace gsph {
+
+// Godunov pair scalars (P*, V2 F) and F(x_ij, h), per neighbour entry.
+struct SolidPairCache {
+  GodunovSolidScalars scalars;
+  double kernelFactor;
+};
+
+// What the solid passes share: the pair states, the tensor artificial stress of GMS01 (§7;
+// empty unless the scheme asks for it), the material and the gradient's correction order.
+template <int D>
+struct SolidPassInputs {
+  const std::vector<PairParticle<D>>& states;
+  const std::vector<Mat<D>>& artificialStress;
+  double shearModulus;
+  GradientCorrection correction;
+  ClampGhostField<D>& ghosts;
+};
+
+// R_i of every particle (Method::ArtificialStressSPH), else an empty array.
+template <int D>
+void fillArtificialStress(const ParticleSet<D>& p, const SchemeOptions& scheme, std::vector<Mat<D>>& R);
+
+// Godunov SPH: the pair scalars once per pair, lower index first, in both particles' entries;
+// F(x_ij, h) as well when withKernelFactor (the rates pass needs it, the force pass does not).
+template <int D>
+void computeSolidPairState(const ParticleSet<D>& p, const PassContext<D>& ctx, const SolidPassInputs<D>& in,
+                           bool withKernelFactor, std::vector<SolidPairCache>& cache);
+
+// Rates for the current x, v, S, rho; with a corrected gradient, Q_i for the force pass.
+template <int D>
+ForceStats computeSolidRates(ParticleSet<D>& p, const PassContext<D>& ctx, const SolidPassInputs<D>& in,
+                             const std::vector<SolidPairCache>& cache,
+                             std::vector<typename CorrectedGradient<D>::Weights>& correctionQ);
+
+// Accelerations for the current S and rho, the adjoint of the rates' gradient.
+template <int D>
+ForceStats computeSolidAccelerations(ParticleSet<D>& p, const PassContext<D>& ctx, const SolidPassInputs<D>& in,
+                                     const std::vector<SolidPairCache>& cache,
+                                     const std::vector<typename CorrectedGradient<D>::Weights>& correctionQ);
+
+}  // namespace gsph

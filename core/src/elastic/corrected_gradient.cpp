@@ -1,0 +1,55 @@
+// Weights of the surface-corrected velocity gradient (see elastic/corrected_gradient.hpp).
+#include "gsph/elastic/corrected_gradient.hpp"
+
+#include <array>
+#include <cmath>
+
+#include <Eigen/LU>
+
+namespace gsph {
+
+template <int D>
+typename CorrectedGradient<D>::Weights CorrectedGradient<D>::weights(const Moments& M, GradientCorrection order,
+                                                                     double pressure, double s, double h) {
+  Weights Q = Weights::Zero();
+  Q.template leftCols<D>() = Mat<D>::Identity() * h;  // plain weights: u = gamma r = g
+  // Order 4 (bilinear): the fit on the basis [r, r_a r_b (a < b)] only, exact for
+  // v = v0 + B r + sum_{a<b} c_ab r_a r_b; its moments are the sub-matrix of M on those
+  // monomials (D + D(D-1)/2 of them: 3 in 2-D, 6 in 3-D), and the diagonal monomials get no weight.
+  if (order == GradientCorrection::Bilinear) {
+    constexpr int KB = D + D * (D - 1) / 2;
+    std::array<int, KB> index{};
+    int q = D, n = 0;
+    for (int a = 0; a < D; ++a) index[n++] = a;
+    for (int a = 0; a < D; ++a)
+      for (int b = a; b < D; ++b, ++q)
+        if (a != b) index[n++] = q;
+    Eigen::Matrix<double, KB, KB> MB;
+    for (int r = 0; r < KB; ++r)
+      for (int c = 0; c < KB; ++c) MB(r, c) = M(index[r], index[c]);
+    const Eigen::FullPivLU<Eigen::Matrix<double, KB, KB>> lu(MB);
+    if (lu.rank() == KB && lu.rcond() > 1e-4) {  // threshold as for order 2 below
+      const Eigen::Matrix<double, D, KB> QB = lu.inverse().template topRows<D>() / (s * h);
+      Q.setZero();
+      for (int c = 0; c < KB; ++c) Q.col(index[c]) = QB.col(c);
+      return Q;
+    }
+  } else if (order == GradientCorrection::Quadratic || (order == GradientCorrection::SignAware && pressure > 0.0)) {
+    const Eigen::FullPivLU<Moments> lu(M);
+    // The quadratic fit needs three layers of neighbours along every axis: the estimated
+    // reciprocal condition number of the (h-scaled) moments is 5e-3 to 9e-3 in plates of 3 or
+    // more layers and 1e-15 with 2 layers, where it grows to spurious values once the layers
+    // deform; 1e-4 separates the two.
+    if (lu.rank() == K && lu.rcond() > 1e-4) return lu.inverse().template topRows<D>() / (s * h);
+  }
+  const Mat<D> M1 = M.template topLeftCorner<D, D>();
+  if (std::abs(M1.determinant()) > 1e-2 * std::pow(std::abs(M1.trace()) / D, D))
+    Q.template leftCols<D>() = M1.inverse() / (s * h);
+  return Q;
+}
+
+template struct CorrectedGradient<1>;
+template struct CorrectedGradient<2>;
+template struct CorrectedGradient<3>;
+
+}  // namespace gsph

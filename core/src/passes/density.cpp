@@ -1,0 +1,55 @@
+// Density and the derivatives of V (see passes/density.hpp).
+#include "gsph/passes/density.hpp"
+
+namespace gsph {
+
+template <int D>
+void densityAt(ParticleSet<D>& p, std::size_t i, std::span<const std::uint32_t> nbrs, const Box<D>& box,
+               const KernelParams& kernel, const LinearEos& eos, DensityDerivatives which) {
+  const GaussianKernel<D> W(kernel.h, kernel.kappa);
+  const bool grad = which.gradient || which.hessian, hess = which.hessian;
+  const double invH2 = 1.0 / (kernel.h * kernel.h);
+  // rho_i = sum_j m_j W(x_ij, h), self term included (§1).
+  double rho = p.m[i] * W.W0();
+  Vec<D> gradRho = Vec<D>::Zero();
+  // Hessian with the self term m_i grad grad W(0) = -2 m_i W(0)/h^2 I (§2).
+  Mat<D> hessRho = (-2.0 * invH2 * p.m[i] * W.W0()) * Mat<D>::Identity();
+  for (std::uint32_t j : nbrs) {
+    const Vec<D> r = box.minimumImage(p.x[i] - p.x[j]);
+    const double r2 = r.squaredNorm();
+    if (r2 > W.cutoff2()) continue;
+    const double mw = p.m[j] * W.W(r2);
+    rho += mw;
+    if (grad) gradRho += (-2.0 * invH2 * mw) * r;  // derivative of the density sum
+    if (hess) hessRho += (4.0 * invH2 * invH2 * mw) * (r * r.transpose()) - (2.0 * invH2 * mw) * Mat<D>::Identity();
+  }
+  p.rho[i] = rho;
+  p.P[i] = eos.pressure(rho);
+  p.gradV[i] = -gradRho / (rho * rho);
+  p.hessV[i] = hess ? Mat<D>(2.0 * gradRho * gradRho.transpose() / (rho * rho * rho) - hessRho / (rho * rho))
+                    : Mat<D>::Zero();
+  // Evolved (continuity) density, §5: rho and P from it; grad V and grad grad V above stay those
+  // of the kernel sum (§2).
+  if (p.evolvesDensity()) {
+    p.rho[i] = p.rhoEvolved[i];
+    p.P[i] = eos.pressure(p.rhoEvolved[i]);
+  }
+}
+
+template <int D>
+void computeDensity(ParticleSet<D>& p, const PassContext<D>& ctx, DensityDerivatives which) {
+  const std::size_t N = p.size();
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < N; ++i) densityAt(p, i, ctx.neighbors.of(i), ctx.box, ctx.kernel, ctx.eos, which);
+}
+
+#define GSPH_INSTANTIATE(D)                                                                                       \
+  template void densityAt<D>(ParticleSet<D>&, std::size_t, std::span<const std::uint32_t>, const Box<D>&,         \
+                             const KernelParams&, const LinearEos&, DensityDerivatives);                           \
+  template void computeDensity<D>(ParticleSet<D>&, const PassContext<D>&, DensityDerivatives);
+GSPH_INSTANTIATE(1)
+GSPH_INSTANTIATE(2)
+GSPH_INSTANTIATE(3)
+#undef GSPH_INSTANTIATE
+
+}  // namespace gsph

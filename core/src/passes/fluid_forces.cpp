@@ -1,0 +1,90 @@
+// Fluid passes (see passes/fluid_forces.hpp).
+#include "gsph/passes/fluid_forces.hpp"
+
+#include <algorithm>
+#include <limits>
+
+#include "gsph/passes/pair_entries.hpp"
+
+namespace gsph {
+
+template <int D>
+void computeFluidPairScalars(const ParticleSet<D>& p, const PassContext<D>& ctx,
+                             const std::vector<PairParticle<D>>& s, std::vector<double>& pairScalar) {
+  const GaussianKernel<D> Wh = ctx.kernelH(), W2 = ctx.kernelSqrt2H();
+  const double h = ctx.kernel.h;
+  const bool godunov = ctx.godunov();
+  auto scalar = [&](std::size_t a, std::size_t b, const Vec<D>& xab, double r2) {
+    return godunov ? godunovPairScalar<D>(s[a], s[b], xab, r2, W2, h, ctx.scheme, ctx.eos)
+                   : standardPairScalar<D>(s[a], s[b], xab, r2, Wh, ctx.scheme, ctx.eos);
+  };
+  fillPairEntries<D>(ctx.neighbors, ctx.box, p, ctx.cutoff * ctx.cutoff, pairScalar,
+                     [&](std::size_t i, std::size_t j, const Vec<D>& xij, double r2) {
+                       return i < j ? scalar(i, j, xij, r2) : scalar(j, i, Vec<D>(-xij), r2);
+                     });
+}
+
+template <int D>
+ForceStats gatherFluidAccelerations(ParticleSet<D>& p, const PassContext<D>& ctx,
+                                    const std::vector<double>& pairScalar) {
+  const std::size_t N = p.size();
+  const GaussianKernel<D> Wh = ctx.kernelH();
+  const double rc2 = ctx.cutoff * ctx.cutoff;
+  double minDist2 = std::numeric_limits<double>::infinity();
+  std::uint64_t pairs = 0;
+#pragma omp parallel for schedule(static) reduction(+ : pairs) reduction(min : minDist2)
+  for (std::size_t i = 0; i < N; ++i) {
+    Vec<D> acc = Vec<D>::Zero();
+    double div = 0.0, dmin2 = std::numeric_limits<double>::infinity();
+    forEachPairOf<D>(i, ctx.neighbors, ctx.box, p, rc2, [&](std::size_t e, std::uint32_t j, const Vec<D>& r, double r2) {
+      ++pairs;
+      dmin2 = std::min(dmin2, r2);
+      const double c = pairScalar[e];
+      if (i < j) {
+        const Vec<D> f = c * r;
+        acc += p.m[j] * f;
+      } else {
+        const Vec<D> f = c * Vec<D>(-r);
+        acc -= p.m[j] * f;
+      }
+      // div v_i = sum_j m_j / rho_j (v_j - v_i) . grad_i W(x_ij, h), for the time step (§8).
+      if (r2 <= Wh.cutoff2()) div += p.m[j] / p.rho[j] * Wh.gradFactor(r2) * (p.v[j] - p.v[i]).dot(r);
+    });
+    p.a[i] = acc;
+    p.divV[i] = div;
+    minDist2 = std::min(minDist2, dmin2);
+  }
+  ForceStats st;
+  st.pairEvaluations = pairs;
+  st.minPairDistance = std::sqrt(minDist2);
+  for (double d : p.divV) st.maxDivV = std::max(st.maxDivV, std::abs(d));
+  return st;
+}
+
+template <int D>
+void computeContinuityRate(ParticleSet<D>& p, const PassContext<D>& ctx) {
+  const GaussianKernel<D> Wh = ctx.kernelH();
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    double drho = 0.0;
+    for (std::uint32_t j : ctx.neighbors.of(i)) {
+      const Vec<D> r = ctx.box.minimumImage(p.x[i] - p.x[j]);
+      const double r2 = r.squaredNorm();
+      if (r2 <= Wh.cutoff2()) drho += p.m[j] * Wh.gradFactor(r2) * (p.v[i] - p.v[j]).dot(r);
+    }
+    p.drhodt[i] = drho;
+  }
+}
+
+#define GSPH_INSTANTIATE(D)                                                                                     \
+  template void computeFluidPairScalars<D>(const ParticleSet<D>&, const PassContext<D>&,                       \
+                                           const std::vector<PairParticle<D>>&, std::vector<double>&);         \
+  template ForceStats gatherFluidAccelerations<D>(ParticleSet<D>&, const PassContext<D>&,                       \
+                                                  const std::vector<double>&);                                  \
+  template void computeContinuityRate<D>(ParticleSet<D>&, const PassContext<D>&);
+GSPH_INSTANTIATE(1)
+GSPH_INSTANTIATE(2)
+GSPH_INSTANTIATE(3)
+#undef GSPH_INSTANTIATE
+
+}  // namespace gsph

@@ -1,0 +1,111 @@
+// Solid force pass (see passes/solid_forces.hpp). With the correction, the adjoint of the rates'
+// gradient (same weights Q_i), so that the stress power sum_i V_i sigma_i : L_i is exactly minus
+// the kinetic-energy rate and momentum is conserved pair by pair:
+//   a_i = sum_j m_j (sigmaHat_i u_ij - sigmaHat_j u_ji + M'_ij g_ij),
+// with the pair's stress factor M_ij = sigmaHat_i + sigmaHat_j + M'_ij (sigmaHat = sigma for
+// Godunov, sigma / rho^2 for standard SPH; M' = 2 (Pbar - P*) I, artificial stress, viscosity).
+// M' keeps the plain weight g_ij, parallel to x_ij, so the Riemann solver's term stays
+// dissipative; with the corrected weights its power is an indefinite form of the relative
+// velocity and the plate grew unstable at order 2 (cubic where P < 0).
+// Without correction u_ji = -u_ij = -g_ij and this is the plain a_i = sum_j m_j M_ij g_ij.
+#include <algorithm>
+#include <limits>
+
+#include "gsph/elastic/stress.hpp"
+#include "gsph/passes/pair_entries.hpp"
+#include "gsph/passes/solid_forces.hpp"
+#include "solid_pair_term.hpp"
+
+namespace gsph {
+
+template <int D>
+ForceStats computeSolidAccelerations(ParticleSet<D>& p, const PassContext<D>& ctx, const SolidPassInputs<D>& in,
+                                     const std::vector<SolidPairCache>& cache,
+                                     const std::vector<typename CorrectedGradient<D>::Weights>& correctionQ) {
+  using CG = CorrectedGradient<D>;
+  const GaussianKernel<D> Wh = ctx.kernelH();
+  const bool godunov = ctx.godunov();
+  const std::size_t N = p.size();
+  const bool corrected = isCorrected(in.correction);
+  const double rc2 = ctx.cutoff * ctx.cutoff, invH = 1.0 / ctx.kernel.h;
+  std::vector<Mat<D>> sigmaHat;
+  if (corrected) {
+    sigmaHat.resize(N);
+    for (std::size_t i = 0; i < N; ++i) {
+      sigmaHat[i] = totalStress<D>(p.P[i], p.S[i]);
+      if (!godunov) sigmaHat[i] /= p.rho[i] * p.rho[i];
+    }
+  }
+  const double shearDamping = godunov ? ctx.scheme.shearDamping : 0.0;
+  ClampGhostField<D>& ghosts = in.ghosts;
+  const bool withGhosts = !ghosts.empty();
+  std::vector<Vec<D>>& viewAcc = ghosts.viewAccelerations();
+  viewAcc.assign(ghosts.size(), Vec<D>::Zero());
+  double minDist2 = std::numeric_limits<double>::infinity();
+  std::uint64_t pairs = 0;
+#pragma omp parallel for schedule(static) reduction(+ : pairs) reduction(min : minDist2)
+  for (std::size_t i = 0; i < N; ++i) {
+    Vec<D> acc = Vec<D>::Zero(), rowViewAcc = Vec<D>::Zero();
+    double dmin2 = std::numeric_limits<double>::infinity();
+    const bool fixedRow = p.isFixed(i);
+    const std::int32_t ghostRow = withGhosts ? ghosts.slot(i) : -1;  // a ghost's free neighbours j see its view
+    forEachPairOf<D>(i, ctx.neighbors, ctx.box, p, rc2, [&](std::size_t e, std::uint32_t j, const Vec<D>& xij, double r2) {
+      ++pairs;
+      dmin2 = std::min(dmin2, r2);
+      if (fixedRow && p.isFixed(j)) return;  // moves nothing
+      if (godunov) {
+        const GodunovSolidScalars& s = cache[e].scalars;
+        if (shearDamping > 0.0)
+          acc += p.m[j] * shearDampingAcceleration<D>(p.v[i], p.v[j], p.gradVel[i], p.gradVel[j], xij,
+                                                      s.gradientFactor, 0.5 * (p.rho[i] + p.rho[j]), in.shearModulus,
+                                                      shearDamping);
+        if (!corrected) {
+          acc += p.m[j] * godunovSolidPairTerm<D>(s, p.S[i], p.S[j], xij).acceleration;
+          return;
+        }
+        // gamma_ij = -V2 F. The S parts of 2 sigma* and sigmaHat_i + sigmaHat_j cancel, so
+        // M'_ij = (P_i + P_j - 2 P*) I exactly.
+        const double gamma = -s.gradientFactor;
+        const typename CG::Basis phiIJ = CG::basis(Vec<D>(-xij), invH);
+        typename CG::Basis phiJI = phiIJ;
+        phiJI.template head<D>() = -phiJI.template head<D>();  // phi(x_i - x_j): the linear part flips
+        const Vec<D> uij = gamma * (correctionQ[i] * phiIJ);
+        const Vec<D> uji = gamma * (correctionQ[j] * phiJI);
+        acc += p.m[j] * (sigmaHat[i] * uij - sigmaHat[j] * uji +
+                         ((p.P[i] + p.P[j] - 2.0 * s.Pstar) * s.gradientFactor) * xij);
+        if (ghostRow >= 0) rowViewAcc -= p.m[j] * (sigmaHat[j] * uji);
+        return;
+      }
+      const SolidPairTerm<D> t = standardSolidPairFrom<D>(p, ctx, in, Wh, i, j, xij);
+      if (corrected) {
+        const double gamma = r2 > 0 ? -t.gradientWeight.dot(xij) / r2 : 0.0;
+        const Vec<D> uij = gamma * (correctionQ[i] * CG::basis(Vec<D>(-xij), invH));
+        const Vec<D> uji = gamma * (correctionQ[j] * CG::basis(xij, invH));
+        const Mat<D> remainder = t.stressFactor - sigmaHat[i] - sigmaHat[j];
+        acc += p.m[j] * (sigmaHat[i] * uij - sigmaHat[j] * uji + remainder * t.gradientWeight);
+        if (ghostRow >= 0) rowViewAcc -= p.m[j] * (sigmaHat[j] * uji);
+      } else {
+        acc += p.m[j] * t.acceleration;
+      }
+    });
+    p.a[i] = acc;
+    if (ghostRow >= 0) viewAcc[ghostRow] = rowViewAcc;
+    minDist2 = std::min(minDist2, dmin2);
+  }
+  ghosts.applyViewForces(p);
+  ForceStats st;
+  st.pairEvaluations = pairs;
+  st.minPairDistance = N ? std::sqrt(minDist2) : 0.0;
+  return st;
+}
+
+#define GSPH_INSTANTIATE(D)                                                                                      \
+  template ForceStats computeSolidAccelerations<D>(ParticleSet<D>&, const PassContext<D>&,                      \
+                                                   const SolidPassInputs<D>&, const std::vector<SolidPairCache>&, \
+                                                   const std::vector<typename CorrectedGradient<D>::Weights>&);
+GSPH_INSTANTIATE(1)
+GSPH_INSTANTIATE(2)
+GSPH_INSTANTIATE(3)
+#undef GSPH_INSTANTIATE
+
+}  // namespace gsph

@@ -1,0 +1,28 @@
+// Standard-SPH solid pair term seen from particle i (x_ij = x_i - x_j), evaluated with the lower
+// index first so that f_ij = -f_ji bit for bit; shared by the rates and the force pass.
+#pragma once
+#include "gsph/passes/solid_forces.hpp"
+
+namespace gsph {
+
+template <int D>
+SolidPairTerm<D> standardSolidPairFrom(const ParticleSet<D>& p, const PassContext<D>& ctx,
+                                       const SolidPassInputs<D>& in, const GaussianKernel<D>& Wh, std::size_t i,
+                                       std::uint32_t j, const Vec<D>& xij) {
+  const auto& s = in.states;
+  static const Mat<D> kNoStress = Mat<D>::Zero();
+  auto R = [&](std::size_t k) -> const Mat<D>& { return in.artificialStress.empty() ? kNoStress : in.artificialStress[k]; };
+  auto pair = [&](std::size_t a, std::size_t b, const Vec<D>& r) {
+    return standardSolidPair<D>(s[a], p.S[a], R(a), s[b], p.S[b], R(b), r, Wh, ctx.scheme, ctx.eos);
+  };
+  if (i < j) return pair(i, j, xij);
+  SolidPairTerm<D> t = pair(j, i, Vec<D>(-xij));
+  t.acceleration = -t.acceleration;
+  t.gradientWeight = -t.gradientWeight;
+  return t;
+}
+
+// L_i = rho_i sum m_j (v_j - v_i) g^T (Godunov, §5) or (1/rho_i) sum ... (standard, GMS01).
+inline double gradientScale(bool godunov, double rho) { return godunov ? rho : 1.0 / rho; }
+
+}  // namespace gsph
