@@ -59,6 +59,10 @@ struct JobManager::Channel {
   std::atomic<std::uint32_t> fieldStride{0};                      // 0: nobody wants fields
   double fieldInterval = 1.0;
   std::chrono::steady_clock::time_point lastFrame{};
+  // The seq just before the final state event, kept for the final field frame that each field
+  // watcher gets from the newest snapshot (Watch::addFinalFrame); 0 while the job runs.
+  std::uint64_t finalFrameSeq = 0;
+  std::map<std::uint32_t, std::shared_ptr<const FieldFrameData>> finalFrames;  // by stride; null: no snapshot
 
   void push(JobEvent e) {  // needs m
     e.seq = nextSeq++;
@@ -138,10 +142,15 @@ JobManager::JobManager(ManagerConfig config)
     } else if (e->rec.state == JobState::Queued) {
       queued.push_back(e);
     }
-    if (isTerminal(e->rec.state)) e->ch->ended = true;
+    if (isTerminal(e->rec.state)) {  // seq 1: the final frame, 2: the final state (the first event of a watch)
+      e->ch->ended = true;
+      e->ch->finalFrameSeq = e->ch->nextSeq++;
+      e->ch->nextSeq++;
+    }
     jobs_[e->rec.id] = e;
     byNum_[e->rec.num] = e;
   }
+  held_ = cfg_.holdStarts;
   for (auto& e : resumed) queue_.push_back(e);  // interrupted jobs first
   for (auto& e : queued) queue_.push_back(e);
   for (int i = 0; i < std::max(1, cfg_.workers); ++i)
@@ -184,6 +193,7 @@ void JobManager::setState(Entry& e, JobState s, const std::string& message) {
   JobEvent ev;
   ev.kind = JobEvent::Kind::State;
   ev.job = e.rec;
+  if (isTerminal(s)) e.ch->finalFrameSeq = e.ch->nextSeq++;  // the results are complete now
   e.ch->push(std::move(ev));
   if (isTerminal(s)) {
     e.ch->ended = true;
@@ -311,14 +321,22 @@ std::unique_ptr<JobManager::Watch> JobManager::watch(const std::string& id, cons
   w->opts_ = opts;
   w->opts_.fieldStride = std::max<std::uint32_t>(1, opts.fieldStride);
   if (!(w->opts_.fieldInterval > 0)) w->opts_.fieldInterval = 1.0;
+  w->dir_ = resultDir(id);
   w->first_ = snapshotRecord(*e);
   std::lock_guard l(e->ch->m);
   w->lastSeq_ = e->ch->nextSeq - 1;
   if (opts.includeFields) {
     e->ch->fieldRequests.insert({w->opts_.fieldInterval, w->opts_.fieldStride});
     e->ch->updateFieldWants();
+    e->ch->lastFrame = {};  // a new field watcher gets a frame at the next step
   }
   return w;
+}
+
+void JobManager::holdStarts(bool hold) {
+  std::lock_guard lock(mu_);
+  held_ = hold;
+  if (!hold) queueCv_.notify_all();
 }
 
 JobManager::Watch::~Watch() {
@@ -339,6 +357,7 @@ std::optional<std::vector<JobEvent>> JobManager::Watch::next(std::chrono::millis
     done_ = isTerminal(ev.job.state);
     first_.reset();
     out.push_back(std::move(ev));
+    if (done_) addFinalFrame(out);
     return out;
   }
   if (done_) return std::nullopt;
@@ -350,13 +369,51 @@ std::optional<std::vector<JobEvent>> JobManager::Watch::next(std::chrono::millis
     if (e.seq > lastSeq_ && (e.kind != JobEvent::Kind::Fields || opts_.includeFields)) out.push_back(e);
   std::sort(out.begin(), out.end(), [](const JobEvent& a, const JobEvent& b) { return a.seq < b.seq; });
   lastSeq_ = ch_->nextSeq - 1;
-  for (const JobEvent& e : out)
+  const bool ended = ch_->ended;
+  l.unlock();
+  for (const JobEvent& e : out) {
     if (e.kind == JobEvent::Kind::State && isTerminal(e.job.state)) done_ = true;
-  if (out.empty() && ch_->ended) {
+    if (e.kind == JobEvent::Kind::Fields) lastFrameStep_ = std::max(lastFrameStep_, e.fields->step);
+  }
+  if (done_) addFinalFrame(out);
+  if (out.empty() && ended) {
     done_ = true;
     return std::nullopt;
   }
   return out;
+}
+
+// The final state is the last event of out (nothing follows it on the channel). Its frame comes
+// from the newest snapshot, read once per stride; a watcher never gets a frame older than one it
+// already had (a failed or cancelled job's newest snapshot can be older than the live frames).
+void JobManager::Watch::addFinalFrame(std::vector<JobEvent>& out) {
+  if (!opts_.includeFields || out.empty() || out.back().kind != JobEvent::Kind::State) return;
+  std::shared_ptr<const FieldFrameData> frame;
+  std::uint64_t seq = 0;
+  bool cached = false;
+  {
+    std::lock_guard l(ch_->m);
+    seq = ch_->finalFrameSeq;
+    auto it = ch_->finalFrames.find(opts_.fieldStride);
+    if (it != ch_->finalFrames.end()) frame = it->second, cached = true;
+  }
+  if (seq == 0) return;  // not a final state (cannot happen: terminal states reserve it)
+  if (!cached) {
+    try {
+      frame = newestSnapshotFields(dir_, opts_.fieldStride);
+    } catch (const std::exception& ex) {
+      spdlog::warn("no final field frame from {}: {}", dir_.string(), ex.what());
+    }
+    std::lock_guard l(ch_->m);
+    ch_->finalFrames.emplace(opts_.fieldStride, frame);
+  }
+  if (!frame || frame->step <= lastFrameStep_) return;
+  lastFrameStep_ = frame->step;
+  JobEvent ev;
+  ev.seq = seq;
+  ev.kind = JobEvent::Kind::Fields;
+  ev.fields = std::move(frame);
+  out.insert(out.end() - 1, std::move(ev));
 }
 
 void JobManager::workerLoop(std::stop_token stop) {
@@ -364,7 +421,7 @@ void JobManager::workerLoop(std::stop_token stop) {
     std::shared_ptr<Entry> e;
     {
       std::unique_lock lock(mu_);
-      queueCv_.wait(lock, stop, [&] { return !queue_.empty(); });
+      queueCv_.wait(lock, stop, [&] { return !queue_.empty() && !held_; });
       if (stop.stop_requested() || !accepting_) return;
       e = queue_.front();
       queue_.pop_front();
@@ -384,6 +441,7 @@ void JobManager::runOne(const std::shared_ptr<Entry>& e) {
   hooks.maxWallTime = std::chrono::duration<double>(e->rec.maxWallTime);
   double lastPublished = -std::numeric_limits<double>::infinity();
   std::optional<ProgressInfo> pending;  // last step, if not published yet
+  const std::stop_token stop = e->stop.get_token();
   hooks.onStep = [&](const ProgressInfo& p) {
     if (p.wallTime - lastPublished >= cfg_.progressPeriod) {
       lastPublished = p.wallTime;
@@ -392,6 +450,7 @@ void JobManager::runOne(const std::shared_ptr<Entry>& e) {
     } else {
       pending = p;
     }
+    if (cfg_.stepHook) cfg_.stepHook(id, p.step, stop);
   };
   hooks.wantFields = [&]() -> std::uint32_t {
     const std::uint32_t stride = ch.fieldStride.load(std::memory_order_relaxed);
@@ -412,7 +471,7 @@ void JobManager::runOne(const std::shared_ptr<Entry>& e) {
 
   RunResult r;
   try {
-    r = runSpec(spec, resultDir(id), /*resume=*/true, e->stop.get_token(), hooks);
+    r = runSpec(spec, resultDir(id), /*resume=*/true, stop, hooks);
   } catch (const std::exception& ex) {
     std::lock_guard lock(mu_);
     setState(*e, JobState::Failed, std::string(e->rec.resumes > 0 ? "cannot resume: " : "cannot start: ") + ex.what());

@@ -34,6 +34,11 @@ struct ManagerConfig {
   std::size_t eventBuffer = 1024;  // progress / field events kept per job for watchers
   // Decodes a stored spec (specJson) back into a RunSpec on restart.
   std::function<RunSpec(const std::string&)> decodeSpec;
+  bool holdStarts = false;  // begin with starts held (see JobManager::holdStarts)
+  // Called by the worker after each step of a job, once its progress is published, with the
+  // job's stop token (cancel, shutdown). Tests hold a job at a chosen step with it (waiting here
+  // until they release it or the token stops); gsphd leaves it empty. Keep it cheap.
+  std::function<void(const std::string& jobId, std::int64_t step, std::stop_token stop)> stepHook;
 };
 
 struct JobEvent {
@@ -42,7 +47,7 @@ struct JobEvent {
   Kind kind = Kind::State;
   JobRecord job;  // Kind::State
   ProgressInfo progress;
-  std::shared_ptr<const FieldFrameData> fields;
+  std::shared_ptr<const FieldFrameData> fields;  // Kind::Fields
 };
 
 struct WatchOptions {
@@ -73,7 +78,11 @@ class JobManager {
   std::vector<std::string> resultFiles(const std::string& id) const;
   std::filesystem::path resultDir(const std::string& id) const;
 
-  // A subscription: the current state first, then events in order until the job ends.
+  // A subscription: the current state first, then events in order until the job ends, the last
+  // one being its final state. With includeFields, the final state is preceded by a field frame
+  // of the newest snapshot of the job (its final state when it succeeded) unless the watcher
+  // already had a frame of that step or a later one; for a job that had ended before the watch,
+  // that frame comes first, then the final state.
   class Watch {
    public:
     ~Watch();
@@ -82,13 +91,22 @@ class JobManager {
 
    private:
     friend class JobManager;
+    // Inserts the final frame before the final state event at the end of out, if it is due.
+    void addFinalFrame(std::vector<JobEvent>& out);
     std::shared_ptr<Channel> ch_;
     WatchOptions opts_;
+    std::filesystem::path dir_;  // the job's result directory
     std::optional<JobRecord> first_;
     std::uint64_t lastSeq_ = 0;
+    std::int64_t lastFrameStep_ = -1;  // step of the newest frame delivered, -1: none
     bool done_ = false;
   };
   std::unique_ptr<Watch> watch(const std::string& id, const WatchOptions& opts);
+
+  // While held, workers start no queued job (running jobs go on, submissions queue up); on
+  // release they start the queue in order. Tests use it to watch or cancel a job known to be
+  // queued; an operator can use it to drain the server.
+  void holdStarts(bool hold);
 
   // Stops accepting jobs, stops running jobs with a checkpoint (they stay RUNNING in the store
   // and resume on the next start), joins the workers. Idempotent.
@@ -109,6 +127,7 @@ class JobManager {
   std::map<std::int64_t, std::shared_ptr<Entry>> byNum_;
   std::deque<std::shared_ptr<Entry>> queue_;
   bool accepting_ = true;
+  bool held_ = false;  // holdStarts
   std::vector<std::jthread> workers_;
 };
 

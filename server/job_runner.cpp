@@ -3,6 +3,7 @@
 
 #include <omp.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <optional>
 
@@ -30,6 +31,41 @@ std::vector<std::string> resultFiles(const fs::path& dir) {
   }
   std::sort(files.begin(), files.end());
   return files;
+}
+
+std::shared_ptr<const FieldFrameData> newestSnapshotFields(const fs::path& dir, std::uint32_t stride) {
+  std::string newest;  // snapshot_NNNNNN.h5: the name order is the index order
+  for (const std::string& name : resultFiles(dir))
+    if (fs::path(name).extension() == ".h5") newest = name;
+  if (newest.empty()) return nullptr;
+  const fs::path path = dir / newest;
+  const io::SnapshotHeader h = io::readHeader(path);
+  const std::size_t n = static_cast<std::size_t>(h.particleCount), d = static_cast<std::size_t>(h.dimension);
+  const std::vector<std::string> names = io::datasetNames(path);
+  auto read = [&](const char* name, std::size_t width) {
+    io::Dataset ds = io::readDataset(path, name);
+    if (ds.values.size() != n * width) throw std::runtime_error(path.string() + ": dataset " + name + " has the wrong size");
+    return std::move(ds.values);
+  };
+  const std::vector<double> x = read("position", d), v = read("velocity", d), rho = read("density", 1),
+                            P = read("pressure", 1);
+  std::vector<double> ids;  // absent when the run has no ids: the index is the id (as in captureFields)
+  if (std::find(names.begin(), names.end(), "ids") != names.end()) ids = read("ids", 1);
+  auto f = std::make_shared<FieldFrameData>();
+  f->step = h.step;
+  f->t = h.time;
+  f->dimension = h.dimension;
+  f->stride = std::max<std::uint32_t>(1, stride);
+  for (std::size_t i = 0; i < n; i += f->stride) {
+    f->ids.push_back(ids.empty() ? std::int64_t(i) : static_cast<std::int64_t>(ids[i]));
+    for (std::size_t k = 0; k < d; ++k) {
+      f->position.push_back(x[i * d + k]);
+      f->velocity.push_back(v[i * d + k]);
+    }
+    f->density.push_back(rho[i]);
+    f->pressure.push_back(P[i]);
+  }
+  return f;
 }
 
 namespace {

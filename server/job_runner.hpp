@@ -67,4 +67,9 @@ RunResult runSpec(const RunSpec& spec, const std::filesystem::path& dir, bool re
 // The result files of a directory (snapshots and XDMF sidecars), sorted by name.
 std::vector<std::string> resultFiles(const std::filesystem::path& dir);
 
+// A field frame (every stride-th particle) of the newest snapshot in dir, the same values a frame
+// captured from the run at that step holds; nullptr when dir holds no snapshot. Throws
+// std::runtime_error for an unreadable file.
+std::shared_ptr<const FieldFrameData> newestSnapshotFields(const std::filesystem::path& dir, std::uint32_t stride);
+
 }  // namespace gsph::server

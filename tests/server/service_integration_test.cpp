@@ -1,6 +1,8 @@
 // The service end to end: an in-process gsphd on 127.0.0.1 with an ephemeral port, driven
 // through the generated gRPC stubs. The reference for every result is an offline run of the
-// same spec (runSpec, as `gsphd run`), compared bit for bit.
+// same spec (runSpec, as `gsphd run`), compared bit for bit. A test that needs a job queued or
+// running when a call arrives holds it (holdStarts, StepGate: service_util.hpp), so that no
+// assertion depends on how fast the machine is.
 #include <grpcpp/grpcpp.h>
 #include <gtest/gtest.h>
 
@@ -8,145 +10,27 @@
 #include <cmath>
 #include <thread>
 
-#include "convert.hpp"
 #include "gsph/analysis/stability_table.hpp"
 #include "grpc/health/v1/health.grpc.pb.h"
-#include "gsph/v1/gsph.grpc.pb.h"
-#include "server_app.hpp"
+#include "service_util.hpp"
 #include "status.hpp"
-#include "test_util.hpp"
 
 namespace gsph::server {
 namespace {
 
-namespace fs = std::filesystem;
-using testing::TempDir;
-
-ServerOptions options(const fs::path& dataDir) {
-  ServerOptions o;
-  o.address = "127.0.0.1:0";
-  o.manager.dataDir = dataDir;
-  o.manager.workers = 1;
-  o.manager.threadsPerJob = 1;
-  o.manager.queueLimit = 16;
-  o.manager.maxParticles = 20000;
-  o.manager.checkpointInterval = 0.05;
-  o.manager.progressPeriod = 0.02;
-  return o;
-}
-
-struct Server {
-  explicit Server(ServerOptions o) : app(std::make_unique<ServerApp>(std::move(o))) {
-    channel = grpc::CreateChannel("127.0.0.1:" + std::to_string(app->port()), grpc::InsecureChannelCredentials());
-    stub = v1::Gsph::NewStub(channel);
-  }
-  std::unique_ptr<ServerApp> app;
-  std::shared_ptr<grpc::Channel> channel;
-  std::unique_ptr<v1::Gsph::Stub> stub;
-};
-
-v1::JobSpec soundSpec(int n, double tEnd, double outputInterval) {
-  v1::JobSpec s;
-  s.set_scene("sound_wave");
-  (*s.mutable_scene_parameters())["n"] = n;
-  s.mutable_scheme()->set_method("godunov");
-  s.mutable_scheme()->set_interpolation("auto");
-  s.set_t_end(tEnd);
-  s.set_output_interval(outputInterval);
-  return s;
-}
-
-v1::Job submit(v1::Gsph::Stub& stub, const v1::JobSpec& spec, grpc::Status* status = nullptr) {
-  grpc::ClientContext ctx;
-  v1::SubmitJobRequest req;
-  *req.mutable_spec() = spec;
-  v1::Job job;
-  const grpc::Status st = stub.SubmitJob(&ctx, req, &job);
-  if (status) *status = st;
-  else EXPECT_TRUE(st.ok()) << st.error_message();
-  return job;
-}
-
-v1::Job getJob(v1::Gsph::Stub& stub, const std::string& id) {
-  grpc::ClientContext ctx;
-  v1::GetJobRequest req;
-  req.set_job_id(id);
-  v1::Job job;
-  EXPECT_TRUE(stub.GetJob(&ctx, req, &job).ok());
-  return job;
-}
-
-// Reads the whole watch stream (onEvent may stop it early by returning false).
-std::vector<v1::JobEvent> watchAll(v1::Gsph::Stub& stub, const std::string& id,
-                                   const std::function<bool(const v1::JobEvent&)>& onEvent = {},
-                                   grpc::Status* status = nullptr, const v1::WatchJobRequest* request = nullptr) {
-  grpc::ClientContext ctx;
-  v1::WatchJobRequest req;
-  if (request) req = *request;
-  req.set_job_id(id);
-  auto reader = stub.WatchJob(&ctx, req);
-  std::vector<v1::JobEvent> events;
-  v1::JobEvent ev;
-  while (reader->Read(&ev)) {
-    events.push_back(ev);
-    if (onEvent && !onEvent(ev)) {
-      ctx.TryCancel();
-      while (reader->Read(&ev)) {
-      }
-      break;
-    }
-  }
-  const grpc::Status st = reader->Finish();
-  if (status) *status = st;
-  return events;
-}
-
-v1::Job waitDone(v1::Gsph::Stub& stub, const std::string& id) {
-  const auto events = watchAll(stub, id);
-  EXPECT_FALSE(events.empty());
-  return getJob(stub, id);
-}
-
-// Downloads every result file of a job into dir; returns the file names.
-std::vector<std::string> fetchAll(v1::Gsph::Stub& stub, const std::string& id, const fs::path& dir) {
-  fs::create_directories(dir);
-  grpc::ClientContext ctx;
-  v1::FetchResultRequest req;
-  req.set_job_id(id);
-  auto reader = stub.FetchResult(&ctx, req);
-  v1::ResultChunk c;
-  std::map<std::string, std::string> files;
-  while (reader->Read(&c)) {
-    EXPECT_LE(c.data().size(), 1u << 20);
-    std::string& f = files[c.file_name()];
-    EXPECT_EQ(c.offset(), f.size());
-    f += c.data();
-    if (c.last()) EXPECT_EQ(f.size(), c.file_size());
-  }
-  EXPECT_TRUE(reader->Finish().ok());
-  std::vector<std::string> names;
-  for (const auto& [name, bytes] : files) {
-    std::ofstream(dir / name, std::ios::binary) << bytes;
-    names.push_back(name);
-  }
-  return names;
-}
-
-RunResult offlineRun(const v1::JobSpec& spec, const fs::path& dir) {
-  RunHooks hooks;
-  hooks.threads = 1;
-  return runSpec(toRunSpec(spec), dir, false, {}, hooks);
-}
+using namespace svctest;
 
 TEST(ServiceIntegration, SubmitWatchFetchMatchesOfflineRun) {
   TempDir tmp;
-  Server s(options(tmp.path() / "data"));
+  ServerOptions o = options(tmp.path() / "data");
+  o.manager.holdStarts = true;  // the job waits in the queue until the watcher is attached
+  Server s(o);
   const v1::JobSpec spec = soundSpec(200, 0.2, 0.1);
   const v1::Job job = submit(*s.stub, spec);
   ASSERT_FALSE(job.id().empty());
 
-  const auto events = watchAll(*s.stub, job.id());
-  ASSERT_GE(events.size(), 3u);
+  const auto events = watchFromQueued(s, job.id());
+  ASSERT_GE(events.size(), 4u);  // queued, running, progress..., succeeded
   ASSERT_TRUE(events.front().has_job());  // the current state first
   EXPECT_EQ(events.front().job().id(), job.id());
   ASSERT_TRUE(events.back().has_job());  // ... and the stream ends with the final state
@@ -189,16 +73,13 @@ TEST(ServiceIntegration, CancelStopsWithinOneStepAndKeepsSnapshots) {
   TempDir tmp;
   ServerOptions o = options(tmp.path() / "data");
   o.manager.progressPeriod = 0;  // every step published, so the last step before cancel is known
+  o.manager.holdStarts = true;    // watched from the start: step 12 is always seen
   Server s(o);
   const v1::Job job = submit(*s.stub, soundSpec(1000, 10.0, 0.002));
   v1::Job before;
-  const auto events = watchAll(*s.stub, job.id(), [&](const v1::JobEvent& e) {
-    if (e.has_progress() && e.progress().step() == 12 && before.id().empty()) {
-      grpc::ClientContext ctx;
-      v1::CancelJobRequest req;
-      req.set_job_id(job.id());
-      EXPECT_TRUE(s.stub->CancelJob(&ctx, req, &before).ok());
-    }
+  const auto events = watchFromQueued(s, job.id(), nullptr, [&](const v1::JobEvent& e) {
+    // ">=": a reader that fell behind the ring skips steps
+    if (e.has_progress() && e.progress().step() >= 12 && before.id().empty()) before = cancelJob(*s.stub, job.id());
     return true;
   });
   ASSERT_FALSE(before.id().empty());
@@ -226,16 +107,22 @@ TEST(ServiceIntegration, RestartResumesFromCheckpointBitIdentically) {
   std::string idA, idB, idC;
   std::map<std::string, std::string> filesA;
   {
-    Server s(options(data));
+    StepGate gate;  // holds B at step 40 until the shutdown stops it
+    ServerOptions o = options(data);
+    o.manager.stepHook = gate.hook();
+    Server s(o);
     idA = submit(*s.stub, quick).id();
     ASSERT_EQ(waitDone(*s.stub, idA).state(), v1::JOB_STATE_SUCCEEDED);
     for (const auto& f : resultFiles(data / "jobs" / idA)) filesA[f] = testing::readBytes(data / "jobs" / idA / f);
+    s.manager().holdStarts(true);  // B cannot pass step 40 before the gate is armed
     idB = submit(*s.stub, longer).id();
     idC = submit(*s.stub, quick).id();  // queued behind B (one worker)
-    watchAll(*s.stub, idB, [](const v1::JobEvent& e) { return !(e.has_progress() && e.progress().step() >= 40); });
+    gate.arm(idB, 40);
+    s.manager().holdStarts(false);
+    ASSERT_TRUE(gate.waitHeld()) << "B never reached step 40";
     ASSERT_EQ(getJob(*s.stub, idB).state(), v1::JOB_STATE_RUNNING);
     ASSERT_EQ(getJob(*s.stub, idC).state(), v1::JOB_STATE_QUEUED);
-    s.app->shutdown();  // as on SIGTERM: B checkpoints and stays RUNNING, C stays QUEUED
+    s.app->shutdown();  // as on SIGTERM: B checkpoints (at step 40) and stays RUNNING, C stays QUEUED
   }
   EXPECT_TRUE(fs::exists(data / "jobs" / idB / kCheckpointName));
 
@@ -366,9 +253,10 @@ TEST(ServiceIntegration, TokenIsRequiredExceptForHealth) {
 
 TEST(ServiceIntegration, ConcurrentWatchersSeeTheSameEvents) {
   TempDir tmp;
-  Server s(options(tmp.path() / "data"));
-  const v1::Job blocker = submit(*s.stub, soundSpec(1000, 10.0, 0));
-  const v1::Job job = submit(*s.stub, soundSpec(300, 0.1, 0.05));  // queued behind the blocker
+  ServerOptions o = options(tmp.path() / "data");
+  o.manager.holdStarts = true;
+  Server s(o);
+  const v1::Job job = submit(*s.stub, soundSpec(300, 0.1, 0.05));  // held in the queue
   std::vector<v1::JobEvent> a, b, early;
   std::atomic<int> attached{0};
   auto follow = [&](std::vector<v1::JobEvent>* out) {
@@ -384,14 +272,8 @@ TEST(ServiceIntegration, ConcurrentWatchersSeeTheSameEvents) {
       return !e.has_progress();
     });
   });
-  while (attached < 3) std::this_thread::sleep_for(std::chrono::milliseconds(5));
-  {
-    grpc::ClientContext ctx;
-    v1::CancelJobRequest req;
-    req.set_job_id(blocker.id());
-    v1::Job r;
-    ASSERT_TRUE(s.stub->CancelJob(&ctx, req, &r).ok());
-  }
+  while (attached < 3) std::this_thread::sleep_for(std::chrono::milliseconds(5));  // all three saw QUEUED
+  s.manager().holdStarts(false);
   ta.join();
   tb.join();
   tc.join();
@@ -400,8 +282,12 @@ TEST(ServiceIntegration, ConcurrentWatchersSeeTheSameEvents) {
   for (std::size_t i = 0; i < a.size(); ++i) {
     EXPECT_EQ(a[i].seq(), b[i].seq());
     EXPECT_EQ(a[i].event_case(), b[i].event_case());
-    if (a[i].has_progress()) EXPECT_EQ(a[i].progress().SerializeAsString(), b[i].progress().SerializeAsString());
-    if (a[i].has_job()) EXPECT_EQ(a[i].job().state(), b[i].job().state());
+    if (a[i].has_progress()) {
+      EXPECT_EQ(a[i].progress().SerializeAsString(), b[i].progress().SerializeAsString());
+    }
+    if (a[i].has_job()) {
+      EXPECT_EQ(a[i].job().state(), b[i].job().state());
+    }
   }
   EXPECT_EQ(a.back().job().state(), v1::JOB_STATE_SUCCEEDED);
   ASSERT_FALSE(early.empty());
@@ -416,7 +302,9 @@ TEST(ServiceIntegration, ConcurrentWatchersSeeTheSameEvents) {
 
 TEST(ServiceIntegration, ListingsPagingIdempotencyAndFieldFrames) {
   TempDir tmp;
-  Server s(options(tmp.path() / "data"));
+  ServerOptions o = options(tmp.path() / "data");
+  o.manager.holdStarts = true;  // all three jobs wait until the field watcher of the third is attached
+  Server s(o);
   v1::SubmitJobRequest req;
   *req.mutable_spec() = soundSpec(100, 0.01, 0);
   req.set_request_id("retry-me");
@@ -437,17 +325,23 @@ TEST(ServiceIntegration, ListingsPagingIdempotencyAndFieldFrames) {
   wr.set_field_stride(10);
   wr.set_field_interval_s(1e-6);
   const v1::Job third = submit(*s.stub, soundSpec(200, 0.05, 0));
+  const auto events = watchFromQueued(s, third.id(), &wr);
   int frames = 0;
-  watchAll(*s.stub, third.id(), [&](const v1::JobEvent& e) {
+  for (const auto& e : events)
     if (e.has_fields()) {
       ++frames;
       EXPECT_EQ(e.fields().ids_size(), 20);
       EXPECT_EQ(e.fields().position_size(), 20);
       EXPECT_EQ(e.fields().density_size(), 20);
     }
-    return true;
-  }, nullptr, &wr);
-  EXPECT_GE(frames, 1);
+  EXPECT_GE(frames, 2);  // from the first step on, and of the final state
+  ASSERT_GE(events.size(), 2u);
+  ASSERT_TRUE(events.back().has_job());
+  EXPECT_EQ(events.back().job().state(), v1::JOB_STATE_SUCCEEDED);
+  auto last = std::find_if(events.rbegin(), events.rend(), [](const v1::JobEvent& e) { return e.has_fields(); });
+  ASSERT_NE(last, events.rend());
+  EXPECT_EQ(last->fields().step(), events.back().job().step());  // the newest frame is of the final state
+  EXPECT_EQ(last->fields().t(), 0.05);
   waitDone(*s.stub, second.id());
 
   v1::ListJobsRequest lr;
@@ -567,6 +461,7 @@ TEST(ServiceIntegration, StalledWatcherNeverHoldsTheJobBack) {
   ServerOptions o = options(tmp.path() / "data");
   o.manager.progressPeriod = 0;  // an event every step
   o.manager.eventBuffer = 16;    // a reader more than 16 events behind skips to the newest
+  o.manager.holdStarts = true;   // attached before the job starts
   Server s(o);
   const v1::Job job = submit(*s.stub, soundSpec(500, 0.2, 0));
   grpc::ClientContext ctx;
@@ -576,9 +471,13 @@ TEST(ServiceIntegration, StalledWatcherNeverHoldsTheJobBack) {
   req.set_field_interval_s(1e-9);
   auto reader = s.stub->WatchJob(&ctx, req);
   v1::JobEvent ev;
-  ASSERT_TRUE(reader->Read(&ev));  // then stop reading while the job runs
+  ASSERT_TRUE(reader->Read(&ev));  // the QUEUED state; then stop reading while the job runs
+  ASSERT_TRUE(ev.has_job());
+  ASSERT_EQ(ev.job().state(), v1::JOB_STATE_QUEUED);
+  s.manager().holdStarts(false);
   v1::Job now;
-  for (int i = 0; i < 2000 && now.state() != v1::JOB_STATE_SUCCEEDED; ++i) {
+  const auto limit = std::chrono::steady_clock::now() + std::chrono::seconds(120);  // a hang guard
+  while (now.state() != v1::JOB_STATE_SUCCEEDED && std::chrono::steady_clock::now() < limit) {
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
     now = getJob(*s.stub, job.id());
   }
