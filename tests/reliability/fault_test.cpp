@@ -208,8 +208,24 @@ TEST(FaultIntegration, FullDataDirectoryFailsTheJobNotTheServer) {
   EXPECT_EQ(server.stop(), 0);
 }
 
+// A `gsph watch --json` client of job on its own connection, output to out / err; the watcher
+// is mid-stream once out holds its first event (the current state).
+pid_t startWatcher(const std::string& target, const std::string& job, const fs::path& out, const fs::path& err) {
+  const pid_t pid = fork();
+  if (pid == 0) {
+    const int fo = open(out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644), fe = open(err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    dup2(fo, 1), dup2(fe, 2);
+    execl(GSPH_CLI_PATH, GSPH_CLI_PATH, "--server", target.c_str(), "watch", job.c_str(), "--json", static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  return pid;
+}
+
 // Clients killed with SIGKILL in the middle of a watch stream: the server notices, frees their
-// stream slots, and the job and other clients are unaffected.
+// stream slots, and the job and other clients are unaffected. Each round's watchers are killed
+// only once they have received an event (not after a fixed sleep); a watcher that the server
+// turns away because a killed client's slot is not freed yet (it notices within a moment, not
+// at once) is started again, and the end of the test checks that every slot does come back.
 TEST(FaultIntegration, VanishingClientsLeaveTheServerUnaffected) {
   TempDir tmp;
   Server server({tmp.path() / "data", {"--max-streams-per-client", "2", "--progress-period", "0.01", "--log-level", "warn"}});
@@ -221,28 +237,42 @@ TEST(FaultIntegration, VanishingClientsLeaveTheServerUnaffected) {
   deadline(ctx, 20s);
   v1::Job job;
   ASSERT_TRUE(s->SubmitJob(&ctx, req, &job).ok());
+  int turnedAway = 0;
   for (int round = 0; round < 5; ++round) {
     std::vector<pid_t> pids;
+    std::vector<fs::path> outs, errs;
     for (int c = 0; c < 2; ++c) {
-      const pid_t pid = fork();
-      if (pid == 0) {
-        const int fd = open("/dev/null", O_WRONLY);
-        dup2(fd, 1), dup2(fd, 2);
-        const std::string target = server.target();
-        execl(GSPH_CLI_PATH, GSPH_CLI_PATH, "--server", target.c_str(), "watch", job.id().c_str(), "--json",
-              static_cast<char*>(nullptr));
-        _exit(127);
-      }
-      pids.push_back(pid);
+      outs.push_back(tmp.path() / ("watch-" + std::to_string(c) + ".out"));
+      errs.push_back(tmp.path() / ("watch-" + std::to_string(c) + ".err"));
+      pids.push_back(startWatcher(server.target(), job.id(), outs[c], errs[c]));
     }
-    std::this_thread::sleep_for(400ms);  // mid-stream
+    // Both watchers mid-stream at once (both slots in use), then both killed.
+    for (int c = 0; c < 2; ++c) {
+      bool midStream = false;
+      for (const auto end = Clock::now() + 60s; !midStream && Clock::now() < end;) {  // a hang guard
+        midStream = readAll(outs[c]).find('\n') != std::string::npos;
+        int status = 0;
+        if (!midStream && waitpid(pids[c], &status, WNOHANG) == pids[c]) {
+          const bool slotBusy = WIFEXITED(status) && WEXITSTATUS(status) == 3 &&
+                                readAll(errs[c]).find("streams") != std::string::npos;
+          ASSERT_TRUE(slotBusy) << "the watcher ended early: " << readAll(errs[c]);
+          ++turnedAway;
+          std::this_thread::sleep_for(10ms);
+          pids[c] = startWatcher(server.target(), job.id(), outs[c], errs[c]);
+        } else if (!midStream) {
+          std::this_thread::sleep_for(5ms);
+        }
+      }
+      ASSERT_TRUE(midStream) << "round " << round << ": no event within 60 s: " << readAll(errs[c]);
+    }
     for (pid_t p : pids) {
       int status = 0;
-      EXPECT_EQ(waitpid(p, &status, WNOHANG), 0) << "the watcher ended early";
+      EXPECT_EQ(waitpid(p, &status, WNOHANG), 0) << "the watcher ended mid-stream";
       kill(p, SIGKILL);
       waitpid(p, &status, 0);
     }
   }
+  std::cout << "vanishing clients: " << turnedAway << " watchers turned away while a killed client's slot was held\n";
   // Both slots are free again (within 10 s), and the limit still holds.
   std::vector<std::unique_ptr<grpc::ClientContext>> ctxs;
   std::vector<std::unique_ptr<grpc::ClientReader<v1::JobEvent>>> readers;
@@ -281,8 +311,10 @@ TEST(FaultIntegration, VanishingClientsLeaveTheServerUnaffected) {
   for (auto& r : readers) (void)r->Finish();
   v1::Job a, b;
   ASSERT_TRUE(getJob(*s, job.id(), &a).ok());
-  std::this_thread::sleep_for(200ms);
-  ASSERT_TRUE(getJob(*s, job.id(), &b).ok());
+  for (const auto end = Clock::now() + 60s; b.step() <= a.step() && Clock::now() < end;) {  // a hang guard
+    std::this_thread::sleep_for(10ms);
+    ASSERT_TRUE(getJob(*s, job.id(), &b).ok());
+  }
   EXPECT_EQ(b.state(), v1::JOB_STATE_RUNNING);
   EXPECT_GT(b.step(), a.step()) << "the job stopped progressing";
   grpc::ClientContext cc;

@@ -263,8 +263,8 @@ TEST(SecurityIntegration, MessageSizeAndPerClientLimits) {
   EXPECT_TRUE(listScenes(*s).ok());
   ctxs[0]->TryCancel();
   (void)readers[0]->Finish();
-  bool reopened = false;
-  for (int attempt = 0; attempt < 50 && !reopened; ++attempt) {
+  bool reopened = false;  // the server frees the slot once it notices the cancel (a moment, not at once)
+  for (const auto end = Clock::now() + 30s; !reopened && Clock::now() < end;) {  // a hang guard
     grpc::ClientContext c5;
     deadline(c5, 10s);
     v1::WatchJobRequest w;
