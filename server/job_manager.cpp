@@ -9,6 +9,7 @@
 
 #include "gsph/errors.hpp"
 #include "gsph/scenes/scene.hpp"
+#include "job_channel.hpp"
 
 namespace gsph::server {
 
@@ -43,68 +44,6 @@ void persist(JobStore& store, const JobRecord& r) {
 }
 }  // namespace
 
-// Per-job event fan-out. The worker only appends (never blocks on a reader); progress and field
-// events live in a bounded ring (a reader that falls behind skips to the newest), state changes
-// are never dropped.
-struct JobManager::Channel {
-  std::mutex m;
-  std::condition_variable cv;
-  std::uint64_t nextSeq = 1;
-  std::deque<JobEvent> ring;
-  std::vector<JobEvent> states;
-  std::size_t capacity = 1024;
-  bool ended = false;
-  std::optional<ProgressInfo> latest;
-  std::multiset<std::pair<double, std::uint32_t>> fieldRequests;  // (interval, stride)
-  std::atomic<std::uint32_t> fieldStride{0};                      // 0: nobody wants fields
-  double fieldInterval = 1.0;
-  std::chrono::steady_clock::time_point lastFrame{};
-  // The seq just before the final state event, kept for the final field frame that each field
-  // watcher gets from the newest snapshot (Watch::addFinalFrame); 0 while the job runs.
-  std::uint64_t finalFrameSeq = 0;
-  std::map<std::uint32_t, std::shared_ptr<const FieldFrameData>> finalFrames;  // by stride; null: no snapshot
-
-  void push(JobEvent e) {  // needs m
-    e.seq = nextSeq++;
-    if (e.kind == JobEvent::Kind::State) {
-      states.push_back(std::move(e));
-    } else {
-      ring.push_back(std::move(e));
-      if (ring.size() > capacity) ring.pop_front();
-    }
-    cv.notify_all();
-  }
-  void pushProgress(const ProgressInfo& p) {
-    std::lock_guard l(m);
-    latest = p;
-    JobEvent e;
-    e.kind = JobEvent::Kind::Progress;
-    e.progress = p;
-    push(std::move(e));
-  }
-  void pushFields(std::shared_ptr<const FieldFrameData> f) {
-    std::lock_guard l(m);
-    JobEvent e;
-    e.kind = JobEvent::Kind::Fields;
-    e.fields = std::move(f);
-    push(std::move(e));
-  }
-  void updateFieldWants() {  // needs m
-    if (fieldRequests.empty()) {
-      fieldStride = 0;
-      return;
-    }
-    std::uint32_t stride = std::numeric_limits<std::uint32_t>::max();
-    for (const auto& r : fieldRequests) stride = std::min(stride, r.second);
-    fieldInterval = fieldRequests.begin()->first;
-    fieldStride = std::max<std::uint32_t>(1, stride);
-  }
-  void close() {
-    std::lock_guard l(m);
-    ended = true;
-    cv.notify_all();
-  }
-};
 
 struct JobManager::Entry {
   JobRecord rec;
@@ -337,83 +276,6 @@ void JobManager::holdStarts(bool hold) {
   std::lock_guard lock(mu_);
   held_ = hold;
   if (!hold) queueCv_.notify_all();
-}
-
-JobManager::Watch::~Watch() {
-  if (!opts_.includeFields) return;
-  std::lock_guard l(ch_->m);
-  auto it = ch_->fieldRequests.find({opts_.fieldInterval, opts_.fieldStride});
-  if (it != ch_->fieldRequests.end()) ch_->fieldRequests.erase(it);
-  ch_->updateFieldWants();
-}
-
-std::optional<std::vector<JobEvent>> JobManager::Watch::next(std::chrono::milliseconds timeout) {
-  std::vector<JobEvent> out;
-  if (first_) {
-    JobEvent ev;
-    ev.seq = lastSeq_;
-    ev.kind = JobEvent::Kind::State;
-    ev.job = std::move(*first_);
-    done_ = isTerminal(ev.job.state);
-    first_.reset();
-    out.push_back(std::move(ev));
-    if (done_) addFinalFrame(out);
-    return out;
-  }
-  if (done_) return std::nullopt;
-  std::unique_lock l(ch_->m);
-  ch_->cv.wait_for(l, timeout, [&] { return ch_->nextSeq - 1 > lastSeq_ || ch_->ended; });
-  for (const JobEvent& e : ch_->states)
-    if (e.seq > lastSeq_) out.push_back(e);
-  for (const JobEvent& e : ch_->ring)
-    if (e.seq > lastSeq_ && (e.kind != JobEvent::Kind::Fields || opts_.includeFields)) out.push_back(e);
-  std::sort(out.begin(), out.end(), [](const JobEvent& a, const JobEvent& b) { return a.seq < b.seq; });
-  lastSeq_ = ch_->nextSeq - 1;
-  const bool ended = ch_->ended;
-  l.unlock();
-  for (const JobEvent& e : out) {
-    if (e.kind == JobEvent::Kind::State && isTerminal(e.job.state)) done_ = true;
-    if (e.kind == JobEvent::Kind::Fields) lastFrameStep_ = std::max(lastFrameStep_, e.fields->step);
-  }
-  if (done_) addFinalFrame(out);
-  if (out.empty() && ended) {
-    done_ = true;
-    return std::nullopt;
-  }
-  return out;
-}
-
-// The final state is the last event of out (nothing follows it on the channel). Its frame comes
-// from the newest snapshot, read once per stride; a watcher never gets a frame older than one it
-// already had (a failed or cancelled job's newest snapshot can be older than the live frames).
-void JobManager::Watch::addFinalFrame(std::vector<JobEvent>& out) {
-  if (!opts_.includeFields || out.empty() || out.back().kind != JobEvent::Kind::State) return;
-  std::shared_ptr<const FieldFrameData> frame;
-  std::uint64_t seq = 0;
-  bool cached = false;
-  {
-    std::lock_guard l(ch_->m);
-    seq = ch_->finalFrameSeq;
-    auto it = ch_->finalFrames.find(opts_.fieldStride);
-    if (it != ch_->finalFrames.end()) frame = it->second, cached = true;
-  }
-  if (seq == 0) return;  // not a final state (cannot happen: terminal states reserve it)
-  if (!cached) {
-    try {
-      frame = newestSnapshotFields(dir_, opts_.fieldStride);
-    } catch (const std::exception& ex) {
-      spdlog::warn("no final field frame from {}: {}", dir_.string(), ex.what());
-    }
-    std::lock_guard l(ch_->m);
-    ch_->finalFrames.emplace(opts_.fieldStride, frame);
-  }
-  if (!frame || frame->step <= lastFrameStep_) return;
-  lastFrameStep_ = frame->step;
-  JobEvent ev;
-  ev.seq = seq;
-  ev.kind = JobEvent::Kind::Fields;
-  ev.fields = std::move(frame);
-  out.insert(out.end() - 1, std::move(ev));
 }
 
 void JobManager::workerLoop(std::stop_token stop) {
