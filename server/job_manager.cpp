@@ -9,6 +9,7 @@
 
 #include "gsph/errors.hpp"
 #include "gsph/scenes/scene.hpp"
+#include "job_channel.hpp"
 
 namespace gsph::server {
 
@@ -43,64 +44,6 @@ void persist(JobStore& store, const JobRecord& r) {
 }
 }  // namespace
 
-// Per-job event fan-out. The worker only appends (never blocks on a reader); progress and field
-// events live in a bounded ring (a reader that falls behind skips to the newest), state changes
-// are never dropped.
-struct JobManager::Channel {
-  std::mutex m;
-  std::condition_variable cv;
-  std::uint64_t nextSeq = 1;
-  std::deque<JobEvent> ring;
-  std::vector<JobEvent> states;
-  std::size_t capacity = 1024;
-  bool ended = false;
-  std::optional<ProgressInfo> latest;
-  std::multiset<std::pair<double, std::uint32_t>> fieldRequests;  // (interval, stride)
-  std::atomic<std::uint32_t> fieldStride{0};                      // 0: nobody wants fields
-  double fieldInterval = 1.0;
-  std::chrono::steady_clock::time_point lastFrame{};
-
-  void push(JobEvent e) {  // needs m
-    e.seq = nextSeq++;
-    if (e.kind == JobEvent::Kind::State) {
-      states.push_back(std::move(e));
-    } else {
-      ring.push_back(std::move(e));
-      if (ring.size() > capacity) ring.pop_front();
-    }
-    cv.notify_all();
-  }
-  void pushProgress(const ProgressInfo& p) {
-    std::lock_guard l(m);
-    latest = p;
-    JobEvent e;
-    e.kind = JobEvent::Kind::Progress;
-    e.progress = p;
-    push(std::move(e));
-  }
-  void pushFields(std::shared_ptr<const FieldFrameData> f) {
-    std::lock_guard l(m);
-    JobEvent e;
-    e.kind = JobEvent::Kind::Fields;
-    e.fields = std::move(f);
-    push(std::move(e));
-  }
-  void updateFieldWants() {  // needs m
-    if (fieldRequests.empty()) {
-      fieldStride = 0;
-      return;
-    }
-    std::uint32_t stride = std::numeric_limits<std::uint32_t>::max();
-    for (const auto& r : fieldRequests) stride = std::min(stride, r.second);
-    fieldInterval = fieldRequests.begin()->first;
-    fieldStride = std::max<std::uint32_t>(1, stride);
-  }
-  void close() {
-    std::lock_guard l(m);
-    ended = true;
-    cv.notify_all();
-  }
-};
 
 struct JobManager::Entry {
   JobRecord rec;
@@ -138,10 +81,15 @@ JobManager::JobManager(ManagerConfig config)
     } else if (e->rec.state == JobState::Queued) {
       queued.push_back(e);
     }
-    if (isTerminal(e->rec.state)) e->ch->ended = true;
+    if (isTerminal(e->rec.state)) {  // seq 1: the final frame, 2: the final state (the first event of a watch)
+      e->ch->ended = true;
+      e->ch->finalFrameSeq = e->ch->nextSeq++;
+      e->ch->nextSeq++;
+    }
     jobs_[e->rec.id] = e;
     byNum_[e->rec.num] = e;
   }
+  held_ = cfg_.holdStarts;
   for (auto& e : resumed) queue_.push_back(e);  // interrupted jobs first
   for (auto& e : queued) queue_.push_back(e);
   for (int i = 0; i < std::max(1, cfg_.workers); ++i)
@@ -184,6 +132,7 @@ void JobManager::setState(Entry& e, JobState s, const std::string& message) {
   JobEvent ev;
   ev.kind = JobEvent::Kind::State;
   ev.job = e.rec;
+  if (isTerminal(s)) e.ch->finalFrameSeq = e.ch->nextSeq++;  // the results are complete now
   e.ch->push(std::move(ev));
   if (isTerminal(s)) {
     e.ch->ended = true;
@@ -311,52 +260,22 @@ std::unique_ptr<JobManager::Watch> JobManager::watch(const std::string& id, cons
   w->opts_ = opts;
   w->opts_.fieldStride = std::max<std::uint32_t>(1, opts.fieldStride);
   if (!(w->opts_.fieldInterval > 0)) w->opts_.fieldInterval = 1.0;
+  w->dir_ = resultDir(id);
   w->first_ = snapshotRecord(*e);
   std::lock_guard l(e->ch->m);
   w->lastSeq_ = e->ch->nextSeq - 1;
   if (opts.includeFields) {
     e->ch->fieldRequests.insert({w->opts_.fieldInterval, w->opts_.fieldStride});
     e->ch->updateFieldWants();
+    e->ch->lastFrame = {};  // a new field watcher gets a frame at the next step
   }
   return w;
 }
 
-JobManager::Watch::~Watch() {
-  if (!opts_.includeFields) return;
-  std::lock_guard l(ch_->m);
-  auto it = ch_->fieldRequests.find({opts_.fieldInterval, opts_.fieldStride});
-  if (it != ch_->fieldRequests.end()) ch_->fieldRequests.erase(it);
-  ch_->updateFieldWants();
-}
-
-std::optional<std::vector<JobEvent>> JobManager::Watch::next(std::chrono::milliseconds timeout) {
-  std::vector<JobEvent> out;
-  if (first_) {
-    JobEvent ev;
-    ev.seq = lastSeq_;
-    ev.kind = JobEvent::Kind::State;
-    ev.job = std::move(*first_);
-    done_ = isTerminal(ev.job.state);
-    first_.reset();
-    out.push_back(std::move(ev));
-    return out;
-  }
-  if (done_) return std::nullopt;
-  std::unique_lock l(ch_->m);
-  ch_->cv.wait_for(l, timeout, [&] { return ch_->nextSeq - 1 > lastSeq_ || ch_->ended; });
-  for (const JobEvent& e : ch_->states)
-    if (e.seq > lastSeq_) out.push_back(e);
-  for (const JobEvent& e : ch_->ring)
-    if (e.seq > lastSeq_ && (e.kind != JobEvent::Kind::Fields || opts_.includeFields)) out.push_back(e);
-  std::sort(out.begin(), out.end(), [](const JobEvent& a, const JobEvent& b) { return a.seq < b.seq; });
-  lastSeq_ = ch_->nextSeq - 1;
-  for (const JobEvent& e : out)
-    if (e.kind == JobEvent::Kind::State && isTerminal(e.job.state)) done_ = true;
-  if (out.empty() && ch_->ended) {
-    done_ = true;
-    return std::nullopt;
-  }
-  return out;
+void JobManager::holdStarts(bool hold) {
+  std::lock_guard lock(mu_);
+  held_ = hold;
+  if (!hold) queueCv_.notify_all();
 }
 
 void JobManager::workerLoop(std::stop_token stop) {
@@ -364,7 +283,7 @@ void JobManager::workerLoop(std::stop_token stop) {
     std::shared_ptr<Entry> e;
     {
       std::unique_lock lock(mu_);
-      queueCv_.wait(lock, stop, [&] { return !queue_.empty(); });
+      queueCv_.wait(lock, stop, [&] { return !queue_.empty() && !held_; });
       if (stop.stop_requested() || !accepting_) return;
       e = queue_.front();
       queue_.pop_front();
@@ -384,6 +303,7 @@ void JobManager::runOne(const std::shared_ptr<Entry>& e) {
   hooks.maxWallTime = std::chrono::duration<double>(e->rec.maxWallTime);
   double lastPublished = -std::numeric_limits<double>::infinity();
   std::optional<ProgressInfo> pending;  // last step, if not published yet
+  const std::stop_token stop = e->stop.get_token();
   hooks.onStep = [&](const ProgressInfo& p) {
     if (p.wallTime - lastPublished >= cfg_.progressPeriod) {
       lastPublished = p.wallTime;
@@ -392,6 +312,7 @@ void JobManager::runOne(const std::shared_ptr<Entry>& e) {
     } else {
       pending = p;
     }
+    if (cfg_.stepHook) cfg_.stepHook(id, p.step, stop);
   };
   hooks.wantFields = [&]() -> std::uint32_t {
     const std::uint32_t stride = ch.fieldStride.load(std::memory_order_relaxed);
@@ -412,7 +333,7 @@ void JobManager::runOne(const std::shared_ptr<Entry>& e) {
 
   RunResult r;
   try {
-    r = runSpec(spec, resultDir(id), /*resume=*/true, e->stop.get_token(), hooks);
+    r = runSpec(spec, resultDir(id), /*resume=*/true, stop, hooks);
   } catch (const std::exception& ex) {
     std::lock_guard lock(mu_);
     setState(*e, JobState::Failed, std::string(e->rec.resumes > 0 ? "cannot resume: " : "cannot start: ") + ex.what());
