@@ -69,35 +69,5 @@ TEST(NeighborList, EqualsBruteForceOpen) {
   compareWithBruteForce<3>(false, 800, 6.0, 1.3, 7);
 }
 
-// buildFor lists only the requested rows, each the brute-force list (sorted by j); other rows are empty.
-template <int D>
-void rowsEqualBruteForce(int N, double L, double cutoff, unsigned seed) {
-  std::vector<Vec<D>> x = randomPositions<D>(N, L, seed);
-  Box<D> box;
-  box.length = Vec<D>::Constant(L);
-  box.periodic.fill(true);
-  const std::vector<std::uint32_t> rows{7, 0, static_cast<std::uint32_t>(N - 1), 3};
-  NeighborList<D> nl;
-  nl.buildFor(x, box, cutoff, rows);
-  const auto ref = bruteForceNeighbors<D>(x, box, cutoff);
-  ASSERT_EQ(nl.size(), x.size());
-  for (int i = 0; i < N; ++i) {
-    const bool wanted = std::find(rows.begin(), rows.end(), std::uint32_t(i)) != rows.end();
-    const std::vector<std::uint32_t> got(nl.of(i).begin(), nl.of(i).end());
-    if (wanted) {
-      EXPECT_EQ(got, ref[i]) << "D=" << D << " i=" << i;
-      EXPECT_FALSE(ref[i].empty());
-    } else {
-      EXPECT_TRUE(got.empty()) << "D=" << D << " i=" << i;
-    }
-  }
-}
-
-TEST(NeighborList, RowsOnlyEqualBruteForce) {
-  rowsEqualBruteForce<1>(200, 10.0, 1.3, 11);
-  rowsEqualBruteForce<2>(400, 10.0, 1.3, 12);
-  rowsEqualBruteForce<3>(600, 6.0, 1.3, 13);
-}
-
 }  // namespace
 }  // namespace gsph

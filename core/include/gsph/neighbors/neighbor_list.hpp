@@ -18,10 +18,6 @@ class NeighborList {
   // Unconditional build with radius `radius`.
   void build(std::span<const Vec<D>> x, const Box<D>& box, double radius);
 
-  // Lists of the given rows only (each row's list sorted by j, every other row empty, no
-  // mirrors): the neighbours of a few particles, for probes of the linear stability analysis.
-  void buildFor(std::span<const Vec<D>> x, const Box<D>& box, double radius, std::span<const std::uint32_t> rows);
-
   // Verlet update: rebuilds with radius cutoff + skin when needed; returns true if rebuilt.
   bool update(std::span<const Vec<D>> x, const Box<D>& box, double cutoff, double skin);
 
