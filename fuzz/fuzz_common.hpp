@@ -11,6 +11,7 @@
 #include "convert.hpp"
 #include "gsph/errors.hpp"
 #include "gsph/scenes/scene.hpp"
+#include "gsph/setup/setup.hpp"
 
 namespace gsph::fuzz {
 

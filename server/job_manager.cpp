@@ -4,11 +4,12 @@
 #include <algorithm>
 #include <limits>
 #include <set>
+#include <utility>
 
 #include <spdlog/spdlog.h>
 
 #include "gsph/errors.hpp"
-#include "gsph/scenes/scene.hpp"
+#include "gsph/setup/setup.hpp"
 
 namespace gsph::server {
 
@@ -108,6 +109,7 @@ struct JobManager::Entry {
   std::stop_source stop;
   enum class StopWhy { None, Cancel, Shutdown };
   std::atomic<StopWhy> why{StopWhy::None};
+  std::optional<AnySetup> setup;  // built at submission, handed to the run (jobs resumed at start-up build theirs)
 };
 
 JobManager::JobManager(ManagerConfig config)
@@ -207,7 +209,7 @@ JobRecord JobManager::submit(const RunSpec& given, const std::string& specJson, 
                                                     " particles; this server allows at most " +
                                                     std::to_string(cfg_.maxParticles));
   if (!(maxWallTime >= 0)) throw InvalidArgument("limits.max_wall_time_s", "must be >= 0");
-  const AnySetup setup = buildSetup(spec);
+  AnySetup setup = buildSetup(spec);
   // Scenes that know their size only once built (initial_conditions) are checked here.
   const std::size_t built = std::visit([](const auto& st) { return st.particles.size(); }, setup);
   if (built > cfg_.maxParticles)
@@ -232,7 +234,8 @@ JobRecord JobManager::submit(const RunSpec& given, const std::string& specJson, 
   r.created = unixNow();
   r.tEnd = spec.tEnd;
   r.particles = built;
-  r.dimension = int(setup.index()) + 1;
+  r.dimension = dimensionOf(setup);
+  e->setup = std::move(setup);
   const double limit = cfg_.maxWallTime;
   r.maxWallTime = maxWallTime > 0 && limit > 0 ? std::min(maxWallTime, limit) : std::max(maxWallTime, limit);
   try {
@@ -412,7 +415,7 @@ void JobManager::runOne(const std::shared_ptr<Entry>& e) {
 
   RunResult r;
   try {
-    r = runSpec(spec, resultDir(id), /*resume=*/true, e->stop.get_token(), hooks);
+    r = runSpec(spec, resultDir(id), /*resume=*/true, e->stop.get_token(), hooks, std::exchange(e->setup, std::nullopt));
   } catch (const std::exception& ex) {
     std::lock_guard lock(mu_);
     setState(*e, JobState::Failed, std::string(e->rec.resumes > 0 ? "cannot resume: " : "cannot start: ") + ex.what());

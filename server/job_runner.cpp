@@ -61,17 +61,18 @@ void clearResults(const fs::path& dir) {
 
 }  // namespace
 
-RunResult runSpec(const RunSpec& spec, const fs::path& dir, bool resume, std::stop_token stop, const RunHooks& hooks) {
+RunResult runSpec(const RunSpec& spec, const fs::path& dir, bool resume, std::stop_token stop, const RunHooks& hooks,
+                  std::optional<AnySetup> setup) {
   fs::create_directories(dir);
   const fs::path ckpt = dir / kCheckpointName;
   std::int64_t index = 0;
   std::optional<Engine> engine;
   if (resume && fs::exists(ckpt)) {
-    engine.emplace(io::loadCheckpoint(ckpt, spec));
+    engine.emplace(setup ? io::loadCheckpoint(ckpt, std::move(*setup)) : io::loadCheckpoint(ckpt, spec));
     index = io::readHeader(ckpt).snapshotIndex;
   } else {
     clearResults(dir);
-    engine.emplace(Engine::fromSpec(spec));
+    engine.emplace(setup ? Engine(std::move(*setup)) : Engine::fromSpec(spec));
     io::writeSnapshot(dir / snapshotName(0), *engine, spec, io::SnapshotKind::Snapshot, 0);
     index = 1;
   }

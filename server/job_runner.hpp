@@ -7,10 +7,12 @@
 #include <filesystem>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <stop_token>
 #include <string>
 #include <vector>
 
+#include "gsph/any_setup.hpp"
 #include "gsph/run_spec.hpp"
 #include "gsph/simulation.hpp"
 
@@ -61,8 +63,9 @@ inline constexpr const char* kCheckpointName = "checkpoint.h5";
 // Runs spec into dir. With resume and a checkpoint in dir, continues from it; otherwise starts
 // fresh (removing old snapshots). On a stop request, writes a checkpoint and returns Stopped.
 // Throws gsph::InvalidArgument for a bad spec and std::runtime_error for an unusable checkpoint.
+// setup: the setup already built from spec (buildSetup), run instead of building it again.
 RunResult runSpec(const RunSpec& spec, const std::filesystem::path& dir, bool resume, std::stop_token stop,
-                  const RunHooks& hooks);
+                  const RunHooks& hooks, std::optional<AnySetup> setup = std::nullopt);
 
 // The result files of a directory (snapshots and XDMF sidecars), sorted by name.
 std::vector<std::string> resultFiles(const std::filesystem::path& dir);

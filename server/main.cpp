@@ -5,11 +5,12 @@
 #include <csignal>
 #include <fstream>
 #include <iostream>
+#include <optional>
 #include <sstream>
 
 #include "convert.hpp"
 #include "gsph/errors.hpp"
-#include "gsph/scenes/scene.hpp"
+#include "gsph/setup/setup.hpp"
 #include "server_app.hpp"
 
 namespace {
@@ -24,16 +25,17 @@ int runOffline(const std::string& specFile, const std::string& outDir, int threa
   std::stringstream ss;
   ss << in.rdbuf();
   gsph::RunSpec spec;
+  std::optional<gsph::AnySetup> setup;
   try {
     spec = toRunSpec(specFromJson(ss.str()));
-    (void)gsph::buildSetup(spec);  // validate before touching the output directory
+    setup = gsph::buildSetup(spec);  // validate before touching the output directory
   } catch (const std::exception& e) {
     std::cerr << "gsphd run: invalid spec: " << e.what() << "\n";
     return 3;
   }
   RunHooks hooks;
   hooks.threads = threads;
-  const RunResult r = runSpec(spec, outDir, false, {}, hooks);
+  const RunResult r = runSpec(spec, outDir, false, {}, hooks, std::move(setup));
   if (r.end != RunEnd::Completed) {
     std::cerr << "gsphd run: failed: " << r.message << "\n";
     return 4;

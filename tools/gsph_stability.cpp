@@ -11,7 +11,7 @@
 #include <iostream>
 #include <sstream>
 
-#include "gsph/analysis/growth_rate.hpp"
+#include "gsph/setup/growth_run.hpp"
 #include "gsph/analysis/stability_table.hpp"
 #include "gsph/errors.hpp"
 

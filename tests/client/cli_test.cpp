@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "cli.hpp"
+#include "gsph/scenes/scene.hpp"
 #include "server_app.hpp"
 #include "test_util.hpp"
 

@@ -10,6 +10,7 @@
 
 #include "convert.hpp"
 #include "gsph/analysis/stability_table.hpp"
+#include "gsph/scenes/scene.hpp"
 #include "grpc/health/v1/health.grpc.pb.h"
 #include "gsph/v1/gsph.grpc.pb.h"
 #include "server_app.hpp"

@@ -4,7 +4,9 @@
 #include <utility>
 #include <variant>
 
-#include "gsph/scenes/scene.hpp"
+#include "gsph/any_setup.hpp"
+#include "gsph/run_spec.hpp"
+#include "gsph/setup/setup.hpp"
 
 namespace gsph {
 
@@ -14,6 +16,7 @@ class Engine {
                                std::unique_ptr<Simulation<3>>>;
 
   explicit Engine(AnySetup setup);
+  // The engine of buildSetup(spec) (setup/setup.hpp).
   static Engine fromSpec(const RunSpec& spec) { return Engine(buildSetup(spec)); }
 
   int dimension() const { return static_cast<int>(sim_.index()) + 1; }

@@ -1,4 +1,4 @@
-// Growth-rate measurement on the perturbed_lattice scene (see analysis/growth_rate.hpp).
+// Growth-rate measurement on a perturbed lattice (see analysis/growth_rate.hpp).
 #include "gsph/analysis/growth_rate.hpp"
 
 #include <Eigen/Eigenvalues>
@@ -12,7 +12,6 @@
 
 #include "gsph/analysis/stability_table.hpp"
 #include "gsph/errors.hpp"
-#include "gsph/scenes/scene.hpp"
 #include "gsph/schemes/pair_forces.hpp"
 
 namespace gsph {
@@ -108,10 +107,16 @@ void runLattice(SimulationSetup<D> setup, const GrowthRunSpec& g, const Stabilit
 
 }  // namespace
 
-GrowthMeasurement measureGrowth(const GrowthRunSpec& g) {
-  const auto t0 = std::chrono::steady_clock::now();
+const StabilityMethod& checkGrowthRunSpec(const GrowthRunSpec& g) {
   const StabilityMethod& m = findStabilityMethod(g.method);
   if (g.sign != 1 && g.sign != -1) throw InvalidArgument("sign", "must be +1 or -1");
+  return m;
+}
+
+GrowthMeasurement measureGrowth(const GrowthRunSpec& g, AnySetup lattice) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const StabilityMethod& m = checkGrowthRunSpec(g);
+  if (dimensionOf(lattice) != g.dimension) throw InvalidArgument("dimension", "the lattice is not of the spec's dimension");
   GrowthMeasurement out;
   out.spec = g;
   // Prediction: every branch, every k of the box (k_a = 2 pi j / n, j = 1..n/2 along the axes used).
@@ -164,21 +169,8 @@ GrowthMeasurement measureGrowth(const GrowthRunSpec& g) {
       }
     }
   }
-  RunSpec spec;
-  spec.scene = "perturbed_lattice";
-  spec.dimension = g.dimension;
-  spec.sceneParameters = {{"n", g.n}, {"p0", g.sign * g.p0}, {"displacement", g.displacement}, {"eta", g.eta},
-                          {"seed", static_cast<double>(g.seed)}};
-  spec.method = m.method;
-  spec.interpolation = m.interpolation;
-  spec.interfacePressure = InterfacePressure::Mean;
-  spec.kappa = g.kappa;
-  spec.cfl = g.cfl;
-  spec.tEnd = g.tMax;
-  spec.allowUnstable = true;  // unstable cells are run on purpose
-  AnySetup setup = buildSetup(spec);
   std::vector<std::vector<double>> modes;  // [sample][k]
-  std::visit([&]<int D>(SimulationSetup<D>& s) { runLattice<D>(std::move(s), g, m, out, modes); }, setup);
+  std::visit([&]<int D>(SimulationSetup<D>& s) { runLattice<D>(std::move(s), g, m, out, modes); }, lattice);
   out.tEnd = out.t.back();
   {
     const double A0 = out.amplitude.front();

@@ -14,7 +14,7 @@
 #include <stdexcept>
 #include <type_traits>
 
-#include "gsph/scenes/scene.hpp"
+#include "gsph/setup/setup.hpp"
 
 namespace gsph::io {
 
@@ -225,12 +225,10 @@ void writeRunAttributes(hid_t file, const Simulation<D>& sim, const RunSpec& spe
   Hid run(H5Gcreate2(file, "run", H5P_DEFAULT, gcpl, H5P_DEFAULT), H5Gclose, "group run");
   writeStringAttr(run, "scene", spec.scene);
   if (!spec.inputFile.empty()) writeStringAttr(run, "input_file", spec.inputFile);
-  const SceneEntry& scene = findScene(spec.scene);
-  const ParameterValues params = resolveParameters(scene.info.parameters, spec.sceneParameters, "scene_parameters");
-  for (const ParameterInfo& info : scene.info.parameters) {
-    const std::string key = "scene_parameters." + info.name;
-    writeAttr(run, key, params.at(info.name));
-    if (!info.unit.empty()) writeStringAttr(run, key + ".unit", info.unit);
+  for (const ResolvedParameter& p : resolvedSceneParameters(spec)) {
+    const std::string key = "scene_parameters." + p.name;
+    writeAttr(run, key, p.value);
+    if (!p.unit.empty()) writeStringAttr(run, key + ".unit", p.unit);
   }
   writeStringAttr(run, "method", std::string(toString(spec.method)));
   writeStringAttr(run, "interpolation", std::string(toString(spec.interpolation)));
@@ -422,7 +420,10 @@ SnapshotHeader readHeader(const std::filesystem::path& path) {
 }
 
 AnySetup loadCheckpoint(const std::filesystem::path& path, const RunSpec& spec) {
-  AnySetup setup = buildSetup(spec);
+  return loadCheckpoint(path, buildSetup(spec));
+}
+
+AnySetup loadCheckpoint(const std::filesystem::path& path, AnySetup setup) {
   Hid file = openRead(path);
   if (readStringAttr(file, "kind") != "checkpoint") throw std::runtime_error("snapshot: " + path.string() + " is not a checkpoint");
   std::visit([&](auto& s) { restoreState(file, s); }, setup);

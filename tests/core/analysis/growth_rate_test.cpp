@@ -3,7 +3,7 @@
 // and stable cells do not grow. The full version is `gsph-stability confirm` (docs/stability.md).
 #include <gtest/gtest.h>
 
-#include "gsph/analysis/growth_rate.hpp"
+#include "gsph/setup/growth_run.hpp"
 #include "gsph/analysis/stability_table.hpp"
 
 namespace gsph {

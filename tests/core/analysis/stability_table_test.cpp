@@ -7,7 +7,7 @@
 
 #include "gsph/analysis/stability_table.hpp"
 #include "gsph/errors.hpp"
-#include "gsph/scenes/scene.hpp"
+#include "gsph/setup/setup.hpp"
 
 namespace gsph {
 namespace {

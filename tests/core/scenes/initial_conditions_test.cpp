@@ -10,6 +10,7 @@
 
 #include "gsph/errors.hpp"
 #include "gsph/scenes/scenes.hpp"
+#include "gsph/setup/setup.hpp"
 
 namespace gsph {
 namespace {

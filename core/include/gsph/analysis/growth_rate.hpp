@@ -1,11 +1,15 @@
-// Theory against simulation (docs/equations.md §6): runs the perturbed_lattice scene (tiny random
-// displacements, P* = mean) and measures the exponential growth rate of the displacement from
+// Theory against simulation (docs/equations.md §6): runs a perturbed lattice (tiny random
+// displacements, P* = mean; the perturbed_lattice scene, built by the caller, e.g.
+// setup/growth_run.hpp) and measures the exponential growth rate of the displacement from
 // the lattice, for comparison with the largest rate sqrt(-min omega^2) that the dispersion
 // relation predicts over every branch and every k the periodic box holds.
 #pragma once
 #include <array>
 #include <string>
 #include <vector>
+
+#include "gsph/any_setup.hpp"
+#include "gsph/analysis/stability_table.hpp"
 
 namespace gsph {
 
@@ -50,6 +54,10 @@ struct GrowthMeasurement {
 // covers round-off and the weakly non-linear terms.)
 inline constexpr double kAmplitudeAllowance = 1.5;
 
-GrowthMeasurement measureGrowth(const GrowthRunSpec& spec);
+// The stability-table row of spec.method; InvalidArgument naming method or sign.
+const StabilityMethod& checkGrowthRunSpec(const GrowthRunSpec& spec);
+// Runs `lattice`, the perturbed lattice of spec (n^D sites (i + 1/2) Delta x, Delta x = 1, P0 =
+// sign p0, the scheme of spec.method with P* = mean), and compares with the prediction.
+GrowthMeasurement measureGrowth(const GrowthRunSpec& spec, AnySetup lattice);
 
 }  // namespace gsph

@@ -40,6 +40,8 @@ SnapshotHeader readHeader(const std::filesystem::path& path);
 // velocities (and every other time-integrated field), time, step and leapfrog state replaced.
 // Throws std::runtime_error if the file does not belong to this spec (dimension, ids).
 AnySetup loadCheckpoint(const std::filesystem::path& path, const RunSpec& spec);
+// The same into a setup already built from the spec (the service builds each job's setup once).
+AnySetup loadCheckpoint(const std::filesystem::path& path, AnySetup setup);
 
 // One dataset read back as doubles (integers converted), row-major, with its shape.
 struct Dataset {

@@ -1,19 +1,17 @@
 // Scenes: named initial conditions, each declaring its dimensions and parameters; one table
-// lists them (scene_table.cpp). A scene builds a SimulationSetup for the requested dimension.
+// lists them (scene_table.cpp). A scene builds a SimulationSetup for the requested dimension;
+// validating a spec and completing its setup is the setup module's (setup/setup.hpp).
 #pragma once
 #include <functional>
 #include <string>
 #include <string_view>
-#include <variant>
 #include <vector>
 
+#include "gsph/any_setup.hpp"
 #include "gsph/parameters.hpp"
 #include "gsph/run_spec.hpp"
-#include "gsph/simulation.hpp"
 
 namespace gsph {
-
-using AnySetup = std::variant<SimulationSetup<1>, SimulationSetup<2>, SimulationSetup<3>>;
 
 struct SceneInfo {
   std::string_view name;
@@ -41,14 +39,6 @@ struct SceneEntry {
 
 const std::vector<SceneEntry>& sceneTable();
 const SceneEntry& findScene(std::string_view name);  // throws InvalidArgument("scene", ...)
-
-// The spec with the scene's defaults filled in (kappa = 0 -> SceneInfo::defaultKappa,
-// cfl = 0 -> SceneInfo::defaultCfl).
-RunSpec withSceneDefaults(const RunSpec& spec);
-// Validates every field of the spec (naming field and range) and builds the setup.
-AnySetup buildSetup(const RunSpec& spec);
-// Particle count the spec would create, after validation of the scene fields.
-std::size_t particleCount(const RunSpec& spec);
 
 // Scene helpers shared by the scene files.
 template <int D>

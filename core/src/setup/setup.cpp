@@ -1,21 +1,14 @@
-// Spec validation shared by every scene and the scene table lookup.
+// The spec -> setup factory (see setup/setup.hpp).
+#include "gsph/setup/setup.hpp"
+
 #include <cmath>
 #include <string>
 
 #include "gsph/analysis/stability_table.hpp"
 #include "gsph/errors.hpp"
-#include "gsph/kernel/gaussian.hpp"
 #include "gsph/scenes/scene.hpp"
 
 namespace gsph {
-
-const SceneEntry& findScene(std::string_view name) {
-  for (const auto& s : sceneTable())
-    if (s.info.name == name) return s;
-  std::string allowed;
-  for (const auto& s : sceneTable()) allowed += (allowed.empty() ? "" : ", ") + std::string(s.info.name);
-  throw InvalidArgument("scene", "unknown scene '" + std::string(name) + "'; allowed: " + allowed);
-}
 
 namespace {
 int resolveDimension(const SceneEntry& scene, int requested) {
@@ -72,19 +65,24 @@ void resolveAutoRule(SimulationSetup<D>& s, const RunSpec& spec) {
   if (r.positiveStable) s.scheme.autoRule.positive = r.rule.positive;
   if (r.nonPositiveStable) s.scheme.autoRule.nonPositive = r.rule.nonPositive;
 }
+
+ParameterValues sceneParameters(const SceneEntry& scene, const RunSpec& spec) {
+  return resolveParameters(scene.info.parameters, spec.sceneParameters, "scene_parameters");
+}
 }  // namespace
+
+RunSpec withSceneDefaults(const RunSpec& given) {
+  RunSpec spec = given;
+  const SceneEntry& scene = findScene(spec.scene);
+  if (spec.kappa == 0.0) spec.kappa = scene.info.defaultKappa;
+  if (spec.cfl == 0.0) spec.cfl = scene.info.defaultCfl;
+  return spec;
+}
 
 std::size_t particleCount(const RunSpec& spec) {
   const SceneEntry& scene = findScene(spec.scene);
   const int d = resolveDimension(scene, spec.dimension);
-  return scene.particleCount(resolveParameters(scene.info.parameters, spec.sceneParameters, "scene_parameters"), d);
-}
-
-RunSpec withSceneDefaults(const RunSpec& given) {
-  RunSpec spec = given;
-  if (spec.kappa == 0.0) spec.kappa = findScene(spec.scene).info.defaultKappa;
-  if (spec.cfl == 0.0) spec.cfl = findScene(spec.scene).info.defaultCfl;
-  return spec;
+  return scene.particleCount(sceneParameters(scene, spec), d);
 }
 
 AnySetup buildSetup(const RunSpec& given) {
@@ -92,62 +90,18 @@ AnySetup buildSetup(const RunSpec& given) {
   const SceneEntry& scene = findScene(spec.scene);
   const int d = resolveDimension(scene, spec.dimension);
   checkNumerics(spec);
-  const ParameterValues params = resolveParameters(scene.info.parameters, spec.sceneParameters, "scene_parameters");
-  AnySetup setup = scene.build(spec, params, d);
+  AnySetup setup = scene.build(spec, sceneParameters(scene, spec), d);
   std::visit([](const auto& s) { checkBox(s); }, setup);
   std::visit([&](auto& s) { resolveAutoRule(s, spec); }, setup);
   return setup;
 }
 
-std::string shearDampingProblem(const SchemeOptions& scheme, GradientCorrection gradientCorrection, double cfl,
-                                const ElasticMaterial& material) {
-  // Integrated explicitly: on the 2-D plate (n = 6, V_f = 0.05) alpha_s C_cfl c_T / c_L = 2.07 ran
-  // and 2.48 blew up within 3 ms; refuse what is beyond 2.2.
-  const double speedRatio = material.shearSpeed() / material.longitudinalSpeed();
-  const double dampingNumber = scheme.shearDamping * cfl * speedRatio;
-  if (dampingNumber > 2.2)
-    return "alpha_s C_cfl c_T / c_L = " + std::to_string(dampingNumber) +
-           " exceeds 2.2 (the explicit limit); allowed shear_damping <= " + std::to_string(2.2 / (cfl * speedRatio)) +
-           " at cfl " + std::to_string(cfl);
-  // The damping removes the pair's velocity jump beyond the gradient's field; the plain sum gets
-  // that field wrong at the surfaces (bending), so there it damps the oscillation itself (the
-  // coarse plate of plate_test.cpp never crosses zero at alpha_s = 5).
-  if (scheme.method == Method::GodunovSPH && scheme.shearDamping > 0 && !isCorrected(gradientCorrection))
-    return "must be 0 with gradient_correction = 0 (the damping needs a surface-corrected gradient, "
-           "gradient_correction 1-4)";
-  return "";
-}
-
-template <int D>
-SchemeOptions schemeFromSpec(const RunSpec& spec, double dx) {
-  SchemeOptions o;
-  o.method = spec.method;
-  o.interpolation = spec.interpolation;
-  o.interfacePressure = spec.interfacePressure;
-  o.artificialViscosity = spec.artificialViscosity;
-  // Placeholder: buildSetup replaces the rule of Interpolation::Auto by the one found from the
-  // stability table, which needs h/dx and is known once the scene has set its kernel.
-  o.autoRule = paperSignRule(D);
-  o.initialSpacing = dx;
-  return o;
-}
-template SchemeOptions schemeFromSpec<1>(const RunSpec&, double);
-template SchemeOptions schemeFromSpec<2>(const RunSpec&, double);
-template SchemeOptions schemeFromSpec<3>(const RunSpec&, double);
-
-double latticeDensity(int dimension, double dx, double mass, double h, double kappa) {
-  // Direct sum over lattice sites within kappa h (separable Gaussian, truncated radially).
-  const int n = static_cast<int>(std::ceil(kappa * h / dx)) + 1;
-  const double norm = std::pow(h * std::sqrt(M_PI), -dimension);
-  double sum = 0;
-  const int ny = dimension >= 2 ? n : 0, nz = dimension >= 3 ? n : 0;
-  for (int a = -n; a <= n; ++a)
-    for (int b = -ny; b <= ny; ++b)
-      for (int c = -nz; c <= nz; ++c) {
-        const double r2 = dx * dx * (a * a + b * b + c * c);
-        if (r2 <= kappa * kappa * h * h) sum += std::exp(-r2 / (h * h));
-      }
-  return mass * norm * sum;
+std::vector<ResolvedParameter> resolvedSceneParameters(const RunSpec& spec) {
+  const SceneEntry& scene = findScene(spec.scene);
+  const ParameterValues values = sceneParameters(scene, spec);
+  std::vector<ResolvedParameter> out;
+  for (const ParameterInfo& info : scene.info.parameters) out.push_back({info.name, values.at(info.name), info.unit});
+  return out;
 }
 
 }  // namespace gsph
