@@ -11,6 +11,7 @@
 #include <thread>
 
 #include "gsph/analysis/stability_table.hpp"
+#include "gsph/scenes/scene.hpp"
 #include "grpc/health/v1/health.grpc.pb.h"
 #include "service_util.hpp"
 #include "status.hpp"
