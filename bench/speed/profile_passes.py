@@ -15,11 +15,12 @@ import tempfile
 
 # (pass, pattern on the demangled symbol), first match wins.
 PASSES = [
-    ("solid pair state (P*, V2, F)", r"computeSolidPairState|fillPairCache|godunovSolidScalars|godunovPairState|riemannLogDensity|shockCurve"),
+    ("pair state (P*, V2, F; fluids and solids)", r"computeSolidPairState|fillPairCache|godunovSolidScalars|"
+     r"computeFluidPairScalars|godunovPairScalar|godunovPairAcceleration|godunovPairState|standardPair|"
+     r"interfacePressure|riemannLogDensity|shockCurve|V2Cubic|V2Quintic"),
     ("solid rates (L, dS/dt, drho/dt)", r"computeSolidRates|jaumannStressRate|CorrectedGradient|FullPivLU|triangular_solve|rcond_|partial_lu|inverse"),
     ("solid accelerations", r"computeSolidAccelerations|computeSolidForces|shearDampingAcceleration|godunovSolidPairTerm"),
     ("clamp ghosts", r"ClampGhost|bilinearInterpolationWeights|updateGhostStencils|setGhostVelocities"),
-    ("fluid pair state", r"computeFluidPairScalars|godunovPairScalar|godunovPairAcceleration|standardPair|interfacePressure|V2Cubic|V2Quintic"),
     ("fluid gather", r"gatherFluidAccelerations|gatherAccelerations|computeGodunov|computeStandard"),
     ("density and derivatives", r"densityAt|computeDensity"),
     ("neighbour lists", r"NeighborList|__introsort|__insertion_sort|forEachCandidate"),
