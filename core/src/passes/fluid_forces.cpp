@@ -48,7 +48,7 @@ ForceStats gatherFluidAccelerations(ParticleSet<D>& p, const PassContext<D>& ctx
         acc -= p.m[j] * f;
       }
       // div v_i = sum_j m_j / rho_j (v_j - v_i) . grad_i W(x_ij, h), for the time step (§8).
-      if (r2 <= Wh.cutoff2()) div += p.m[j] / p.rho[j] * Wh.gradFactor(r2) * (p.v[j] - p.v[i]).dot(r);
+      if (r2 <= Wh.cutoff2()) div += p.m[j] / p.rho[j] * Wh.gradFactorOfW(ctx.kernelValues[e]) * (p.v[j] - p.v[i]).dot(r);
     });
     p.a[i] = acc;
     p.divV[i] = div;
@@ -67,11 +67,9 @@ void computeContinuityRate(ParticleSet<D>& p, const PassContext<D>& ctx) {
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < p.size(); ++i) {
     double drho = 0.0;
-    for (std::uint32_t j : ctx.neighbors.of(i)) {
-      const Vec<D> r = ctx.box.minimumImage(p.x[i] - p.x[j]);
-      const double r2 = r.squaredNorm();
-      if (r2 <= Wh.cutoff2()) drho += p.m[j] * Wh.gradFactor(r2) * (p.v[i] - p.v[j]).dot(r);
-    }
+    forEachPairOf<D>(i, ctx.neighbors, ctx.box, p, Wh.cutoff2(), [&](std::size_t e, std::uint32_t j, const Vec<D>& r, double) {
+      drho += p.m[j] * Wh.gradFactorOfW(ctx.kernelValues[e]) * (p.v[i] - p.v[j]).dot(r);
+    });
     p.drhodt[i] = drho;
   }
 }

@@ -17,13 +17,13 @@ void fillArtificialStress(const ParticleSet<D>& p, const SchemeOptions& scheme, 
     R[i] = artificialStressTensor<D>(totalStress<D>(p.P[i], p.S[i]), p.rho[i], scheme.artificialStressEpsilon);
 }
 
-// Godunov pair scalars (P*, V2 F) and F(x_ij, h), once per pair with the lower index first and
+// Godunov pair scalars (P*, V2 F), once per pair with the lower index first and
 // stored in both particles' entries: the gathers read them instead of evaluating every pair from
 // both sides, with the values, and so the results, bit for bit those of evaluating both sides.
 template <int D>
 void computeSolidPairState(const ParticleSet<D>& p, const PassContext<D>& ctx, const SolidPassInputs<D>& in,
-                           bool withKernelFactor, std::vector<SolidPairCache>& cache) {
-  const GaussianKernel<D> Wh = ctx.kernelH(), W2 = ctx.kernelSqrt2H();
+                           std::vector<SolidPairCache>& cache) {
+  const GaussianKernel<D> W2 = ctx.kernelSqrt2H();
   const double h = ctx.kernel.h;
   const auto& s = in.states;
   auto scalars = [&](std::size_t a, std::size_t b, const Vec<D>& xab) {
@@ -35,7 +35,6 @@ void computeSolidPairState(const ParticleSet<D>& p, const PassContext<D>& ctx, c
                        // Coincident particles (r = 0) have no pair axis: they get no weight (g = 0), not 0/0.
                        if (r2 == 0.0) c.scalars = {0.0, 0.0};
                        else c.scalars = i < j ? scalars(i, j, xij) : scalars(j, i, Vec<D>(-xij));
-                       c.kernelFactor = withKernelFactor && r2 <= Wh.cutoff2() ? Wh.gradFactor(r2) : 0.0;
                        return c;
                      });
 }
@@ -43,7 +42,7 @@ void computeSolidPairState(const ParticleSet<D>& p, const PassContext<D>& ctx, c
 #define GSPH_INSTANTIATE(D)                                                                                     \
   template void fillArtificialStress<D>(const ParticleSet<D>&, const SchemeOptions&, std::vector<Mat<D>>&);    \
   template void computeSolidPairState<D>(const ParticleSet<D>&, const PassContext<D>&, const SolidPassInputs<D>&, \
-                                         bool, std::vector<SolidPairCache>&);
+                                         std::vector<SolidPairCache>&);
 GSPH_INSTANTIATE(1)
 GSPH_INSTANTIATE(2)
 GSPH_INSTANTIATE(3)

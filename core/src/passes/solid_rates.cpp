@@ -58,7 +58,7 @@ ForceStats computeSolidRates(ParticleSet<D>& p, const PassContext<D>& ctx, const
         L += p.m[j] * dv * g.transpose();
       }
       if (r2 <= Wh.cutoff2()) {
-        const double F = c ? c->kernelFactor : Wh.gradFactor(r2);
+        const double F = Wh.gradFactorOfW(ctx.kernelValues[e]);
         div += p.m[j] / p.rho[j] * F * dv.dot(xij);
         if (cont && !corrected) drho -= p.m[j] * F * dv.dot(xij);
       }

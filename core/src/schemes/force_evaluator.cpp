@@ -69,7 +69,7 @@ void ForceEvaluator<D>::prepare(ParticleSet<D>& p) {
       p.gradVel.size() != p.S.size() || p.drhodt.size() != p.rhoEvolved.size())
     p.resizeDerived();
   neighbors_.update(p.x, box_, cutoff(), skin());
-  computeDensity(p, context(), {needsGradient(), needsHessian()});
+  computeDensity(p, context(), {needsGradient(), needsHessian()}, kernelValues_);
 }
 
 template <int D>
@@ -92,18 +92,18 @@ ForceStats ForceEvaluator<D>::evaluate(ParticleSet<D>& p) {
 
 // The pair states and the artificial stress of the current rho, P, S; the Godunov pair scalars.
 template <int D>
-void ForceEvaluator<D>::prepareSolidPairs(const ParticleSet<D>& p, bool withKernelFactor) {
+void ForceEvaluator<D>::prepareSolidPairs(const ParticleSet<D>& p) {
   fillPairStates(p, states_);
   fillArtificialStress(p, scheme_, artificialStress_);
   if (scheme_.method == Method::GodunovSPH)
-    computeSolidPairState(p, context(), solidInputs(), withKernelFactor, solidPairCache_);
+    computeSolidPairState(p, context(), solidInputs(), solidPairCache_);
 }
 
 template <int D>
 ForceStats ForceEvaluator<D>::evaluateSolidRates(ParticleSet<D>& p) {
   prepare(p);
   ghosts_.update(p, neighbors_, box_, kernel_.h);
-  prepareSolidPairs(p, true);
+  prepareSolidPairs(p);
   return computeSolidRates(p, context(), solidInputs(), solidPairCache_, correctionQ_);
 }
 
@@ -115,7 +115,7 @@ ForceStats ForceEvaluator<D>::evaluateSolidForces(ParticleSet<D>& p) {
     p.rho[i] = p.rhoEvolved[i];
     p.P[i] = eos_.pressure(p.rhoEvolved[i]);
   }
-  prepareSolidPairs(p, false);
+  prepareSolidPairs(p);
   return computeSolidAccelerations(p, context(), solidInputs(), solidPairCache_, correctionQ_);
 }
 

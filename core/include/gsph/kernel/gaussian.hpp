@@ -28,8 +28,9 @@ class GaussianKernel {
   // grad_r W = -2 r / h^2 W.
   Vec<D> gradW(const Vec<D>& r) const { return (-2.0 * invH2_ * W(r.squaredNorm())) * r; }
 
-  // Scalar factor F with grad W = F r (saves work in pair loops).
-  double gradFactor(double r2) const { return -2.0 * invH2_ * W(r2); }
+  // Scalar factor F with grad W = F r (saves work in pair loops), from r^2 or from W itself.
+  double gradFactor(double r2) const { return gradFactorOfW(W(r2)); }
+  double gradFactorOfW(double w) const { return -2.0 * invH2_ * w; }
 
   // Hessian: (4 r r^T / h^4 - 2 I / h^2) W; at r = 0 it is -2 W(0) / h^2 I (the self term of §2).
   Mat<D> hessW(const Vec<D>& r) const {

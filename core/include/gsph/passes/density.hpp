@@ -4,6 +4,7 @@
 #pragma once
 #include <cstdint>
 #include <span>
+#include <vector>
 
 #include "gsph/passes/pass_context.hpp"
 #include "gsph/particles.hpp"
@@ -15,13 +16,18 @@ struct DensityDerivatives {
   bool hessian = false;   // grad grad V (quintic)
 };
 
-// rho, P, gradV, hessV of particle i from the given neighbours (those beyond kappa h are skipped).
+// rho, P, gradV, hessV of particle i from the given neighbours (those beyond kappa h are skipped);
+// kernelValues, where given, holds W(x_ij, h) for each of them (else it is evaluated here).
 template <int D>
 void densityAt(ParticleSet<D>& p, std::size_t i, std::span<const std::uint32_t> nbrs, const Box<D>& box,
-               const KernelParams& kernel, const LinearEos& eos, DensityDerivatives which);
+               const KernelParams& kernel, const LinearEos& eos, DensityDerivatives which,
+               const double* kernelValues = nullptr);
 
-// densityAt for every particle, over the context's neighbour lists.
+// W(x_ij, h) once per pair into both neighbour entries (entries beyond kappa h are not written:
+// every reader skips them by the same test), then densityAt for every particle from them. The
+// gathers of the later passes read the same values for div v and drho/dt.
 template <int D>
-void computeDensity(ParticleSet<D>& p, const PassContext<D>& ctx, DensityDerivatives which);
+void computeDensity(ParticleSet<D>& p, const PassContext<D>& ctx, DensityDerivatives which,
+                    std::vector<double>& kernelValues);
 
 }  // namespace gsph

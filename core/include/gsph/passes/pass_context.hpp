@@ -4,6 +4,7 @@
 #pragma once
 #include <cmath>
 #include <cstdint>
+#include <vector>
 
 #include "gsph/box.hpp"
 #include "gsph/eos/linear_eos.hpp"
@@ -27,6 +28,8 @@ struct PassContext {
   const SchemeOptions& scheme;
   const NeighborList<D>& neighbors;
   double cutoff;  // interaction radius: kappa sqrt(2) h (Godunov SPH) or kappa h (§1)
+  // W(x_ij, h) per neighbour entry from the density pass (valid where |x_ij| <= kappa h).
+  const std::vector<double>& kernelValues;
 
   GaussianKernel<D> kernelH() const { return GaussianKernel<D>(kernel.h, kernel.kappa); }
   // W(., sqrt(2) h) of the Godunov equation of motion (§3).

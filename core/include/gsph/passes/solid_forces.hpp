@@ -13,10 +13,9 @@
 
 namespace gsph {
 
-// Godunov pair scalars (P*, V2 F) and F(x_ij, h), per neighbour entry.
+// Godunov pair scalars (P*, V2 F), per neighbour entry.
 struct SolidPairCache {
   GodunovSolidScalars scalars;
-  double kernelFactor;
 };
 
 // What the solid passes share: the pair states, the tensor artificial stress of GMS01 (§7;
@@ -34,11 +33,10 @@ struct SolidPassInputs {
 template <int D>
 void fillArtificialStress(const ParticleSet<D>& p, const SchemeOptions& scheme, std::vector<Mat<D>>& R);
 
-// Godunov SPH: the pair scalars once per pair, lower index first, in both particles' entries;
-// F(x_ij, h) as well when withKernelFactor (the rates pass needs it, the force pass does not).
+// Godunov SPH: the pair scalars once per pair, lower index first, in both particles' entries.
 template <int D>
 void computeSolidPairState(const ParticleSet<D>& p, const PassContext<D>& ctx, const SolidPassInputs<D>& in,
-                           bool withKernelFactor, std::vector<SolidPairCache>& cache);
+                           std::vector<SolidPairCache>& cache);
 
 // Rates for the current x, v, S, rho; with a corrected gradient, Q_i for the force pass.
 template <int D>

@@ -66,10 +66,10 @@ class ForceEvaluator {
   void evaluateTargets(ParticleSet<D>& p, std::span<const std::uint32_t> targets) const;
 
  private:
-  PassContext<D> context() const { return {box_, kernel_, eos_, scheme_, neighbors_, cutoff()}; }
+  PassContext<D> context() const { return {box_, kernel_, eos_, scheme_, neighbors_, cutoff(), kernelValues_}; }
   SolidPassInputs<D> solidInputs() { return {states_, artificialStress_, shearModulus_, gradientCorrection_, ghosts_}; }
   void prepare(ParticleSet<D>& p);  // derived arrays sized, neighbour lists, densities
-  void prepareSolidPairs(const ParticleSet<D>& p, bool withKernelFactor);
+  void prepareSolidPairs(const ParticleSet<D>& p);
 
   Box<D> box_;
   KernelParams kernel_;
@@ -82,6 +82,7 @@ class ForceEvaluator {
   // Between passes, reused from step to step.
   std::vector<PairParticle<D>> states_;
   std::vector<Mat<D>> artificialStress_;
+  std::vector<double> kernelValues_;             // per neighbour entry: W(x_ij, h) of the density pass
   std::vector<double> fluidPairScalar_;          // per neighbour entry (fluids)
   std::vector<SolidPairCache> solidPairCache_;   // per neighbour entry (Godunov solids)
   std::vector<typename CorrectedGradient<D>::Weights> correctionQ_;  // Q_i of the last rates pass
