@@ -1,13 +1,16 @@
-// Engine conformance: uniform lattices are in equilibrium, momentum is conserved, pair terms
-// are antisymmetric, results do not depend on the thread count, and a sound wave travels at Cs.
+// Engine conformance: uniform lattices are in equilibrium, momentum is conserved, pair terms are
+// antisymmetric, results (fluids and a solid plate) do not depend on the thread count, and a sound
+// wave travels at Cs.
 #include <gtest/gtest.h>
 #include <omp.h>
 
+#include <algorithm>
 #include <cmath>
 #include <complex>
 #include <numeric>
 #include <cstring>
 #include <random>
+#include <stdexcept>
 
 #include "engine_test_support.hpp"
 #include "gsph/errors.hpp"
@@ -19,6 +22,8 @@ namespace {
 
 using testing::allSchemes;
 using testing::latticeSpec;
+using testing::SchemeCase;
+using testing::schemeByLabel;
 using testing::smallestLattice;
 
 template <int D>
@@ -98,25 +103,84 @@ TEST(PairForces, GodunovAndStandardPairTermsAreAntisymmetric) {
     }
 }
 
-TEST(EngineThreads, BitIdenticalWithOneAndTwoThreads) {
-  for (int d = 1; d <= 3; ++d)
-    for (const auto& s : {allSchemes()[2], allSchemes()[9]}) {  // standard_as, godunov/auto/riemann... see list
-      std::vector<double> out[2];
-      for (int threads : {1, 2}) {
-        omp_set_num_threads(threads);
-        Engine e = Engine::fromSpec(latticeSpec(d, s, -0.5, 0.05, smallestLattice() + 1));
-        e.visit([&](auto& sim) {
-          for (int q = 0; q < 20; ++q) sim.advance();
-          for (const auto& x : sim.particles().x)
-            for (int k = 0; k < x.size(); ++k) out[threads - 1].push_back(x[k]);
-          for (const auto& v : sim.particles().v)
-            for (int k = 0; k < v.size(); ++k) out[threads - 1].push_back(v[k]);
-        });
-      }
-      omp_set_num_threads(2);
-      ASSERT_EQ(out[0].size(), out[1].size());
-      EXPECT_EQ(0, std::memcmp(out[0].data(), out[1].data(), out[0].size() * sizeof(double))) << s.label << " D=" << d;
+// The state after `steps` steps with `threads` OpenMP threads: every field a step writes (x, v,
+// rho, P; S and the continuity density for solids) as raw doubles, and the largest |S|.
+struct StateDump {
+  std::vector<double> values;
+  double maxStress = 0;
+};
+
+StateDump stateAfter(const RunSpec& spec, int threads, int steps) {
+  omp_set_num_threads(threads);
+  int team = 0;
+#pragma omp parallel
+  {
+#pragma omp single
+    team = omp_get_num_threads();
+  }
+  EXPECT_EQ(team, threads) << "the OpenMP runtime did not give the requested team";
+  StateDump out;
+  Engine e = Engine::fromSpec(spec);
+  e.visit([&](auto& sim) {
+    for (int q = 0; q < steps; ++q) sim.advance();
+    const auto& p = sim.particles();
+    auto put = [&](const auto& m) { out.values.insert(out.values.end(), m.data(), m.data() + m.size()); };
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      put(p.x[i]);
+      put(p.v[i]);
+      out.values.push_back(p.rho[i]);
+      out.values.push_back(p.P[i]);
+      if (p.isSolid()) put(p.S[i]), out.maxStress = std::max(out.maxStress, p.S[i].norm());
+      if (p.evolvesDensity()) out.values.push_back(p.rhoEvolved[i]);
     }
+  });
+  omp_set_num_threads(2);
+  return out;
+}
+
+void expectSameBits(const StateDump& a, const StateDump& b, const std::string& what) {
+  ASSERT_EQ(a.values.size(), b.values.size()) << what;
+  ASSERT_FALSE(a.values.empty()) << what;
+  EXPECT_EQ(0, std::memcmp(a.values.data(), b.values.data(), a.values.size() * sizeof(double))) << what;
+}
+
+TEST(EngineThreads, FluidsAreBitIdenticalWithOneAndTwoThreads) {
+  // The standard path and Godunov SPH with the Riemann P* (a velocity-dependent interface pressure).
+  for (int d = 1; d <= 3; ++d)
+    for (const char* label : {"standard_as", "godunov/auto/riemann"}) {
+      const SchemeCase s = schemeByLabel(label);
+      const RunSpec spec = latticeSpec(d, s, -0.5, 0.05, smallestLattice() + 1);
+      expectSameBits(stateAfter(spec, 1, 20), stateAfter(spec, 2, 20), s.label + " D=" + std::to_string(d));
+    }
+}
+
+TEST(EngineSchemes, AreFoundByTheirLabel) {
+  const SchemeCase r = schemeByLabel("godunov/auto/riemann"), m = schemeByLabel("godunov/auto/mean");
+  EXPECT_EQ(r.method, Method::GodunovSPH);
+  EXPECT_EQ(r.interpolation, Interpolation::Auto);
+  EXPECT_EQ(r.pstar, InterfacePressure::Riemann);
+  EXPECT_EQ(m.pstar, InterfacePressure::Mean);
+  EXPECT_EQ(schemeByLabel("standard_as").method, Method::ArtificialStressSPH);
+  EXPECT_THROW(schemeByLabel("godunov/auto"), std::invalid_argument);
+}
+
+// A small 2-D plate with the scene's defaults for solids: bilinear surface gradient, shear damping,
+// ghost clamp, continuity density, Riemann P*, auto interpolation.
+TEST(EngineThreads, PlateIsBitIdenticalWithOneAndTwoThreads) {
+  RunSpec spec;
+  spec.scene = "plate";
+  spec.dimension = 2;
+  spec.sceneParameters = {{"n_thickness", 4}, {"length", 0.1}, {"clamp", 0.02}};
+  spec.allowUnstable = true;
+  const auto setup = std::get<SimulationSetup<2>>(buildSetup(spec));
+  ASSERT_EQ(setup.velocityGradientCorrection, GradientCorrection::Bilinear);
+  ASSERT_GT(setup.scheme.shearDamping, 0.0);
+  ASSERT_FALSE(setup.clampGhosts.empty());
+  ASSERT_TRUE(setup.particles.evolvesDensity());
+  ASSERT_EQ(setup.scheme.interfacePressure, InterfacePressure::Riemann);
+  const StateDump one = stateAfter(spec, 1, 40), two = stateAfter(spec, 2, 40);
+  EXPECT_GT(one.maxStress, 0.0);  // the plate is really bending
+  expectSameBits(one, two, "plate");
 }
 
 // Fourier coefficient of the first harmonic of rho/rho_bar - 1 (box length 1).

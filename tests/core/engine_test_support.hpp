@@ -1,5 +1,6 @@
 // Shared helpers of the engine tests: every scheme the engine offers, lattice and sound-wave setups.
 #pragma once
+#include <stdexcept>
 #include <string>
 #include <utility>
 #include <vector>
@@ -28,6 +29,14 @@ inline std::vector<SchemeCase> allSchemes() {
       c.push_back({"godunov/" + std::string(toString(interp)) + "/" + std::string(toString(p)), Method::GodunovSPH,
                    interp, p, false});
   return c;
+}
+
+// The case of allSchemes() with this label (e.g. "godunov/auto/riemann"); throws for an unknown
+// label, so a test names the scheme it runs rather than a position in the list.
+inline SchemeCase schemeByLabel(const std::string& label) {
+  for (const SchemeCase& c : allSchemes())
+    if (c.label == label) return c;
+  throw std::invalid_argument("no scheme labelled '" + label + "'");
 }
 
 inline RunSpec latticeSpec(int dimension, const SchemeCase& s, double p0, double displacement, int n) {
