@@ -2,8 +2,11 @@
 // continuity density, clamped particles, and a short run that bends the right way without a crack.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
+#include <cstdio>
 #include <map>
+#include <stdexcept>
 
 #include "gsph/diagnostics/scene_diagnostics.hpp"
 #include "gsph/engine.hpp"
@@ -20,6 +23,73 @@ RunSpec plateSpec(int dimension, ParameterValues params) {
   s.sceneParameters = std::move(params);
   s.allowUnstable = true;  // the stability gate judges fluids at P0 > 0; the plate starts at P = 0
   return s;
+}
+
+// First bending period of a plane-strain cantilever of length L by Timoshenko's theory (shear
+// deformation and rotary inertia; docs/equations.md §9 gives the thin-plate limit), per unit width:
+//   S (w'' - psi') + m omega^2 w = 0,   D psi'' + S (w' - psi) + J omega^2 psi = 0,
+// D = E H^3 / (12 (1 - nu^2)) (plane strain), S = k_s mu H, m = rho0 H, J = rho0 H^3 / 12, clamped
+// (w = psi = 0) at x = 0, free (moment D psi' = 0, shear S (w' - psi) = 0) at x = L. Shooting: the
+// two solutions that start clamped are integrated with RK4, and omega is the first root of the 2x2
+// determinant of their free-end values (bisection). k_s = 5/6 (Cowper's 0.854 or Mindlin's pi^2/12
+// change T by < 0.05 % here). shearCompliance scales 1/S and rotaryInertia J: 1e-6 and 0 give back
+// the thin (Euler-Bernoulli) plate.
+double timoshenkoPeriod(const ParameterValues& p, double L, double shearCompliance = 1.0, double rotaryInertia = 1.0) {
+  const double E = p.at("youngs_modulus"), nu = p.at("poisson_ratio"), rho0 = p.at("rho0"), H = p.at("thickness");
+  const double mu = E / (2 * (1 + nu)), D = E * H * H * H / (12 * (1 - nu * nu));
+  const double invS = shearCompliance / (5.0 / 6.0 * mu * H), m = rho0 * H, J = rotaryInertia * rho0 * H * H * H / 12;
+  using State = std::array<double, 4>;  // w, w', psi, psi'
+  auto freeEnd = [&](double omega, State y) {
+    const double w2 = omega * omega;
+    auto f = [&](const State& s) -> State {
+      const double shear = (s[1] - s[2]) / invS;  // S (w' - psi)
+      return {s[1], s[3] - m * w2 * s[0] * invS, s[3], (-shear - J * w2 * s[2]) / D};
+    };
+    const int n = 2000;
+    const double dx = L / n;
+    for (int i = 0; i < n; ++i) {
+      State k1 = f(y), y2, y3, y4;
+      for (int q = 0; q < 4; ++q) y2[q] = y[q] + 0.5 * dx * k1[q];
+      const State k2 = f(y2);
+      for (int q = 0; q < 4; ++q) y3[q] = y[q] + 0.5 * dx * k2[q];
+      const State k3 = f(y3);
+      for (int q = 0; q < 4; ++q) y4[q] = y[q] + dx * k3[q];
+      const State k4 = f(y4);
+      for (int q = 0; q < 4; ++q) y[q] += dx / 6 * (k1[q] + 2 * k2[q] + 2 * k3[q] + k4[q]);
+    }
+    return std::array<double, 2>{y[3], y[1] - y[2]};  // moment / D, shear / S
+  };
+  auto det = [&](double omega) {
+    const auto a = freeEnd(omega, {0, 1, 0, 0}), b = freeEnd(omega, {0, 0, 0, 1});
+    return a[0] * b[1] - a[1] * b[0];
+  };
+  const double beta = 1.8751040687119611 / L;  // first root of 1 + cos(bL) cosh(bL) = 0
+  const double omegaThin = std::sqrt(E * H * H * std::pow(beta, 4) / (12 * rho0 * (1 - nu * nu)));
+  // The first mode is the only one in [0.5, 1.05] omega_thin (the second lies above 4 omega_thin).
+  double lo = 0.5 * omegaThin, hi = 1.05 * omegaThin, flo = det(lo);
+  if (!(flo * det(hi) < 0)) throw std::runtime_error("timoshenkoPeriod: no sign change of the determinant");
+  for (int i = 0; i < 50; ++i) {
+    const double mid = 0.5 * (lo + hi), fm = det(mid);
+    if (flo * fm <= 0) hi = mid;
+    else lo = mid, flo = fm;
+  }
+  return 4 * M_PI / (lo + hi);
+}
+
+TEST(PlateScene, TimoshenkoPeriodHasTheThinPlateLimit) {
+  const ParameterValues p = resolveParameters(findScene("plate").info.parameters, {}, "p");
+  const double thin = timoshenkoPeriod(p, 0.2, 1e-6, 0.0), full = timoshenkoPeriod(p, 0.2);
+  // Thickness terms off: the thin plate of docs/equations.md §9 (the scene rounds beta L = 1.87510
+  // to 1.875, 1.1e-4 in T).
+  EXPECT_NEAR(thin / platePeriodPlaneStrain(p), 1.0, 2e-4);
+  // Shear and rotary inertia each lengthen the period.
+  EXPECT_GT(timoshenkoPeriod(p, 0.2, 1.0, 0.0), thin);
+  EXPECT_GT(timoshenkoPeriod(p, 0.2, 1e-6, 1.0), thin);
+  EXPECT_GT(full, timoshenkoPeriod(p, 0.2, 1.0, 0.0));
+  // To lowest order T / T_thin - 1 grows as (H/L)^2: about 4 times more at L = 0.1 than at 0.2.
+  const double c1 = full / thin - 1, c2 = timoshenkoPeriod(p, 0.1) / timoshenkoPeriod(p, 0.1, 1e-6, 0.0) - 1;
+  EXPECT_GT(c1, 0.0);
+  EXPECT_NEAR(c2 / c1, 4.0, 0.3);
 }
 
 TEST(PlateScene, DefaultIsAPeriodicStripWithTheFirstModeVelocity) {
@@ -121,20 +191,42 @@ TEST(PlateScene, ClampedParticlesNeverMove) {
   EXPECT_GT(moved, 1e-3);  // the free part did move (300 steps ~ 7 ms at ~2.8 m/s at the tip)
 }
 
+// Bounds on the period of the discrete plate from theory: the Timoshenko period of the plate
+// (timoshenkoPeriod) with the plate's length uncertain by one particle spacing. The lattice puts the
+// last clamped layer at -dx/2 and the first free one at +dx/2, and the tip layer at L - dx/2 with the
+// body's end at L, so the clamp face and the free end that the particles realise are each known only
+// to within dx/2: the effective length is L +- dx, and T, which scales as L^2 in thin-plate theory,
+// lies within T(L - dx) ... T(L + dx) (at n = 4 across H, dx = H/4: (1 -+ 0.025)^2 - 1 = -4.9 %,
+// +5.1 % for L = 0.2; -9.8 %, +10.3 % for L = 0.1). With the ghost clamp the mirrored field puts the
+// clamp on the face, so that is the margin; with the clamp at rest the root strain is smeared over the
+// free particles within the Godunov cut-off r_c = kappa sqrt2 h of the face (docs/elastic.md,
+// "Clamp"), so the clamp may sit up to r_c inside the root: T(L - dx) ... T(L + r_c). The geometric
+// non-linearity is second order in tip / L <= 6 % here: (0.06)^2 = 0.4 % times a coefficient well
+// below 1 (about 0.07 from the +2 % that docs/elastic.md finds at tip / L = 55 %), so it is left out.
+struct PeriodBounds {
+  double lo, hi;
+};
+PeriodBounds periodBounds(const ParameterValues& p, double dx, double clampReach) {
+  return {timoshenkoPeriod(p, p.at("length") - dx), timoshenkoPeriod(p, p.at("length") + clampReach)};
+}
+
 // About one period of the coarse plane-strain plate with the sign-aware switch: the tip first
-// moves along +y (the sign of the initial velocity), turns back near a quarter period, crosses
-// zero near half a period and turns again; the bonds stay intact. The crossing is compared with
-// half the thin-plate period (docs/equations.md §9) of this short plate (L/H = 5, where shear, the
-// clamp and the coarse thickness lengthen the period a lot at 4 particles across; the
-// convergence is in docs/elastic.md), and the default surface-corrected gradient must be stiffer
-// than the plain one (gradient_correction = 0, which runs without the shear damping and the ghost clamp).
+// moves along +y (the sign of the initial velocity), turns back at a quarter period, crosses zero
+// at half a period and turns again; the bonds stay intact. With the defaults the first zero
+// crossing must lie within half the period bounds above, and the turning point within a quarter
+// of them (plus one sampling interval, T0/100). This short plate (L/H = 5) is where the thickness
+// terms matter (Timoshenko: +3.8 %). The plain gradient (gradient_correction = 0, which runs
+// without the shear damping and the ghost clamp) misses the bending field at the surfaces
+// (docs/elastic.md): it must come out longer than the default.
 TEST(PlateSceneIntegration, ShortPlateRunOscillatesWithTheRightSignAndNoCrack) {
   std::map<int, double> crossing;
   for (int correction : {0, 4}) {
     ParameterValues params{{"n_thickness", 4}, {"vf", 0.01}, {"length", 0.1}, {"clamp", 0.02}};
     if (correction == 0) params["gradient_correction"] = 0, params["shear_damping"] = 0, params["clamp_ghosts"] = 0;
     const auto s = std::get<SimulationSetup<2>>(buildSetup(plateSpec(2, params)));
-    const double T0 = platePeriodPlaneStrain(resolveParameters(findScene("plate").info.parameters, params, "p"));
+    const ParameterValues resolved = resolveParameters(findScene("plate").info.parameters, params, "p");
+    const double T0 = platePeriodPlaneStrain(resolved);
+    const PeriodBounds T = periodBounds(resolved, s.dx, s.dx);  // the default, ghost clamp
     Simulation<2> sim(s);
     PlateProbe<2> probe(sim.particles(), sim.setup().box, sim.setup().dx);
     std::vector<double> t{0}, y{0};
@@ -154,7 +246,15 @@ TEST(PlateSceneIntegration, ShortPlateRunOscillatesWithTheRightSignAndNoCrack) {
       ymin = std::min(ymin, y[i]);
     }
     ASSERT_GT(tcross, 0.0) << what;
-    crossing[correction] = tcross / (0.5 * T0);
+    crossing[correction] = tcross;
+    std::printf("short plate, %s: first zero crossing %.5f s, turning point %.5f s; bounds T/2 %.5f..%.5f, T/4 %.5f..%.5f\n",
+                what.c_str(), tcross, tmax, T.lo / 2, T.hi / 2, T.lo / 4, T.hi / 4);
+    if (correction == 4) {
+      EXPECT_GT(tcross, T.lo / 2) << what;
+      EXPECT_LT(tcross, T.hi / 2) << what;
+      EXPECT_GT(tmax, T.lo / 4 - T0 / 100) << what;
+      EXPECT_LT(tmax, T.hi / 4 + T0 / 100) << what;
+    }
     EXPECT_NEAR(tcross / tmax, 2.0, 0.3) << what;
     // Amplitude ~ v_tip / omega with omega = pi / (2 tmax) (within the mode-shape factor).
     const double vtip = 0.01 * s.eos.Cs, omega = M_PI / (2 * tmax);
@@ -162,11 +262,7 @@ TEST(PlateSceneIntegration, ShortPlateRunOscillatesWithTheRightSignAndNoCrack) {
     EXPECT_LT(ymin, -0.8 * ymax) << what;  // the swing to the other side, little damped
     EXPECT_LT(bond, 1.3) << what;
   }
-  // Never shorter than thin-plate theory (which neglects shear); the correction is stiffer.
-  // Measured crossing / (T0 / 2): 1.056 with the defaults (bilinear correction, alpha_s = 5, ghost
-  // clamp), 1.696 with the plain gradient (undamped, plain clamp).
-  EXPECT_GT(crossing[4], 1.0);
-  EXPECT_LT(crossing[4], crossing[0]);
+  EXPECT_LT(crossing[4], crossing[0]);  // the corrected gradient is stiffer
 }
 
 // clamp_ghosts = 1: the clamp layers within the Godunov cut-off (plus one spacing) of the free
@@ -206,16 +302,18 @@ TEST(PlateScene, GhostClampMirrorsTheLayersWithinReach) {
   }
 }
 
-// The coarse plane-strain plate (4 across H, V_f = 0.001, to t = 0.3, about one period) against
-// the thin-plate period 2 pi / omega of docs/equations.md §9: the plain clamp's smeared root makes it
-// long (measured +9.73 %), the ghost clamp (the default) removes most of that (measured +3.60 %); Timoshenko's
-// shear correction alone is about +0.6 %, so neither may come out short.
+// The coarse plane-strain plate (4 across H, V_f = 0.001, to t = 0.3, about one period): its period
+// lies within the bounds above, T(L - dx) ... T(L + dx) with the ghost clamp (the default) and
+// T(L - dx) ... T(L + r_c) with the clamp at rest, and the ghost clamp is the closer to theory.
 TEST(PlateSceneIntegration, GhostClampBringsTheCoarsePlatePeriodCloseToPlaneStrain) {
-  std::map<int, double> error;
+  std::map<int, double> period;
   for (int ghosts : {0, 1}) {
     const ParameterValues params{{"n_thickness", 4}, {"vf", 0.001}, {"clamp_ghosts", double(ghosts)}};
     const auto s = std::get<SimulationSetup<2>>(buildSetup(plateSpec(2, params)));
-    const double T0 = platePeriodPlaneStrain(resolveParameters(findScene("plate").info.parameters, params, "p"));
+    const ParameterValues resolved = resolveParameters(findScene("plate").info.parameters, params, "p");
+    const double T0 = platePeriodPlaneStrain(resolved);
+    const double reach = ghosts ? s.dx : s.kernel.kappa * std::sqrt(2.0) * s.kernel.h;
+    const PeriodBounds T = periodBounds(resolved, s.dx, reach);
     Simulation<2> sim(s);
     PlateProbe<2> probe(sim.particles(), sim.setup().box, sim.setup().dx);
     std::vector<double> t{0}, y{0};
@@ -226,12 +324,16 @@ TEST(PlateSceneIntegration, GhostClampBringsTheCoarsePlatePeriodCloseToPlaneStra
       y.push_back(probe.tipDisplacement(sim.particles()));
       bond = std::max(bond, probe.bondStretch(sim.particles()));
     }
-    error[ghosts] = periodFromZeroCrossings(t, y) / T0 - 1.0;
+    period[ghosts] = periodFromZeroCrossings(t, y);
+    std::printf("coarse plate, clamp_ghosts %d: period %.5f s, bounds %.5f..%.5f s (thin plate %.5f s)\n", ghosts,
+                period[ghosts], T.lo, T.hi, T0);
+    EXPECT_GT(period[ghosts], T.lo) << "clamp_ghosts " << ghosts;
+    EXPECT_LT(period[ghosts], T.hi) << "clamp_ghosts " << ghosts;
     EXPECT_LT(bond, 1.05) << "clamp_ghosts " << ghosts;
   }
-  EXPECT_GT(error[0], 0.08);
-  EXPECT_GT(error[1], 0.006);
-  EXPECT_LT(error[1], 0.05);
+  const ParameterValues p = resolveParameters(findScene("plate").info.parameters, {}, "p");
+  const double theory = timoshenkoPeriod(p, p.at("length"));
+  EXPECT_LT(std::abs(period[1] - theory), std::abs(period[0] - theory));
 }
 
 }  // namespace
