@@ -2,11 +2,14 @@
 // checkpoint ends bit-identical to the uninterrupted run (fluid and elastic solid).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstring>
+#include <filesystem>
+#include <stop_token>
 
 #include "gsph/engine.hpp"
 #include "gsph/io/snapshot.hpp"
-#include "test_util.hpp"
+#include "io_test_support.hpp"
 
 namespace gsph {
 namespace {
