@@ -14,13 +14,20 @@ option(GSPH_BUILD_SERVICE "Build the gRPC server and client" ON)
 option(GSPH_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(GSPH_BUILD_BENCH "Build the Google Benchmark programs" ON)
 option(GSPH_BUILD_FUZZ "Build the libFuzzer targets in fuzz/ (clang, ASan + UBSan)" OFF)
+option(GSPH_WERROR "Treat compiler warnings in gsph's own code as errors (scripts/test.sh turns it on)" OFF)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(OpenMP REQUIRED)
 find_package(HDF5 REQUIRED COMPONENTS C CXX)
 find_package(spdlog REQUIRED)
 
+# Warnings for every project target; Eigen, HDF5, gRPC and GoogleTest come in through imported
+# targets, whose include directories are SYSTEM (not warned about). gsph/eigen.hpp silences GCC's
+# false positives inside Eigen that are issued after inlining.
 add_compile_options(-Wall -Wextra)
+if(GSPH_WERROR)
+  add_compile_options(-Werror)
+endif()
 
 add_subdirectory(core)
 add_subdirectory(tools)

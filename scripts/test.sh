@@ -4,7 +4,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install_deps.sh
-bash scripts/build.sh
+bash scripts/build.sh -DGSPH_WERROR=ON  # a new warning fails the test run
 # Container test (label docker): one line "docker test: passed | skipped (reason) | FAILED (...)";
 # a skip (exit 77: no Docker daemon can run here) is reported, not counted as a pass.
 docker_rc=0

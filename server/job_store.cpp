@@ -55,12 +55,21 @@ class Stmt {
 // Binds the mutable columns in the order of kColumns below, starting at index first.
 int bindRow(Stmt& s, const JobRecord& j, int first) {
   int i = first;
+  // One bind per statement (chained bind(i++).bind(i++) is sequenced since C++17, but GCC warns).
   s.bind(i++, std::int64_t(static_cast<int>(j.state)));
-  s.bind(i++, j.created).bind(i++, j.started).bind(i++, j.finished);
-  s.bind(i++, j.step).bind(i++, j.t).bind(i++, j.tEnd);
-  s.bind(i++, std::int64_t(j.particles)).bind(i++, std::int64_t(j.dimension));
-  s.bind(i++, j.message).bind(i++, j.failureStep).bind(i++, j.failureTime);
-  s.bind(i++, std::int64_t(j.resumes)).bind(i++, j.maxWallTime);
+  s.bind(i++, j.created);
+  s.bind(i++, j.started);
+  s.bind(i++, j.finished);
+  s.bind(i++, j.step);
+  s.bind(i++, j.t);
+  s.bind(i++, j.tEnd);
+  s.bind(i++, std::int64_t(j.particles));
+  s.bind(i++, std::int64_t(j.dimension));
+  s.bind(i++, j.message);
+  s.bind(i++, j.failureStep);
+  s.bind(i++, j.failureTime);
+  s.bind(i++, std::int64_t(j.resumes));
+  s.bind(i++, j.maxWallTime);
   return i;
 }
 }  // namespace

@@ -116,7 +116,7 @@ std::map<std::string, std::string> parseFlags(int argc, char** argv, int first) 
     if (arg.rfind("--", 0) != 0) throw InvalidArgument("arguments", "expected --flag, got '" + arg + "'");
     const std::string a = arg.substr(2);
     if (a == "check" || a == "resume") {
-      f[a] = "1";
+      f[a] = std::string(1, '1');  // (= "1" draws a false -Wrestrict of GCC 12 at -O3)
       continue;
     }
     if (i + 1 >= argc) throw InvalidArgument(a, "missing value");

@@ -50,7 +50,7 @@ TEST(JobStore, DuplicateRequestIdIsRefusedAndJournalIsWal) {
   JobStore store(dir.path() / "jobs.db");
   JobRecord a;
   a.requestId = "same";
-  a.specJson = "{}";
+  a.specJson = std::string("{}");  // (= "{}" draws a false -Wmaybe-uninitialized of GCC 12 at -O3)
   store.insert(a);
   JobRecord b = a;
   EXPECT_THROW(store.insert(b), std::runtime_error);

@@ -121,7 +121,9 @@ std::vector<std::string> fetchAll(v1::Gsph::Stub& stub, const std::string& id, c
     std::string& f = files[c.file_name()];
     EXPECT_EQ(c.offset(), f.size());
     f += c.data();
-    if (c.last()) EXPECT_EQ(f.size(), c.file_size());
+    if (c.last()) {
+      EXPECT_EQ(f.size(), c.file_size());
+    }
   }
   EXPECT_TRUE(reader->Finish().ok());
   std::vector<std::string> names;
@@ -400,8 +402,12 @@ TEST(ServiceIntegration, ConcurrentWatchersSeeTheSameEvents) {
   for (std::size_t i = 0; i < a.size(); ++i) {
     EXPECT_EQ(a[i].seq(), b[i].seq());
     EXPECT_EQ(a[i].event_case(), b[i].event_case());
-    if (a[i].has_progress()) EXPECT_EQ(a[i].progress().SerializeAsString(), b[i].progress().SerializeAsString());
-    if (a[i].has_job()) EXPECT_EQ(a[i].job().state(), b[i].job().state());
+    if (a[i].has_progress()) {
+      EXPECT_EQ(a[i].progress().SerializeAsString(), b[i].progress().SerializeAsString());
+    }
+    if (a[i].has_job()) {
+      EXPECT_EQ(a[i].job().state(), b[i].job().state());
+    }
   }
   EXPECT_EQ(a.back().job().state(), v1::JOB_STATE_SUCCEEDED);
   ASSERT_FALSE(early.empty());

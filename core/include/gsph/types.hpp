@@ -1,6 +1,6 @@
 // Basic fixed-size types shared by every module; D is the number of space dimensions.
 #pragma once
-#include <Eigen/Core>
+#include "gsph/eigen.hpp"
 #include <array>
 #include <cstdint>
 

@@ -18,7 +18,10 @@ namespace {
 
 std::string latticeName(const std::array<int, 3>& v, int d) {
   std::string s = "[";
-  for (int a = 0; a < d; ++a) s += v[a] < 0 ? "-" + std::to_string(-v[a]) : std::to_string(v[a]);
+  for (int a = 0; a < d; ++a) {
+    if (v[a] < 0) s += '-';  // (not "-" + to_string: a false -Wrestrict of GCC 12 at -O3)
+    s += std::to_string(v[a] < 0 ? -v[a] : v[a]);
+  }
   return s + "]";
 }
 

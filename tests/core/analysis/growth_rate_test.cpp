@@ -31,7 +31,9 @@ TEST(GrowthRateIntegration, OneDimensionalCellsMatchThePrediction) {
     for (int sign : {1, -1}) {
       const GrowthMeasurement g = run(m.name, 1, sign, 32);
       expectPass(g);
-      if (g.predictedRate > kWeakGrowthRate) EXPECT_TRUE(g.growing);
+      if (g.predictedRate > kWeakGrowthRate) {
+        EXPECT_TRUE(g.growing);
+      }
     }
 }
 

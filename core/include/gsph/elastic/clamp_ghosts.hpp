@@ -14,8 +14,7 @@
 #include <span>
 #include <vector>
 
-#include <Eigen/LU>
-
+#include "gsph/eigen.hpp"
 #include "gsph/kernel/gaussian.hpp"
 #include "gsph/types.hpp"
 

@@ -5,6 +5,8 @@
 //   Omega^{ab} = (d_b v^a - d_a v^b) / 2 as docs/equations.md §5 writes it.
 //   Total stress sigma = -P I + S.
 #pragma once
+#include "gsph/eigen.hpp"  // first: Core under its pragmas
+
 #include <Eigen/Eigenvalues>
 
 #include "gsph/types.hpp"
