@@ -111,6 +111,7 @@ struct StateDump {
 };
 
 StateDump stateAfter(const RunSpec& spec, int threads, int steps) {
+  const int before = omp_get_max_threads();  // restored at the end, for the tests that follow
   omp_set_num_threads(threads);
   int team = 0;
 #pragma omp parallel
@@ -134,7 +135,7 @@ StateDump stateAfter(const RunSpec& spec, int threads, int steps) {
       if (p.evolvesDensity()) out.values.push_back(p.rhoEvolved[i]);
     }
   });
-  omp_set_num_threads(2);
+  omp_set_num_threads(before);
   return out;
 }
 
