@@ -17,7 +17,7 @@ using namespace gsph;
 
 struct Case {
   Method method;
-  Interpolation interp;
+  InterpolationChoice interp;
   InterfacePressure pstar;
 };
 
@@ -35,7 +35,7 @@ std::size_t particleBytes(const ParticleSet<D>& p) {
 
 template <int D>
 void BM_Forces(benchmark::State& state) {
-  const Case c{static_cast<Method>(state.range(0)), static_cast<Interpolation>(state.range(1)),
+  const Case c{static_cast<Method>(state.range(0)), static_cast<InterpolationChoice>(state.range(1)),
                static_cast<InterfacePressure>(state.range(2))};
   const int threads = static_cast<int>(state.range(3));
   const int n = D == 1 ? 1000 : (D == 2 ? 120 : 24);
@@ -91,10 +91,10 @@ BENCHMARK(BM_NeighborBuild<3>)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->M
 
 void schemes(benchmark::internal::Benchmark* b) {
   for (int t : {1, 2}) {
-    b->Args({int(Method::StandardSPH), int(Interpolation::Linear), int(InterfacePressure::Mean), t});
-    for (auto i : {Interpolation::Linear, Interpolation::Cubic, Interpolation::Quintic, Interpolation::Auto})
+    b->Args({int(Method::StandardSPH), int(InterpolationChoice::Linear), int(InterfacePressure::Mean), t});
+    for (auto i : {InterpolationChoice::Linear, InterpolationChoice::Cubic, InterpolationChoice::Quintic, InterpolationChoice::Auto})
       b->Args({int(Method::GodunovSPH), int(i), int(InterfacePressure::Mean), t});
-    b->Args({int(Method::GodunovSPH), int(Interpolation::Cubic), int(InterfacePressure::Riemann), t});
+    b->Args({int(Method::GodunovSPH), int(InterpolationChoice::Cubic), int(InterfacePressure::Riemann), t});
   }
   b->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime()->UseRealTime();
 }

@@ -11,7 +11,7 @@ namespace {
 
 using namespace gsph;
 
-DispersionSpec spec(int d, Interpolation i) {
+DispersionSpec spec(int d, InterpolationChoice i) {
   DispersionSpec s;
   s.dimension = d;
   s.method = Method::GodunovSPH;
@@ -23,7 +23,7 @@ DispersionSpec spec(int d, Interpolation i) {
 
 void BM_Omega2Numeric(benchmark::State& st) {
   const int d = static_cast<int>(st.range(0));
-  const Interpolation i = static_cast<Interpolation>(st.range(1));
+  const InterpolationChoice i = static_cast<InterpolationChoice>(st.range(1));
   const DispersionRelation rel(spec(d, i));
   const Branch b = dispersionBranches(d, false).front();
   for (auto _ : st) benchmark::DoNotOptimize(rel.omega2(b, std::numbers::pi));
@@ -33,7 +33,7 @@ BENCHMARK(BM_Omega2Numeric)->ArgsProduct({{1, 2, 3}, {0, 1, 2}})->Unit(benchmark
 
 void BM_Omega2ClosedForm(benchmark::State& st) {
   const int d = static_cast<int>(st.range(0));
-  const DispersionRelation rel(spec(d, Interpolation::Linear));
+  const DispersionRelation rel(spec(d, InterpolationChoice::Linear));
   const Branch b = dispersionBranches(d, false).front();
   for (auto _ : st) benchmark::DoNotOptimize(rel.omega2ClosedForm(b, std::numbers::pi));
 }

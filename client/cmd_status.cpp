@@ -26,6 +26,11 @@ Command addStatus(CLI::App& app, Context& ctx) {
             Connection conn(ctx.conn);
             const v1::Job j = conn.get(*job);
             printJob(ctx, j);
+            if (!ctx.json && j.has_interpolation_rule()) {
+              const v1::InterpolationRule& r = j.interpolation_rule();
+              *ctx.out << "  interpolation: " << r.positive() << " for P* > 0, " << r.non_positive() << " for P* <= 0"
+                       << (r.safeguard() ? ", safeguard on" : "") << "\n";
+            }
             if (!ctx.json)
               for (const auto& f : j.result_files()) *ctx.out << "  " << f << "\n";
             return kOk;

@@ -59,7 +59,7 @@ inline bool submitPath(const v1::JobSpec& proto) {
     // (h/dx, kappa) under ASan; 3-D specs run the same path with "linear" instead (the analysis
     // itself only sees D, h/dx and kappa, range-checked before it runs).
     const int dim = spec.dimension != 0 ? spec.dimension : findScene(spec.scene).info.dimensions.front();
-    if (dim == 3 && spec.interpolation == Interpolation::Auto) spec.interpolation = Interpolation::Linear;
+    if (dim == 3 && spec.interpolation == InterpolationChoice::Auto) spec.interpolation = InterpolationChoice::Linear;
     const std::size_t n = particleCount(spec);
     if (n > kMaxParticles) return false;  // RESOURCE_EXHAUSTED in the server
     const double wall = proto.limits().max_wall_time_s();

@@ -115,8 +115,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const std::uint8_t flags = r.u8();
   spec.allowUnstable = (flags & 1) != 0;
   // auto runs the stability analysis for each new h/dx (slow); the seeds mostly use linear.
-  constexpr gsph::Interpolation kInterp[] = {gsph::Interpolation::Auto, gsph::Interpolation::Linear,
-                                             gsph::Interpolation::Cubic, gsph::Interpolation::Quintic};
+  constexpr gsph::InterpolationChoice kInterp[] = {gsph::InterpolationChoice::Auto, gsph::InterpolationChoice::Linear,
+                                             gsph::InterpolationChoice::Cubic, gsph::InterpolationChoice::Quintic};
   constexpr gsph::Method kMethod[] = {gsph::Method::GodunovSPH, gsph::Method::StandardSPH,
                                       gsph::Method::ArtificialStressSPH, gsph::Method::GodunovSPH};
   spec.interpolation = kInterp[(flags >> 1) & 3];

@@ -85,6 +85,12 @@ void toProto(const JobRecord& j, v1::Job* out) {
   out->set_failure_step(j.failureStep);
   out->set_failure_time(j.failureTime);
   out->set_resumes(static_cast<std::uint32_t>(j.resumes));
+  if (j.interpolation) {
+    v1::InterpolationRule* r = out->mutable_interpolation_rule();
+    r->set_positive(std::string(toString(j.interpolation->positive)));
+    r->set_non_positive(std::string(toString(j.interpolation->nonPositive)));
+    r->set_safeguard(j.interpolation->safeguard);
+  }
 }
 
 void toProto(const ProgressInfo& p, v1::Progress* out) {

@@ -1,6 +1,7 @@
 // A job as the server keeps it (gRPC-free): identity, spec, state, timings, failure.
 #pragma once
 #include <cstdint>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <string_view>
@@ -26,6 +27,9 @@ struct JobRecord {
   double t = 0, tEnd = 0;
   std::uint64_t particles = 0;
   int dimension = 0;
+  // The interpolation rule of the run's setup (auto resolved); known once the setup is built in this
+  // process (at submission or start), not stored.
+  std::optional<InterpolationRule> interpolation;
   std::string message;
   std::int64_t failureStep = 0;
   double failureTime = 0;

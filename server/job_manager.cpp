@@ -235,6 +235,7 @@ JobRecord JobManager::submit(const RunSpec& given, const std::string& specJson, 
   r.tEnd = spec.tEnd;
   r.particles = built;
   r.dimension = dimensionOf(setup);
+  r.interpolation = std::visit([](const auto& st) { return st.scheme.interpolation; }, setup);
   e->setup = std::move(setup);
   const double limit = cfg_.maxWallTime;
   r.maxWallTime = maxWallTime > 0 && limit > 0 ? std::min(maxWallTime, limit) : std::max(maxWallTime, limit);
@@ -415,7 +416,13 @@ void JobManager::runOne(const std::shared_ptr<Entry>& e) {
 
   RunResult r;
   try {
-    r = runSpec(spec, resultDir(id), /*resume=*/true, e->stop.get_token(), hooks, std::exchange(e->setup, std::nullopt));
+    std::optional<AnySetup> setup = std::exchange(e->setup, std::nullopt);
+    if (!setup) {  // a job resumed after a restart, or run again: its setup is built here
+      setup = buildSetup(spec);
+      std::lock_guard lock(mu_);
+      e->rec.interpolation = std::visit([](const auto& st) { return st.scheme.interpolation; }, *setup);
+    }
+    r = runSpec(spec, resultDir(id), /*resume=*/true, e->stop.get_token(), hooks, std::move(setup));
   } catch (const std::exception& ex) {
     std::lock_guard lock(mu_);
     setState(*e, JobState::Failed, std::string(e->rec.resumes > 0 ? "cannot resume: " : "cannot start: ") + ex.what());

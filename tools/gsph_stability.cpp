@@ -39,7 +39,7 @@ T lookup(const Table& table, const std::string& name, const char* field) {
   for (const auto& e : table) {
     if (e.name == name) {
       if constexpr (std::is_same_v<T, Method>) return e.method;
-      else if constexpr (std::is_same_v<T, Interpolation>) return e.interpolation;
+      else if constexpr (std::is_same_v<T, InterpolationChoice>) return e.interpolation;
       else return e.value;
     }
     allowed += (allowed.empty() ? "" : ", ") + std::string(e.name);
@@ -168,11 +168,11 @@ int main(int argc, char** argv) {
       }
     } else if (*om) {
       ds.method = lookup<Method>(methodTable(), method, "method");
-      ds.interpolation = lookup<Interpolation>(interpolationTable(), interp, "interpolation");
+      ds.interpolation = lookup<InterpolationChoice>(interpolationTable(), interp, "interpolation");
       ds.interfacePressure = lookup<InterfacePressure>(interfacePressureTable(), pstar, "pstar");
       if (ruleName == "paper") ds.autoRule = paperSignRule(ds.dimension);
       else if (ruleName == "table") {
-        if (ds.interpolation == Interpolation::Auto) ds.autoRule = stableSignRule(ds.dimension, ds.eta, ds.kappa).rule;
+        if (ds.interpolation == InterpolationChoice::Auto) ds.autoRule = stableSignRule(ds.dimension, ds.eta, ds.kappa).rule;
       } else throw InvalidArgument("rule", "must be table or paper");
       if (!std::isnan(rho0eos)) {
         // p0 = 1 - rho0_eos / rho_bar needs rho_bar, which depends only on the kernel.

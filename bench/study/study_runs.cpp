@@ -33,12 +33,12 @@ double wallSeconds() {
 
 std::vector<Variant> makeVariants() {
   std::vector<Variant> v;
-  v.push_back({"standard", Method::StandardSPH, Interpolation::Linear, InterfacePressure::Mean});
-  v.push_back({"artificial_stress", Method::ArtificialStressSPH, Interpolation::Linear, InterfacePressure::Mean});
-  const std::pair<const char*, Interpolation> interps[] = {{"linear", Interpolation::Linear},
-                                                           {"cubic", Interpolation::Cubic},
-                                                           {"quintic", Interpolation::Quintic},
-                                                           {"auto", Interpolation::Auto}};
+  v.push_back({"standard", Method::StandardSPH, InterpolationChoice::Linear, InterfacePressure::Mean});
+  v.push_back({"artificial_stress", Method::ArtificialStressSPH, InterpolationChoice::Linear, InterfacePressure::Mean});
+  const std::pair<const char*, InterpolationChoice> interps[] = {{"linear", InterpolationChoice::Linear},
+                                                           {"cubic", InterpolationChoice::Cubic},
+                                                           {"quintic", InterpolationChoice::Quintic},
+                                                           {"auto", InterpolationChoice::Auto}};
   for (const auto& [name, interp] : interps)
     for (const auto& [pname, p] : {std::pair{"mean", InterfacePressure::Mean}, std::pair{"riemann", InterfacePressure::Riemann}})
       v.push_back({std::string("godunov_") + name + "_" + pname, Method::GodunovSPH, interp, p});

@@ -15,7 +15,7 @@ namespace gsph::study {
 struct Variant {
   std::string label;  // e.g. "godunov_quintic_riemann"
   Method method = Method::GodunovSPH;
-  Interpolation interpolation = Interpolation::Auto;
+  InterpolationChoice interpolation = InterpolationChoice::Auto;
   InterfacePressure interfacePressure = InterfacePressure::Riemann;
 };
 

@@ -80,10 +80,9 @@ TEST(PairForces, GodunovAndStandardPairTermsAreAntisymmetric) {
       const Vec<3> r(0.9 * U(rng), 0.9 * U(rng), 0.9 * U(rng));
       SchemeOptions o;
       o.method = sc.method;
-      o.interpolation = sc.interpolation;
+      o.interpolation = interpolationRule(sc.interpolation, paperSignRule(3));
       o.interfacePressure = sc.pstar;
       o.artificialViscosity = sc.viscosity;
-      o.autoRule = paperSignRule(3);
       o.initialSpacing = 1.0;
       Vec<3> fab, fba;
       if (sc.method == Method::GodunovSPH) {
@@ -138,7 +137,7 @@ TEST(EngineSoundWave, PositivePressureWavePropagatesAtCsAndKeepsItsShape) {
   spec.scene = "sound_wave";
   spec.sceneParameters = {{"n", 100}, {"p0", 0.5}, {"amplitude", 1e-3}};
   spec.method = Method::GodunovSPH;
-  spec.interpolation = Interpolation::Linear;
+  spec.interpolation = InterpolationChoice::Linear;
   spec.interfacePressure = InterfacePressure::Riemann;
   spec.kappa = 4.0;
   Engine e = Engine::fromSpec(spec);

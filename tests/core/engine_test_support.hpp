@@ -12,18 +12,18 @@ namespace gsph::testing {
 struct SchemeCase {
   std::string label;
   Method method;
-  Interpolation interpolation;
+  InterpolationChoice interpolation;
   InterfacePressure pstar;
   bool viscosity;
 };
 
 inline std::vector<SchemeCase> allSchemes() {
   std::vector<SchemeCase> c = {
-      {"standard", Method::StandardSPH, Interpolation::Linear, InterfacePressure::Mean, false},
-      {"standard+av", Method::StandardSPH, Interpolation::Linear, InterfacePressure::Mean, true},
-      {"standard_as", Method::ArtificialStressSPH, Interpolation::Linear, InterfacePressure::Mean, false},
+      {"standard", Method::StandardSPH, InterpolationChoice::Linear, InterfacePressure::Mean, false},
+      {"standard+av", Method::StandardSPH, InterpolationChoice::Linear, InterfacePressure::Mean, true},
+      {"standard_as", Method::ArtificialStressSPH, InterpolationChoice::Linear, InterfacePressure::Mean, false},
   };
-  for (auto interp : {Interpolation::Linear, Interpolation::Cubic, Interpolation::Quintic, Interpolation::Auto})
+  for (auto interp : {InterpolationChoice::Linear, InterpolationChoice::Cubic, InterpolationChoice::Quintic, InterpolationChoice::Auto})
     for (auto p : {InterfacePressure::Mean, InterfacePressure::Riemann})
       c.push_back({"godunov/" + std::string(toString(interp)) + "/" + std::string(toString(p)), Method::GodunovSPH,
                    interp, p, false});
@@ -45,7 +45,7 @@ inline RunSpec latticeSpec(int dimension, const SchemeCase& s, double p0, double
 }
 
 // A Godunov SPH run of the 1-D sound_wave scene, and the scene's parameters as it resolves them.
-inline RunSpec soundWaveSpec(ParameterValues sceneParameters, Interpolation interpolation, InterfacePressure pstar,
+inline RunSpec soundWaveSpec(ParameterValues sceneParameters, InterpolationChoice interpolation, InterfacePressure pstar,
                              double kappa) {
   RunSpec spec;
   spec.scene = "sound_wave";

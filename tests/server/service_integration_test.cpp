@@ -170,6 +170,12 @@ TEST(ServiceIntegration, SubmitWatchFetchMatchesOfflineRun) {
   const v1::Job done = getJob(*s.stub, job.id());
   EXPECT_EQ(done.state(), v1::JOB_STATE_SUCCEEDED);
   EXPECT_EQ(done.step(), lastStep);  // the last progress event is the last step
+  // The status reports the interpolation rule of the job's setup (auto resolved).
+  const InterpolationRule rule = std::visit([](const auto& st) { return st.scheme.interpolation; }, buildSetup(toRunSpec(spec)));
+  ASSERT_TRUE(done.has_interpolation_rule());
+  EXPECT_EQ(done.interpolation_rule().positive(), std::string(toString(rule.positive)));
+  EXPECT_EQ(done.interpolation_rule().non_positive(), std::string(toString(rule.nonPositive)));
+  EXPECT_EQ(done.interpolation_rule().safeguard(), rule.safeguard);
 
   const auto files = fetchAll(*s.stub, job.id(), tmp.path() / "fetched");
   const RunResult ref = offlineRun(spec, tmp.path() / "offline");
@@ -256,6 +262,7 @@ TEST(ServiceIntegration, RestartResumesFromCheckpointBitIdentically) {
 
   const v1::Job b = waitDone(*s.stub, idB);
   EXPECT_EQ(b.state(), v1::JOB_STATE_SUCCEEDED) << b.message();
+  EXPECT_TRUE(b.has_interpolation_rule());  // built again by the restarted server
   EXPECT_EQ(b.resumes(), 1u);
   EXPECT_EQ(waitDone(*s.stub, idC).state(), v1::JOB_STATE_SUCCEEDED);
   EXPECT_FALSE(fs::exists(data / "jobs" / idB / kCheckpointName));

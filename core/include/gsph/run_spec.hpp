@@ -13,7 +13,7 @@ struct RunSpec {
   int dimension = 0;  // 0: the scene's default
   ParameterValues sceneParameters;
   Method method = Method::GodunovSPH;
-  Interpolation interpolation = Interpolation::Auto;
+  InterpolationChoice interpolation = InterpolationChoice::Auto;
   InterfacePressure interfacePressure = InterfacePressure::Riemann;
   bool artificialViscosity = false;
   // Kernel truncation in h; 0: the scene's default (SceneInfo::defaultKappa).

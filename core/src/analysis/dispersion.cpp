@@ -254,9 +254,8 @@ std::vector<double> kGrid(const Branch& b, int M) {
 SchemeOptions dispersionScheme(const DispersionSpec& s) {
   SchemeOptions o;
   o.method = s.method;
-  o.interpolation = s.interpolation;
+  o.interpolation = interpolationRule(s.interpolation, s.autoRule);
   o.interfacePressure = s.interfacePressure;
-  o.autoRule = s.autoRule;
   o.artificialViscosity = false;  // velocity terms do not enter omega^2 of a static displacement
   o.artificialStressEpsilon = s.artificialStressEpsilon;
   o.initialSpacing = 1.0;
@@ -270,9 +269,6 @@ DispersionRelation::DispersionRelation(const DispersionSpec& spec) : spec_(spec)
   checkRange("kappa", spec.kappa, DispersionLimits::kappaMin, DispersionLimits::kappaMax);
   checkRange("p0", spec.p0, DispersionLimits::p0Min, DispersionLimits::p0Max);
   checkRange("amplitude", spec.amplitude, DispersionLimits::amplitudeMin, DispersionLimits::amplitudeMax);
-  if (spec.interpolation == Interpolation::Auto &&
-      (spec.autoRule.positive == Interpolation::Auto || spec.autoRule.nonPositive == Interpolation::Auto))
-    throw InvalidArgument("auto_rule", "the sign rule must name concrete interpolations");
   switch (spec.dimension) {
     case 1: rhoBar_ = engineLatticeRho<1>(*this); break;
     case 2: rhoBar_ = engineLatticeRho<2>(*this); break;

@@ -81,7 +81,6 @@ double rmsDisplacement(const ParticleSet<D>& p, const std::vector<Vec<D>>& site,
 template <int D>
 void runLattice(SimulationSetup<D> setup, const GrowthRunSpec& g, const StabilityMethod& m, GrowthMeasurement& out,
                 std::vector<std::vector<double>>& modes) {
-  if (m.rule == StabilityMethod::Rule::Paper) setup.scheme.autoRule = paperSignRule(D);
   // Sites (i + 1/2) Delta x of the scene (Delta x = 1).
   std::vector<Vec<D>> site(setup.particles.size());
   for (std::size_t i = 0; i < site.size(); ++i)

@@ -36,7 +36,7 @@ std::string jsonString(const std::string& s) {
 // Interpolation the pairs of a uniform lattice use at the sign of P0 (all pairs share it).
 std::string interpolationAt(const DispersionSpec& s) {
   if (s.method != Method::GodunovSPH) return "-";
-  if (s.interpolation != Interpolation::Auto) return std::string(toString(s.interpolation));
+  if (s.interpolation != InterpolationChoice::Auto) return std::string(toString(s.interpolation));
   return std::string(toString(s.p0 > 0 ? s.autoRule.positive : s.autoRule.nonPositive));
 }
 
@@ -71,13 +71,13 @@ void summarise(StabilityCell& c) {
 const std::vector<StabilityMethod>& stabilityMethods() {
   using R = StabilityMethod::Rule;
   static const std::vector<StabilityMethod> m = {
-      {"standard", Method::StandardSPH, Interpolation::Linear, R::None},
-      {"standard_as", Method::ArtificialStressSPH, Interpolation::Linear, R::None},
-      {"godunov_linear", Method::GodunovSPH, Interpolation::Linear, R::None},
-      {"godunov_cubic", Method::GodunovSPH, Interpolation::Cubic, R::None},
-      {"godunov_quintic", Method::GodunovSPH, Interpolation::Quintic, R::None},
-      {"godunov_auto", Method::GodunovSPH, Interpolation::Auto, R::FromTable},
-      {"godunov_paper", Method::GodunovSPH, Interpolation::Auto, R::Paper},
+      {"standard", Method::StandardSPH, InterpolationChoice::Linear, R::None},
+      {"standard_as", Method::ArtificialStressSPH, InterpolationChoice::Linear, R::None},
+      {"godunov_linear", Method::GodunovSPH, InterpolationChoice::Linear, R::None},
+      {"godunov_cubic", Method::GodunovSPH, InterpolationChoice::Cubic, R::None},
+      {"godunov_quintic", Method::GodunovSPH, InterpolationChoice::Quintic, R::None},
+      {"godunov_auto", Method::GodunovSPH, InterpolationChoice::Auto, R::FromTable},
+      {"godunov_paper", Method::GodunovSPH, InterpolationChoice::Auto, R::Paper},
   };
   return m;
 }
@@ -259,7 +259,7 @@ struct Probe {
 
 // Scans the branches from the zone boundary inwards; stops as soon as the growth rate exceeds
 // kRuleTolerableRate.
-Probe probe(int d, Interpolation interp, int sign, double eta, double kappa) {
+Probe probe(int d, InterpolationChoice interp, int sign, double eta, double kappa) {
   DispersionSpec s;
   s.dimension = d;
   s.method = Method::GodunovSPH;
@@ -306,7 +306,9 @@ AutoRuleResult computeRule(int d, double eta, double kappa) {
     std::string tried;
     int chosen = -1;
     std::vector<Probe> probes;
-    const Interpolation order[] = {Interpolation::Linear, Interpolation::Cubic, Interpolation::Quintic};
+    const InterpolationChoice order[] = {InterpolationChoice::Linear, InterpolationChoice::Cubic,
+                                         InterpolationChoice::Quintic};
+    const Interpolation pure[] = {Interpolation::Linear, Interpolation::Cubic, Interpolation::Quintic};
     for (int q = 0; q < 3; ++q) {
       probes.push_back(probe(d, order[q], sign, eta, kappa));
       const Probe& p = probes.back();
@@ -321,7 +323,7 @@ AutoRuleResult computeRule(int d, double eta, double kappa) {
       tried += b;
     }
     const bool ok = chosen >= 0;
-    const Interpolation pick = ok ? order[chosen] : (sign > 0 ? paper.positive : paper.nonPositive);
+    const Interpolation pick = ok ? pure[chosen] : (sign > 0 ? paper.positive : paper.nonPositive);
     const double rate = ok ? std::sqrt(std::max(0.0, -probes[chosen].omega2)) : 0.0;
     if (sign > 0) {
       r.rule.positive = pick;

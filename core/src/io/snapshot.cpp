@@ -232,6 +232,10 @@ void writeRunAttributes(hid_t file, const Simulation<D>& sim, const RunSpec& spe
   }
   writeStringAttr(run, "method", std::string(toString(spec.method)));
   writeStringAttr(run, "interpolation", std::string(toString(spec.interpolation)));
+  const InterpolationRule& rule = sim.setup().scheme.interpolation;  // what the pairs use (auto resolved)
+  writeStringAttr(run, "interpolation_positive", std::string(toString(rule.positive)));
+  writeStringAttr(run, "interpolation_non_positive", std::string(toString(rule.nonPositive)));
+  writeAttr<std::int64_t>(run, "interpolation_safeguard", rule.safeguard ? 1 : 0);
   writeStringAttr(run, "interface_pressure", std::string(toString(spec.interfacePressure)));
   writeAttr<std::int64_t>(run, "artificial_viscosity", spec.artificialViscosity ? 1 : 0);
   writeAttr<std::int64_t>(run, "allow_unstable", spec.allowUnstable ? 1 : 0);

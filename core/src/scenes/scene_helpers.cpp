@@ -39,12 +39,10 @@ template <int D>
 SchemeOptions schemeFromSpec(const RunSpec& spec, double dx) {
   SchemeOptions o;
   o.method = spec.method;
-  o.interpolation = spec.interpolation;
   o.interfacePressure = spec.interfacePressure;
   o.artificialViscosity = spec.artificialViscosity;
-  // Placeholder: buildSetup (setup/setup.cpp) replaces the rule of Interpolation::Auto by the one
-  // found from the stability table, which needs h/dx and is known once the scene has set its kernel.
-  o.autoRule = paperSignRule(D);
+  // The interpolation rule is the setup's (setup/setup.cpp): auto needs h/dx, known once the
+  // scene has set its kernel.
   o.initialSpacing = dx;
   return o;
 }

@@ -53,8 +53,7 @@ double ForceEvaluator<D>::skin() const {
 namespace {
 bool uses(const SchemeOptions& o, Interpolation which) {
   if (o.method != Method::GodunovSPH) return false;
-  if (o.interpolation == which) return true;
-  return o.interpolation == Interpolation::Auto && (o.autoRule.positive == which || o.autoRule.nonPositive == which);
+  return o.interpolation.positive == which || o.interpolation.nonPositive == which;
 }
 }  // namespace
 

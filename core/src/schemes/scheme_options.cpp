@@ -16,10 +16,10 @@ const std::vector<NamedMethod>& methodTable() {
 
 const std::vector<NamedInterpolation>& interpolationTable() {
   static const std::vector<NamedInterpolation> table = {
-      {"linear", Interpolation::Linear, "1/rho linear along the pair axis (seed eq. 4-6)"},
-      {"cubic", Interpolation::Cubic, "cubic Hermite spline of 1/rho through V and V'"},
-      {"quintic", Interpolation::Quintic, "quintic Hermite spline through V, V', V''"},
-      {"auto", Interpolation::Auto, "per pair from the sign of P* and the dimension (stability table)"},
+      {"linear", InterpolationChoice::Linear, "1/rho linear along the pair axis (seed eq. 4-6)"},
+      {"cubic", InterpolationChoice::Cubic, "cubic Hermite spline of 1/rho through V and V'"},
+      {"quintic", InterpolationChoice::Quintic, "quintic Hermite spline through V, V', V''"},
+      {"auto", InterpolationChoice::Auto, "per pair from the sign of P* and the dimension (stability table)"},
   };
   return table;
 }
@@ -47,7 +47,7 @@ auto parseName(const Table& table, std::string_view name, std::string_view field
 Method parseMethod(std::string_view name, std::string_view field) {
   return parseName(methodTable(), name, field, [](const auto& e) { return e.method; });
 }
-Interpolation parseInterpolation(std::string_view name, std::string_view field) {
+InterpolationChoice parseInterpolation(std::string_view name, std::string_view field) {
   return parseName(interpolationTable(), name, field, [](const auto& e) { return e.interpolation; });
 }
 InterfacePressure parseInterfacePressure(std::string_view name, std::string_view field) {
@@ -59,10 +59,28 @@ std::string_view toString(Method m) {
     if (e.method == m) return e.name;
   return "?";
 }
-std::string_view toString(Interpolation i) {
+std::string_view toString(InterpolationChoice i) {
   for (const auto& e : interpolationTable())
     if (e.interpolation == i) return e.name;
   return "?";
+}
+std::string_view toString(Interpolation i) {
+  switch (i) {
+    case Interpolation::Linear: return "linear";
+    case Interpolation::Cubic: return "cubic";
+    case Interpolation::Quintic: return "quintic";
+  }
+  return "?";
+}
+
+InterpolationRule interpolationRule(InterpolationChoice choice, const SignRule& autoRule) {
+  switch (choice) {
+    case InterpolationChoice::Linear: return {Interpolation::Linear, Interpolation::Linear, false};
+    case InterpolationChoice::Cubic: return {Interpolation::Cubic, Interpolation::Cubic, false};
+    case InterpolationChoice::Quintic: return {Interpolation::Quintic, Interpolation::Quintic, false};
+    case InterpolationChoice::Auto: break;
+  }
+  return {autoRule.positive, autoRule.nonPositive, true};
 }
 std::string_view toString(InterfacePressure p) {
   for (const auto& e : interfacePressureTable())

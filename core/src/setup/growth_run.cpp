@@ -22,6 +22,14 @@ RunSpec growthLatticeSpec(const GrowthRunSpec& g) {
   return spec;
 }
 
-AnySetup growthLattice(const GrowthRunSpec& g) { return buildSetup(growthLatticeSpec(g)); }
+AnySetup growthLattice(const GrowthRunSpec& g) {
+  AnySetup setup = buildSetup(growthLatticeSpec(g));
+  // The godunov_paper row: auto with the seed's sign rule instead of the table's.
+  if (checkGrowthRunSpec(g).rule == StabilityMethod::Rule::Paper)
+    std::visit([]<int D>(SimulationSetup<D>& s) {
+      s.scheme.interpolation = interpolationRule(InterpolationChoice::Auto, paperSignRule(D));
+    }, setup);
+  return setup;
+}
 
 }  // namespace gsph

@@ -43,17 +43,19 @@ void checkBox(const SimulationSetup<D>& s) {
   if (!(s.eos.Cs > 0)) throw InvalidArgument("cs", "sound speed must be > 0");
 }
 
-// Interpolation::Auto: the sign rule comes from the stability table for the run's dimension,
-// h/dx and kappa (analysis/stability_table.hpp, docs/equations.md §3 and §6), computed once per
-// process for each such triple. A run for which some pressure sign has no acceptable
-// interpolation is refused, unless allow_unstable (then that sign keeps the paper's choice).
+// The interpolation rule of the run (docs/equations.md §3): a fixed choice as it is; auto the sign
+// rule from the stability table for the run's dimension, h/dx and kappa (analysis/stability_table.hpp,
+// §6), computed once per process for each such triple. A run for which some pressure sign has no
+// acceptable interpolation is refused, unless allow_unstable (then that sign keeps the paper's choice).
 template <int D>
-void resolveAutoRule(SimulationSetup<D>& s, const RunSpec& spec) {
-  if (s.scheme.method != Method::GodunovSPH || s.scheme.interpolation != Interpolation::Auto) return;
+InterpolationRule resolveInterpolationRule(const SimulationSetup<D>& s, const RunSpec& spec) {
+  SignRule rule = paperSignRule(D);
+  if (s.scheme.method != Method::GodunovSPH || spec.interpolation != InterpolationChoice::Auto)
+    return interpolationRule(spec.interpolation, rule);
   const double eta = std::round(s.kernel.h / s.dx * 1e9) / 1e9, kappa = s.kernel.kappa;
   if (eta < DispersionLimits::etaMin || eta > DispersionLimits::etaMax || kappa < DispersionLimits::kappaMin ||
       kappa > DispersionLimits::kappaMax) {
-    if (spec.allowUnstable) return;
+    if (spec.allowUnstable) return interpolationRule(InterpolationChoice::Auto, rule);
     throw InvalidArgument("interpolation", "auto takes its sign rule from the stability table, which covers h/dx in [" +
                                                std::to_string(DispersionLimits::etaMin) + ", " +
                                                std::to_string(DispersionLimits::etaMax) + "]; got h/dx = " +
@@ -62,8 +64,9 @@ void resolveAutoRule(SimulationSetup<D>& s, const RunSpec& spec) {
   const AutoRuleResult r = stableSignRule(D, eta, kappa);
   if (!(r.positiveStable && r.nonPositiveStable) && !spec.allowUnstable)
     throw InvalidArgument("interpolation", r.explanation + "; change h/dx (eta) or kappa, or set allow_unstable to run anyway");
-  if (r.positiveStable) s.scheme.autoRule.positive = r.rule.positive;
-  if (r.nonPositiveStable) s.scheme.autoRule.nonPositive = r.rule.nonPositive;
+  if (r.positiveStable) rule.positive = r.rule.positive;
+  if (r.nonPositiveStable) rule.nonPositive = r.rule.nonPositive;
+  return interpolationRule(InterpolationChoice::Auto, rule);
 }
 
 ParameterValues sceneParameters(const SceneEntry& scene, const RunSpec& spec) {
@@ -92,7 +95,7 @@ AnySetup buildSetup(const RunSpec& given) {
   checkNumerics(spec);
   AnySetup setup = scene.build(spec, sceneParameters(scene, spec), d);
   std::visit([](const auto& s) { checkBox(s); }, setup);
-  std::visit([&](auto& s) { resolveAutoRule(s, spec); }, setup);
+  std::visit([&](auto& s) { s.scheme.interpolation = resolveInterpolationRule(s, spec); }, setup);
   return setup;
 }
 

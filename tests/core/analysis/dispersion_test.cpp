@@ -12,7 +12,7 @@
 namespace gsph {
 namespace {
 
-DispersionSpec spec(int d, Method m, Interpolation i, double p0, double eta = 1.0, double kappa = 4.0) {
+DispersionSpec spec(int d, Method m, InterpolationChoice i, double p0, double eta = 1.0, double kappa = 4.0) {
   DispersionSpec s;
   s.dimension = d;
   s.method = m;
@@ -43,15 +43,15 @@ void expectClosedFormAgreement(const DispersionSpec& s) {
 TEST(Dispersion, ClosedFormAgreesWithEngineLinearisation) {
   for (int d = 1; d <= 3; ++d)
     for (Method m : {Method::StandardSPH, Method::GodunovSPH})
-      for (double p0 : {0.5, -0.5}) expectClosedFormAgreement(spec(d, m, Interpolation::Linear, p0));
+      for (double p0 : {0.5, -0.5}) expectClosedFormAgreement(spec(d, m, InterpolationChoice::Linear, p0));
 }
 
 TEST(Dispersion, ClosedFormAgreesOffTheDefaultKernel) {
   // h/dx = 1.3 and kappa = 3.5 put no lattice shell on either cut-off.
   for (Method m : {Method::StandardSPH, Method::GodunovSPH})
-    for (double p0 : {0.3, -0.7}) expectClosedFormAgreement(spec(2, m, Interpolation::Linear, p0, 1.3, 3.5));
+    for (double p0 : {0.3, -0.7}) expectClosedFormAgreement(spec(2, m, InterpolationChoice::Linear, p0, 1.3, 3.5));
   // auto whose rule is linear at the sign of P0 takes the linear closed form as well.
-  DispersionSpec s = spec(1, Method::GodunovSPH, Interpolation::Auto, 0.5);
+  DispersionSpec s = spec(1, Method::GodunovSPH, InterpolationChoice::Auto, 0.5);
   s.autoRule = {Interpolation::Linear, Interpolation::Quintic};
   expectClosedFormAgreement(s);
   s.p0 = -0.5;
@@ -61,10 +61,10 @@ TEST(Dispersion, ClosedFormAgreesOffTheDefaultKernel) {
 // omega^2 / k^2 -> Cs^2 as k -> 0 for every scheme and sign (P = Cs^2 (rho - rho0) has sound
 // speed Cs whatever P0); the O(k^2) dispersion is removed by extrapolating from k and k/2.
 TEST(Dispersion, AcousticLimitIsTheSoundSpeed) {
-  const std::pair<Method, Interpolation> schemes[] = {{Method::StandardSPH, Interpolation::Linear},
-                                                      {Method::GodunovSPH, Interpolation::Linear},
-                                                      {Method::GodunovSPH, Interpolation::Cubic},
-                                                      {Method::GodunovSPH, Interpolation::Quintic}};
+  const std::pair<Method, InterpolationChoice> schemes[] = {{Method::StandardSPH, InterpolationChoice::Linear},
+                                                      {Method::GodunovSPH, InterpolationChoice::Linear},
+                                                      {Method::GodunovSPH, InterpolationChoice::Cubic},
+                                                      {Method::GodunovSPH, InterpolationChoice::Quintic}};
   for (int d = 1; d <= 2; ++d)
     for (const auto& [m, i] : schemes)
       for (double p0 : {0.5, -0.5}) {
@@ -80,7 +80,7 @@ TEST(Dispersion, AcousticLimitIsTheSoundSpeed) {
 
 // docs/equations.md §6: omega^2 = A(k) + P0 B(k) at fixed rho_bar, and A(pi/dx) = 0.
 TEST(Dispersion, LinearInP0WithNoPressureFreeTermAtTheZoneBoundary) {
-  for (Interpolation i : {Interpolation::Linear, Interpolation::Cubic, Interpolation::Quintic}) {
+  for (InterpolationChoice i : {InterpolationChoice::Linear, InterpolationChoice::Cubic, InterpolationChoice::Quintic}) {
     for (int d : {1, 2}) {
       const Branch b = dispersionBranches(d, false).front();
       auto w = [&](double p0, double k) { return DispersionRelation(spec(d, Method::GodunovSPH, i, p0)).omega2(b, k); };
@@ -95,7 +95,7 @@ TEST(Dispersion, LinearInP0WithNoPressureFreeTermAtTheZoneBoundary) {
 
 TEST(Dispersion, BackgroundDensityIsTheLatticeSum) {
   for (int d = 1; d <= 3; ++d) {
-    const DispersionRelation rel(spec(d, Method::StandardSPH, Interpolation::Linear, 0.5, 1.2, 3.0));
+    const DispersionRelation rel(spec(d, Method::StandardSPH, InterpolationChoice::Linear, 0.5, 1.2, 3.0));
     EXPECT_NEAR(rel.rhoBar(), latticeDensity(d, 1.0, 1.0, 1.2, rel.effectiveKappa()), 1e-12);
     EXPECT_NEAR(rel.rho0Eos(), rel.rhoBar() * 0.5, 1e-12);
   }
@@ -103,7 +103,7 @@ TEST(Dispersion, BackgroundDensityIsTheLatticeSum) {
 
 // Along [10] the dynamical matrix is diagonal with the longitudinal and transverse omega^2.
 TEST(Dispersion, DynamicalMatrixHoldsTheBranchesOnTheAxis) {
-  const DispersionRelation rel(spec(2, Method::GodunovSPH, Interpolation::Cubic, -0.5));
+  const DispersionRelation rel(spec(2, Method::GodunovSPH, InterpolationChoice::Cubic, -0.5));
   const double k = 0.5 * std::numbers::pi;
   const std::vector<double> M = rel.dynamicalMatrix({k, 0, 0});
   EXPECT_NEAR(M[0], rel.omega2(findBranch(2, "L[10]"), k), 1e-9);
@@ -123,12 +123,12 @@ void expectInvalid(const std::string& field, F&& f) {
 }
 
 TEST(Dispersion, RejectsBadInputNamingTheField) {
-  expectInvalid("eta", [] { DispersionRelation r(spec(1, Method::GodunovSPH, Interpolation::Linear, 0.5, 0.1)); });
-  expectInvalid("kappa", [] { DispersionRelation r(spec(1, Method::GodunovSPH, Interpolation::Linear, 0.5, 1.0, 20)); });
-  expectInvalid("p0", [] { DispersionRelation r(spec(1, Method::GodunovSPH, Interpolation::Linear, -2.0)); });
-  expectInvalid("dimension", [] { DispersionRelation r(spec(4, Method::GodunovSPH, Interpolation::Linear, 0.5)); });
+  expectInvalid("eta", [] { DispersionRelation r(spec(1, Method::GodunovSPH, InterpolationChoice::Linear, 0.5, 0.1)); });
+  expectInvalid("kappa", [] { DispersionRelation r(spec(1, Method::GodunovSPH, InterpolationChoice::Linear, 0.5, 1.0, 20)); });
+  expectInvalid("p0", [] { DispersionRelation r(spec(1, Method::GodunovSPH, InterpolationChoice::Linear, -2.0)); });
+  expectInvalid("dimension", [] { DispersionRelation r(spec(4, Method::GodunovSPH, InterpolationChoice::Linear, 0.5)); });
   expectInvalid("branch", [] { findBranch(2, "L[111]"); });
-  const DispersionRelation rel(spec(1, Method::GodunovSPH, Interpolation::Linear, 0.5));
+  const DispersionRelation rel(spec(1, Method::GodunovSPH, InterpolationChoice::Linear, 0.5));
   const Branch b = dispersionBranches(1, false).front();
   expectInvalid("k", [&] { rel.omega2(b, 3.2); });   // beyond the zone boundary
   expectInvalid("k", [&] { rel.omega2(b, 0.0); });

@@ -72,19 +72,19 @@ TEST(AutoRule, JobStartTakesTheRuleFromTheTable) {
   RunSpec spec;
   spec.scene = "sound_wave";
   spec.method = Method::GodunovSPH;
-  spec.interpolation = Interpolation::Auto;
+  spec.interpolation = InterpolationChoice::Auto;
   spec.kappa = 4.0;
   const AnySetup s = buildSetup(spec);
   const auto& setup = std::get<SimulationSetup<1>>(s);
   const AutoRuleResult r = stableSignRule(1, 1.0, 4.0);
-  EXPECT_EQ(setup.scheme.autoRule.positive, r.rule.positive);
-  EXPECT_EQ(setup.scheme.autoRule.nonPositive, r.rule.nonPositive);
+  EXPECT_EQ(setup.scheme.interpolation.positive, r.rule.positive);
+  EXPECT_EQ(setup.scheme.interpolation.nonPositive, r.rule.nonPositive);
 }
 
 TEST(AutoRule, RefusesARunWithNoStableInterpolation) {
   RunSpec spec;
   spec.scene = "sound_wave";
-  spec.interpolation = Interpolation::Auto;
+  spec.interpolation = InterpolationChoice::Auto;
   spec.kappa = 4.0;
   spec.sceneParameters = {{"eta", 0.7}};  // h well below dx: nothing is stable at P < 0 in 1-D
   ASSERT_FALSE(stableSignRule(1, 0.7, 4.0).nonPositiveStable);
@@ -99,7 +99,7 @@ TEST(AutoRule, RefusesARunWithNoStableInterpolation) {
   spec.allowUnstable = true;
   EXPECT_NO_THROW(buildSetup(spec));
   spec.allowUnstable = false;
-  spec.interpolation = Interpolation::Quintic;  // an explicit choice is the user's
+  spec.interpolation = InterpolationChoice::Quintic;  // an explicit choice is the user's
   EXPECT_NO_THROW(buildSetup(spec));
 }
 

@@ -31,7 +31,7 @@ constexpr double kKappa = 5.0;
 double simulatedPhaseSpeed(double p0, double eta) {
   const RunSpec spec =
       testing::soundWaveSpec({{"n", kParticles}, {"p0", p0}, {"eta", eta}, {"amplitude", 1e-4}, {"noise", 0}},
-                             Interpolation::Quintic, InterfacePressure::Mean, kKappa);
+                             InterpolationChoice::Quintic, InterfacePressure::Mean, kKappa);
   const ParameterValues params = testing::soundWaveParameters(spec);
   SimulationSetup<1> setup = std::get<SimulationSetup<1>>(buildSetup(spec));
   const double rhoBar = latticeDensity(1, setup.dx, setup.particles.m[0], setup.kernel.h, setup.kernel.kappa);
@@ -60,7 +60,7 @@ double predictedPhaseSpeed(double p0, double eta) {
   DispersionSpec s;
   s.dimension = 1;
   s.method = Method::GodunovSPH;
-  s.interpolation = Interpolation::Quintic;
+  s.interpolation = InterpolationChoice::Quintic;
   s.interfacePressure = InterfacePressure::Mean;
   s.p0 = p0;
   s.eta = eta;

@@ -50,7 +50,7 @@ struct ClampedBlock {
 };
 
 ClampedBlock clampedBlock(const ElasticMaterial& mat) {
-  ClampedBlock b{testing::elasticBlock<2>(10, mat, Interpolation::Auto), {}};
+  ClampedBlock b{testing::elasticBlock<2>(10, mat, InterpolationChoice::Auto), {}};
   auto& p = b.s.particles;
   p.fixed.assign(p.size(), 0);
   for (std::size_t i = 0; i < p.size(); ++i) {

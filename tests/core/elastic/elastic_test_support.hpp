@@ -7,7 +7,7 @@ namespace gsph::testing {
 // Open square/cubic block of n^D particles, spacing dx = 1, centred on the origin, density rho0,
 // zero stress, continuity density; Godunov SPH with the given interpolation and mean P*.
 template <int D>
-SimulationSetup<D> elasticBlock(int n, const ElasticMaterial& mat, Interpolation interp = Interpolation::Auto,
+SimulationSetup<D> elasticBlock(int n, const ElasticMaterial& mat, InterpolationChoice interp = InterpolationChoice::Auto,
                                 Method method = Method::GodunovSPH, double kappa = 3.0) {
   SimulationSetup<D> s;
   const double dx = 1.0;
@@ -16,9 +16,8 @@ SimulationSetup<D> elasticBlock(int n, const ElasticMaterial& mat, Interpolation
   s.material = mat;
   s.signalSpeed = mat.longitudinalSpeed();
   s.scheme.method = method;
-  s.scheme.interpolation = interp;
+  s.scheme.interpolation = interpolationRule(interp, paperSignRule(D));
   s.scheme.interfacePressure = InterfacePressure::Mean;
-  s.scheme.autoRule = paperSignRule(D);
   s.scheme.initialSpacing = dx;
   s.dx = dx;
   std::size_t total = 1;

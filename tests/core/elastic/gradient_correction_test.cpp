@@ -34,7 +34,7 @@ void fieldsAreExact(int n) {
   std::mt19937_64 rng(7);
   for (auto method : {Method::GodunovSPH, Method::StandardSPH})
     for (bool quadratic : {false, true}) {
-      auto s = testing::elasticBlock<D>(n, mat, Interpolation::Auto, method);
+      auto s = testing::elasticBlock<D>(n, mat, InterpolationChoice::Auto, method);
       const Mat<D> A = randomMatrix<D>(rng, 1e-3);
       std::array<Mat<D>, D> Hq;  // v^a = A x + x^T Hq[a] x / 2, Hq[a] symmetric
       for (auto& Hm : Hq) {
@@ -116,9 +116,9 @@ void forceIsAdjoint(int n) {
   std::mt19937_64 rng(11);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   for (auto method : {Method::GodunovSPH, Method::StandardSPH})
-    for (auto interp : {Interpolation::Linear, Interpolation::Cubic, Interpolation::Auto})
+    for (auto interp : {InterpolationChoice::Linear, InterpolationChoice::Cubic, InterpolationChoice::Auto})
       for (int correction : {0, 1, 2, 3, 4}) {
-        if (method == Method::StandardSPH && interp != Interpolation::Linear) continue;
+        if (method == Method::StandardSPH && interp != InterpolationChoice::Linear) continue;
         auto s = testing::elasticBlock<D>(n, mat, interp, method);
         ParticleSet<D> p = s.particles;
         for (std::size_t i = 0; i < p.size(); ++i) {
@@ -154,7 +154,7 @@ void forceIsAdjoint(int n) {
 TEST(GradientCorrection, CoincidentParticlesGiveFiniteRatesAndForces) {
   const ElasticMaterial mat{1.0, 1.0, 0.3};
   for (int correction : {0, 1, 2, 3, 4}) {
-    auto s = testing::elasticBlock<2>(6, mat, Interpolation::Auto);
+    auto s = testing::elasticBlock<2>(6, mat, InterpolationChoice::Auto);
     s.scheme.interfacePressure = InterfacePressure::Riemann;
     ParticleSet<2> p = s.particles;
     p.x[7] = p.x[8];
@@ -218,9 +218,8 @@ SimulationSetup<2> strip(int n, double wavelength, bool flexural, int correction
   s.material = mat;
   s.signalSpeed = mat.longitudinalSpeed();
   s.scheme.method = Method::GodunovSPH;
-  s.scheme.interpolation = Interpolation::Auto;
+  s.scheme.interpolation = interpolationRule(InterpolationChoice::Auto, paperSignRule(2));
   s.scheme.interfacePressure = InterfacePressure::Riemann;
-  s.scheme.autoRule = paperSignRule(2);
   s.scheme.initialSpacing = dx;
   s.velocityGradientCorrection = static_cast<GradientCorrection>(correction);
   s.dx = dx;
@@ -318,7 +317,7 @@ TEST(GradientCorrectionIntegration, MeanInterfacePressureStripStaysBounded) {
   for (int correction : {1, 2, 4}) {
     SimulationSetup<2> s = strip(4, 0.4, true, correction);
     s.scheme.interfacePressure = InterfacePressure::Mean;
-    s.scheme.interpolation = Interpolation::Linear;
+    s.scheme.interpolation = interpolationRule(InterpolationChoice::Linear, {});
     Simulation<2> sim(std::move(s));
     double vmax = 0;
     while (sim.time() < 0.06) {

@@ -112,14 +112,13 @@ TEST(ElasticPairForces, SolidPairTermsAreAntisymmetric) {
   const GaussianKernel<3> W(1.0, 3.0), W2(std::sqrt(2.0), 3.0);
   int checked = 0;
   for (auto method : {Method::GodunovSPH, Method::StandardSPH, Method::ArtificialStressSPH})
-    for (auto interp : {Interpolation::Linear, Interpolation::Cubic, Interpolation::Quintic, Interpolation::Auto})
+    for (auto interp : {InterpolationChoice::Linear, InterpolationChoice::Cubic, InterpolationChoice::Quintic, InterpolationChoice::Auto})
       for (auto pstar : {InterfacePressure::Mean, InterfacePressure::Riemann})
         for (int trial = 0; trial < 20; ++trial) {
           SchemeOptions o;
           o.method = method;
-          o.interpolation = interp;
+          o.interpolation = interpolationRule(interp, paperSignRule(3));
           o.interfacePressure = pstar;
-          o.autoRule = paperSignRule(3);
           o.artificialViscosity = trial % 2 == 0;
           o.artificialStressEpsilon = 0.3;
           o.initialSpacing = 1.0;
@@ -150,12 +149,11 @@ TEST(ElasticPairForces, ZeroDeviatoricStressReducesToTheFluidForms) {
   std::mt19937_64 rng(11);
   const LinearEos eos{1.0, 1.0};
   const GaussianKernel<2> W(1.0, 3.0), W2(std::sqrt(2.0), 3.0);
-  for (auto interp : {Interpolation::Linear, Interpolation::Cubic, Interpolation::Quintic, Interpolation::Auto})
+  for (auto interp : {InterpolationChoice::Linear, InterpolationChoice::Cubic, InterpolationChoice::Quintic, InterpolationChoice::Auto})
     for (int trial = 0; trial < 10; ++trial) {
       SchemeOptions o;
-      o.interpolation = interp;
+      o.interpolation = interpolationRule(interp, paperSignRule(2));
       o.interfacePressure = trial % 2 ? InterfacePressure::Riemann : InterfacePressure::Mean;
-      o.autoRule = paperSignRule(2);
       const auto a = randomState<2>(rng, 0.5), b = randomState<2>(rng, 0.5);
       const Vec<2> r(0.7 + 0.1 * trial, -0.4);
       const Vec<2> fluid = godunovPairAcceleration<2>(a, b, r, W2, 1.0, o, eos);
@@ -175,7 +173,7 @@ TEST(ElasticPairForces, ZeroDeviatoricStressReducesToTheFluidForms) {
 TEST(ElasticJaumann, RotatingPreStressedBlockKeepsItsStressInTheRotatingFrame) {
   const ElasticMaterial mat{1.0, 1.0, 0.3};
   for (auto method : {Method::GodunovSPH, Method::StandardSPH}) {
-    auto s = testing::elasticBlock<2>(15, mat, Interpolation::Auto, method);
+    auto s = testing::elasticBlock<2>(15, mat, InterpolationChoice::Auto, method);
     Mat<2> S0;
     S0 << 0.01, 0.004, 0.004, -0.01;
     for (auto& S : s.particles.S) S = S0;
@@ -227,7 +225,7 @@ TEST(ElasticStretch, UniaxialStrainGivesTheElasticStressAtTheCentre) {
   const ElasticMaterial mat{1.0, 1.0, 0.3};
   const double K = mat.bulkModulus(), mu = mat.shearModulus();
   for (auto method : {Method::GodunovSPH, Method::StandardSPH}) {
-    auto s = testing::elasticBlock<2>(31, mat, Interpolation::Auto, method);
+    auto s = testing::elasticBlock<2>(31, mat, InterpolationChoice::Auto, method);
     const double edot = 0.004;
     for (std::size_t i = 0; i < s.particles.size(); ++i) s.particles.v[i] = Vec<2>(edot * s.particles.x[i].x(), 0.0);
     s.cfl = 0.2;

@@ -15,7 +15,7 @@ namespace {
 
 // L2 error of rho/rho_mean - 1 against the linear solution, in units of the amplitude.
 double waveError(double kappa, double tEnd) {
-  const RunSpec spec = testing::soundWaveSpec({{"n", 100}, {"p0", -0.5}, {"amplitude", 1e-3}}, Interpolation::Auto,
+  const RunSpec spec = testing::soundWaveSpec({{"n", 100}, {"p0", -0.5}, {"amplitude", 1e-3}}, InterpolationChoice::Auto,
                                               InterfacePressure::Riemann, kappa);
   const ParameterValues params = testing::soundWaveParameters(spec);
   Simulation<1> sim(std::get<SimulationSetup<1>>(buildSetup(spec)));

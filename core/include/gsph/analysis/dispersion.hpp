@@ -15,7 +15,7 @@ namespace gsph {
 struct DispersionSpec {
   int dimension = 1;
   Method method = Method::GodunovSPH;
-  Interpolation interpolation = Interpolation::Linear;
+  InterpolationChoice interpolation = InterpolationChoice::Linear;
   InterfacePressure interfacePressure = InterfacePressure::Mean;  // the analysis convention (§4)
   SignRule autoRule{};     // used when interpolation == Auto
   double eta = 1.0;        // h / Delta x

@@ -13,7 +13,7 @@ namespace gsph {
 struct StabilityMethod {
   std::string name;  // standard, standard_as, godunov_linear, godunov_cubic, godunov_quintic, godunov_auto, godunov_paper
   Method method;
-  Interpolation interpolation;
+  InterpolationChoice interpolation;
   enum class Rule { None, FromTable, Paper } rule = Rule::None;
 };
 const std::vector<StabilityMethod>& stabilityMethods();

@@ -7,7 +7,9 @@
 
 namespace gsph {
 
-enum class Interpolation { Linear, Cubic, Quintic, Auto };
+// The interpolant of V along the pair axis. The spec-level choice with `auto`, and the rule a run
+// resolves it to, are InterpolationChoice and InterpolationRule (schemes/scheme_options.hpp).
+enum class Interpolation { Linear, Cubic, Quintic };
 
 // V and its first two derivatives along e_ij at one particle (docs/equations.md §2).
 struct AxisState {
@@ -93,13 +95,14 @@ inline double V2Quintic(const AxisState& i, const AxisState& j, double ds, doubl
          0.25 * h2 * (2 * D * F + E * E) + F * F;
 }
 
-// V^2_ij for a concrete interpolation (Auto must be resolved by the caller).
+// V^2_ij for an interpolation.
 inline double V2ij(Interpolation interp, const AxisState& i, const AxisState& j, double ds, double h) {
   switch (interp) {
     case Interpolation::Cubic: return V2Cubic(i, j, ds, h);
     case Interpolation::Quintic: return V2Quintic(i, j, ds, h);
-    default: return V2Linear(i.V, j.V, ds, h);
+    case Interpolation::Linear: break;
   }
+  return V2Linear(i.V, j.V, ds, h);
 }
 
 // Interface position s* = <s V^2> / V^2 (docs/equations.md §3), for second-order states and S*.

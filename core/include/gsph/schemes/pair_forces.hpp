@@ -42,10 +42,9 @@ double interfacePressure(InterfacePressure kind, const PairParticle<D>& i, const
   return eos.pressure(i.rho) + eos.Cs * eos.Cs * i.rho * expm1Small(y - i.logRho);
 }
 
-// Interpolation for a pair: fixed, or from the sign of the pair pressure for Auto (§3).
+// Interpolation for a pair from the sign of the pair pressure (§3; one for both signs unless auto).
 inline Interpolation resolveInterpolation(const SchemeOptions& o, double pairPressure) {
-  if (o.interpolation != Interpolation::Auto) return o.interpolation;
-  return pairPressure > 0.0 ? o.autoRule.positive : o.autoRule.nonPositive;
+  return pairPressure > 0.0 ? o.interpolation.positive : o.interpolation.nonPositive;
 }
 
 struct GodunovPairDetail {
@@ -70,7 +69,7 @@ double godunovPairV2(const PairParticle<D>& i, const PairParticle<D>& j, const V
       sj.d2V = e.dot(j.hessV * e);
     }
     V2 = V2ij(interp, si, sj, ds, h);
-    if (o.interpolation == Interpolation::Auto && o.autoSafeguard) {
+    if (o.interpolation.safeguard) {
       const double rhoBar = 0.5 * (i.rho + j.rho);
       if (V2 * (rhoBar * rhoBar) > 10.0) {  // safeguard of §3: V2 > 10 / rho_bar^2
         V2 = V2Linear(Vi, Vj, ds, h);

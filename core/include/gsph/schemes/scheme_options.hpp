@@ -16,11 +16,28 @@ enum class Method {
 
 enum class InterfacePressure { Mean, Riemann };
 
+// The interpolation a spec asks for: one for every pair, or `auto`, the sign rule found from the
+// stability table for the run's dimension, h/dx and kappa (resolved by setup/setup.cpp).
+enum class InterpolationChoice { Auto, Linear, Cubic, Quintic };
+
 // Interpolation used for pairs with positive / non-positive pair pressure (the sign-aware rule).
 struct SignRule {
   Interpolation positive = Interpolation::Linear;
   Interpolation nonPositive = Interpolation::Cubic;
 };
+
+// The rule a run's Godunov pairs follow (docs/equations.md §3), resolved once per run from the
+// spec's choice: the interpolation for P* > 0 and for P* <= 0, and whether the safeguard (linear
+// where V2 > 10 / rho_bar^2) applies. A fixed choice is the same interpolation for both signs
+// without the safeguard; auto is a sign rule with it. Recorded in snapshots and the job status.
+struct InterpolationRule {
+  Interpolation positive = Interpolation::Linear;
+  Interpolation nonPositive = Interpolation::Cubic;
+  bool safeguard = true;
+  bool operator==(const InterpolationRule&) const = default;
+};
+// The rule of a choice; autoRule is the sign rule auto stands for.
+InterpolationRule interpolationRule(InterpolationChoice choice, const SignRule& autoRule);
 
 // The rule the seed's author uses (docs/equations.md §3): 1-D cubic/quintic, 2-D and 3-D linear/cubic.
 inline SignRule paperSignRule(int dimension) {
@@ -30,10 +47,8 @@ inline SignRule paperSignRule(int dimension) {
 
 struct SchemeOptions {
   Method method = Method::GodunovSPH;
-  Interpolation interpolation = Interpolation::Auto;
+  InterpolationRule interpolation{};  // Godunov SPH only; set by the setup (setup/setup.hpp)
   InterfacePressure interfacePressure = InterfacePressure::Riemann;
-  SignRule autoRule{};            // used when interpolation == Auto
-  bool autoSafeguard = true;      // Auto falls back to linear when V2 > 10 / rho_bar^2 (§3)
   bool artificialViscosity = false;  // Monaghan viscosity for the standard schemes
   double viscosityAlpha = 1.0, viscosityBeta = 2.0;
   double artificialStressEpsilon = 0.2;  // fluid form, docs/equations.md §7
@@ -58,7 +73,7 @@ struct NamedMethod {
 const std::vector<NamedMethod>& methodTable();
 struct NamedInterpolation {
   std::string_view name;
-  Interpolation interpolation;
+  InterpolationChoice interpolation;
   std::string_view doc;
 };
 const std::vector<NamedInterpolation>& interpolationTable();
@@ -71,11 +86,12 @@ const std::vector<NamedInterfacePressure>& interfacePressureTable();
 
 // Name -> value; throw InvalidArgument naming `field` and listing the allowed names.
 Method parseMethod(std::string_view name, std::string_view field = "method");
-Interpolation parseInterpolation(std::string_view name, std::string_view field = "interpolation");
+InterpolationChoice parseInterpolation(std::string_view name, std::string_view field = "interpolation");
 InterfacePressure parseInterfacePressure(std::string_view name, std::string_view field = "interface_pressure");
 
 std::string_view toString(Method m);
 std::string_view toString(Interpolation i);
+std::string_view toString(InterpolationChoice i);
 std::string_view toString(InterfacePressure p);
 
 }  // namespace gsph
