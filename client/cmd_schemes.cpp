@@ -19,7 +19,20 @@ Command addSchemes(CLI::App& app, Context& ctx) {
               *ctx.out << title << ":\n";
               for (const auto& o : list) *ctx.out << "  " << std::left << std::setw(14) << o.name() << o.doc() << "\n";
             };
-            section("methods (scheme.method)", r.methods());
+            *ctx.out << "methods (scheme.method):\n";
+            for (const auto& s : r.schemes()) {
+              *ctx.out << "  " << std::left << std::setw(14) << s.name() << s.doc() << "\n";
+              auto list = [&](const char* what, const auto& items) {
+                if (items.empty()) return;
+                *ctx.out << "  " << std::setw(14) << "" << what << ":";
+                for (const auto& i : items) *ctx.out << " " << i;
+                *ctx.out << "\n";
+              };
+              *ctx.out << "  " << std::setw(14) << "" << "cut-off: " << s.cutoff() << "\n";
+              list("also accepted as", s.aliases());
+              list("options", s.options());
+              list("stability rows", s.stability_rows());
+            }
             section("interpolations (scheme.interpolation)", r.interpolations());
             section("interface pressures (scheme.interface_pressure)", r.interface_pressures());
             *ctx.out << "numerics:\n";

@@ -9,6 +9,7 @@
 #include "gsph/analysis/stability_table.hpp"
 #include "gsph/errors.hpp"
 #include "gsph/scenes/scene.hpp"
+#include "gsph/schemes/scheme_registry.hpp"
 
 namespace gsph::server {
 
@@ -161,17 +162,31 @@ void analyzeStability(const v1::AnalyzeStabilityRequest& req, v1::AnalyzeStabili
   const std::string& m = req.scheme().method();
   const std::string& interp = req.scheme().interpolation();
   if (!m.empty()) {
-    const std::string row = m == "godunov" ? "godunov_" + (interp.empty() ? std::string("auto") : interp) : m;
-    std::string allowed;
-    for (const auto& sm : stabilityMethods()) allowed += (allowed.empty() ? "" : ", ") + sm.name;
+    // A row name, or a scheme (name or alias; schemes/scheme_registry.hpp): a scheme that takes an
+    // interpolation selects its row <name>_<interpolation>.
     const auto& rows = stabilityMethods();
-    if (std::none_of(rows.begin(), rows.end(), [&](const auto& sm) { return sm.name == row; }))
-      throw InvalidArgument("scheme.method", "no stability row '" + row + "'; rows: " + allowed +
-                                                 " (method godunov + interpolation selects godunov_<interpolation>)");
+    std::string row = m;
+    if (std::none_of(rows.begin(), rows.end(), [&](const auto& sm) { return sm.name == m; })) {
+      const SchemeInfo* s = nullptr;
+      for (const SchemeInfo& e : schemeRegistry()) {
+        if (e.name == m) s = &e;
+        for (std::string_view a : e.aliases)
+          if (a == m) s = &e;
+      }
+      std::string allowed;
+      for (const auto& sm : rows) allowed += (allowed.empty() ? "" : ", ") + sm.name;
+      if (!s)
+        throw InvalidArgument("scheme.method", "no stability row '" + m + "'; rows: " + allowed +
+                                                   " (method godunov + interpolation selects godunov_<interpolation>)");
+      row = std::string(s->name);
+      if (s->interpolated) row += "_" + (interp.empty() ? std::string("auto") : interp);
+      if (std::none_of(rows.begin(), rows.end(), [&](const auto& sm) { return sm.name == row; }))
+        throw InvalidArgument("scheme.method", "no stability row '" + row + "'; rows: " + allowed);
+    }
     o.methods = {row};
   } else if (!interp.empty()) {
     (void)parseInterpolation(interp, "scheme.interpolation");
-    o.methods = {"godunov_" + interp};
+    o.methods = {std::string(schemeInfo(Method::GodunovSPH).name) + "_" + interp};
   }
   const StabilityTable t = computeStabilityTable(o);
   for (const StabilityCell& c : t.cells) {
@@ -212,7 +227,17 @@ void listScenes(v1::ListScenesResponse* out) {
 }
 
 void listSchemes(v1::ListSchemesResponse* out) {
-  addOptions(methodTable(), out->mutable_methods());
+  addOptions(schemeRegistry(), out->mutable_methods());
+  for (const SchemeInfo& s : schemeRegistry()) {
+    v1::SchemeDescription* d = out->add_schemes();
+    d->set_name(std::string(s.name));
+    d->set_doc(std::string(s.doc));
+    for (std::string_view a : s.aliases) d->add_aliases(std::string(a));
+    d->set_cutoff(std::string(toString(s.cutoff)));
+    for (std::string_view o : s.options) d->add_options(std::string(o));
+    for (const StabilityMethod& r : stabilityMethods())
+      if (r.method == s.method) d->add_stability_rows(r.name);
+  }
   addOptions(interpolationTable(), out->mutable_interpolations());
   addOptions(interfacePressureTable(), out->mutable_interface_pressures());
   const RunSpec defaults;

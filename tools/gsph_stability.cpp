@@ -38,8 +38,7 @@ T lookup(const Table& table, const std::string& name, const char* field) {
   std::string allowed;
   for (const auto& e : table) {
     if (e.name == name) {
-      if constexpr (std::is_same_v<T, Method>) return e.method;
-      else if constexpr (std::is_same_v<T, InterpolationChoice>) return e.interpolation;
+      if constexpr (std::is_same_v<T, InterpolationChoice>) return e.interpolation;
       else return e.value;
     }
     allowed += (allowed.empty() ? "" : ", ") + std::string(e.name);
@@ -167,7 +166,7 @@ int main(int argc, char** argv) {
         writeFile(std::filesystem::path(outDir) / (base + ".csv"), stabilityTableCsv(t));
       }
     } else if (*om) {
-      ds.method = lookup<Method>(methodTable(), method, "method");
+      ds.method = parseMethod(method, "method");
       ds.interpolation = lookup<InterpolationChoice>(interpolationTable(), interp, "interpolation");
       ds.interfacePressure = lookup<InterfacePressure>(interfacePressureTable(), pstar, "pstar");
       if (ruleName == "paper") ds.autoRule = paperSignRule(ds.dimension);

@@ -16,6 +16,7 @@
 #include "gsph/engine.hpp"
 #include "gsph/errors.hpp"
 #include "gsph/scenes/scenes.hpp"
+#include "gsph/schemes/scheme_registry.hpp"
 
 namespace gsph::study {
 
@@ -31,17 +32,21 @@ double wallSeconds() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 
+// The variants of the scheme registry (schemes/scheme_registry.hpp): <study label> for the schemes
+// without interpolation, <study label>_<interpolation>_<interface pressure> for the others.
 std::vector<Variant> makeVariants() {
   std::vector<Variant> v;
-  v.push_back({"standard", Method::StandardSPH, InterpolationChoice::Linear, InterfacePressure::Mean});
-  v.push_back({"artificial_stress", Method::ArtificialStressSPH, InterpolationChoice::Linear, InterfacePressure::Mean});
-  const std::pair<const char*, InterpolationChoice> interps[] = {{"linear", InterpolationChoice::Linear},
-                                                           {"cubic", InterpolationChoice::Cubic},
-                                                           {"quintic", InterpolationChoice::Quintic},
-                                                           {"auto", InterpolationChoice::Auto}};
-  for (const auto& [name, interp] : interps)
-    for (const auto& [pname, p] : {std::pair{"mean", InterfacePressure::Mean}, std::pair{"riemann", InterfacePressure::Riemann}})
-      v.push_back({std::string("godunov_") + name + "_" + pname, Method::GodunovSPH, interp, p});
+  for (const SchemeInfo& s : schemeRegistry()) {
+    if (!s.interpolated) {
+      v.push_back({std::string(s.studyLabel), s.method, InterpolationChoice::Linear, InterfacePressure::Mean});
+      continue;
+    }
+    for (InterpolationChoice c : {InterpolationChoice::Linear, InterpolationChoice::Cubic, InterpolationChoice::Quintic,
+                                  InterpolationChoice::Auto})
+      for (InterfacePressure p : {InterfacePressure::Mean, InterfacePressure::Riemann})
+        v.push_back({std::string(s.studyLabel) + "_" + std::string(toString(c)) + "_" + std::string(toString(p)),
+                     s.method, c, p});
+  }
   return v;
 }
 

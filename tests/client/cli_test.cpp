@@ -6,6 +6,7 @@
 
 #include "cli.hpp"
 #include "gsph/scenes/scene.hpp"
+#include "gsph/schemes/scheme_registry.hpp"
 #include "server_app.hpp"
 #include "test_util.hpp"
 
@@ -95,7 +96,7 @@ TEST_F(ClientIntegration, SubmitWatchStatusFetchList) {
   for (const auto& s : sceneTable()) EXPECT_NE(sc.out.find(std::string(s.info.name) + ":"), std::string::npos);
   const Cli sh = run({"schemes", "--json"});
   EXPECT_EQ(sh.code, kOk);
-  for (const auto& m : methodTable()) EXPECT_NE(sh.out.find("\"" + std::string(m.name) + "\""), std::string::npos);
+  for (const auto& m : schemeRegistry()) EXPECT_NE(sh.out.find("\"" + std::string(m.name) + "\""), std::string::npos);
   const Cli he = run({"health"});
   EXPECT_EQ(he.code, kOk);
   EXPECT_EQ(firstLine(he.out), "SERVING");

@@ -11,6 +11,7 @@
 #include "convert.hpp"
 #include "gsph/analysis/stability_table.hpp"
 #include "gsph/scenes/scene.hpp"
+#include "gsph/schemes/scheme_registry.hpp"
 #include "grpc/health/v1/health.grpc.pb.h"
 #include "gsph/v1/gsph.grpc.pb.h"
 #include "server_app.hpp"
@@ -491,7 +492,10 @@ TEST(ServiceIntegration, ListingsPagingIdempotencyAndFieldFrames) {
   EXPECT_EQ(static_cast<std::size_t>(scenes.scenes(0).parameters_size()), sceneTable()[0].info.parameters.size());
   v1::ListSchemesResponse schemes;
   ASSERT_TRUE(s.stub->ListSchemes(&c2, {}, &schemes).ok());
-  EXPECT_EQ(static_cast<std::size_t>(schemes.methods_size()), methodTable().size());
+  EXPECT_EQ(static_cast<std::size_t>(schemes.methods_size()), schemeRegistry().size());
+  ASSERT_EQ(static_cast<std::size_t>(schemes.schemes_size()), schemeRegistry().size());
+  EXPECT_EQ(schemes.schemes(2).cutoff(), "kappa sqrt(2) h");
+  EXPECT_EQ(schemes.schemes(1).aliases(0), "artificial_stress");
   EXPECT_EQ(static_cast<std::size_t>(schemes.interpolations_size()), interpolationTable().size());
 }
 

@@ -11,6 +11,7 @@
 #include "gsph/parameters.hpp"
 #include "gsph/schemes/force_evaluator.hpp"
 #include "gsph/schemes/pair_forces.hpp"
+#include "gsph/schemes/scheme_registry.hpp"
 
 namespace gsph {
 
@@ -277,8 +278,7 @@ DispersionRelation::DispersionRelation(const DispersionSpec& spec) : spec_(spec)
 }
 
 double DispersionRelation::cutoff() const {
-  const double rc = effectiveKappa() * spec_.eta;
-  return spec_.method == Method::GodunovSPH ? std::sqrt(2.0) * rc : rc;
+  return cutoffRadius(spec_.method, spec_.eta, effectiveKappa());
 }
 
 std::array<int, 3> DispersionRelation::slabCells(const Branch& b, double k) const {

@@ -13,6 +13,7 @@
 
 #include "gsph/errors.hpp"
 #include "gsph/parameters.hpp"
+#include "gsph/schemes/scheme_registry.hpp"
 
 namespace gsph {
 
@@ -68,17 +69,25 @@ void summarise(StabilityCell& c) {
 
 }  // namespace
 
+// The rows of the scheme registry (schemes/scheme_registry.hpp): one per scheme, or one per
+// interpolation of the schemes that take one, plus <name>_paper (the seed's sign rule).
 const std::vector<StabilityMethod>& stabilityMethods() {
   using R = StabilityMethod::Rule;
-  static const std::vector<StabilityMethod> m = {
-      {"standard", Method::StandardSPH, InterpolationChoice::Linear, R::None},
-      {"standard_as", Method::ArtificialStressSPH, InterpolationChoice::Linear, R::None},
-      {"godunov_linear", Method::GodunovSPH, InterpolationChoice::Linear, R::None},
-      {"godunov_cubic", Method::GodunovSPH, InterpolationChoice::Cubic, R::None},
-      {"godunov_quintic", Method::GodunovSPH, InterpolationChoice::Quintic, R::None},
-      {"godunov_auto", Method::GodunovSPH, InterpolationChoice::Auto, R::FromTable},
-      {"godunov_paper", Method::GodunovSPH, InterpolationChoice::Auto, R::Paper},
-  };
+  static const std::vector<StabilityMethod> m = [] {
+    std::vector<StabilityMethod> rows;
+    for (const SchemeInfo& s : schemeRegistry()) {
+      const std::string name(s.name);
+      if (!s.interpolated) {
+        rows.push_back({name, s.method, InterpolationChoice::Linear, R::None});
+        continue;
+      }
+      for (InterpolationChoice c : {InterpolationChoice::Linear, InterpolationChoice::Cubic, InterpolationChoice::Quintic})
+        rows.push_back({name + "_" + std::string(toString(c)), s.method, c, R::None});
+      rows.push_back({name + "_auto", s.method, InterpolationChoice::Auto, R::FromTable});
+      rows.push_back({name + "_paper", s.method, InterpolationChoice::Auto, R::Paper});
+    }
+    return rows;
+  }();
   return m;
 }
 

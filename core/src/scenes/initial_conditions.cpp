@@ -258,7 +258,7 @@ SceneEntry initialConditionsScene() {
             {},
             1.0};
   // The count is known only once the file is read (buildSetup); limits apply to the built setup.
-  e.particleCount = [](const ParameterValues&, int) { return std::size_t(0); };
+  e.particleCount = [](const RunSpec&, const ParameterValues&, int) { return std::size_t(0); };
   e.build = [](const RunSpec& spec, const ParameterValues&, int) -> AnySetup {
     const InputFile f(spec.inputFile);
     const int d = fileDimension(f);

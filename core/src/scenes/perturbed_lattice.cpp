@@ -61,7 +61,7 @@ SceneEntry perturbedLatticeScene() {
   SceneEntry e;
   e.info = {"perturbed_lattice", "periodic lattice with tiny random displacements (stability checks, §6)",
             {3, 1, 2}, latticeParameters(), 100.0};
-  e.particleCount = [](const ParameterValues& p, int d) {
+  e.particleCount = [](const RunSpec&, const ParameterValues& p, int d) {
     return static_cast<std::size_t>(std::pow(p.at("n"), d));
   };
   e.build = [](const RunSpec& spec, const ParameterValues& p, int d) -> AnySetup {

@@ -12,6 +12,7 @@
 #include "gsph/elastic/material.hpp"
 #include "gsph/errors.hpp"
 #include "gsph/scenes/scenes.hpp"
+#include "gsph/schemes/scheme_registry.hpp"
 
 namespace gsph {
 
@@ -46,7 +47,7 @@ const std::vector<ParameterInfo>& plateParameters() {
        "particles never move and carry the stress their moving neighbours give them; 1 needs "
        "gradient_correction 1-4",
        true},
-      {"artificial_stress_eps", 0.3, 0.0, 10.0, "", "epsilon of the tensor artificial stress (method artificial_stress)"},
+      {"artificial_stress_eps", 0.3, 0.0, 10.0, "", "epsilon of the tensor artificial stress (method standard_as)"},
   };
   return p;
 }
@@ -70,8 +71,10 @@ PlateGeometry plateGeometry(const ParameterValues& p, int D, double kappa) {
     g.periodicWidth = p.at("free_sides") == 0;
     double w = p.at("width");
     if (g.periodicWidth) {
-      // The periodic axis must hold twice the Godunov cut-off kappa sqrt(2) h (minimum image).
-      const int minimum = static_cast<int>(std::ceil(2.0 * kappa * std::sqrt(2.0) * p.at("eta") - 1e-9));
+      // The periodic axis must hold twice the Godunov cut-off kappa sqrt(2) h (minimum image), the
+      // widest of the schemes, whichever runs.
+      const int minimum =
+          static_cast<int>(std::ceil(2.0 * cutoffRadius(CutoffRule::KappaSqrt2H, p.at("eta"), kappa) - 1e-9));
       g.nWidth = w > 0 ? static_cast<int>(std::lround(w / g.dx)) : minimum;
       if (g.nWidth < minimum)
         throw InvalidArgument("scene_parameters.width", "periodic strip of " + std::to_string(g.nWidth) +
@@ -152,7 +155,7 @@ SimulationSetup<D> buildPlate(const RunSpec& spec, const ParameterValues& p) {
     auto index = [&g](int a, int w, int c) {
       return static_cast<std::uint32_t>((static_cast<std::int64_t>(a + g.nClamp) * g.nWidth + w) * g.nThick + c);
     };
-    const double reach = std::sqrt(2.0) * spec.kappa * s.kernel.h + dx;
+    const double reach = cutoffRadius(CutoffRule::KappaSqrt2H, s.kernel.h, spec.kappa) + dx;
     for (int a = -g.nClamp; a < 0; ++a) {
       if (-a - 1 >= g.nLength || (-a - 0.5) * dx > reach) continue;
       for (int w = 0; w < g.nWidth; ++w)
@@ -189,8 +192,8 @@ SceneEntry plateScene() {
   // (2-D, 6 across H, G = 3: 0.7 runs a period with the period unchanged to 1e-5, 0.8 fails
   // within 30 steps); 0.5 keeps a margin of 1.4 and every method of the study runs a period at it.
   e.info.defaultCfl = 0.5;
-  e.particleCount = [](const ParameterValues& p, int d) {
-    const PlateGeometry g = plateGeometry(p, d, 3.0);
+  e.particleCount = [](const RunSpec& spec, const ParameterValues& p, int d) {
+    const PlateGeometry g = plateGeometry(p, d, spec.kappa);
     return static_cast<std::size_t>(g.nClamp + g.nLength) * g.nThick * g.nWidth;
   };
   e.build = [](const RunSpec& spec, const ParameterValues& p, int d) -> AnySetup {

@@ -35,7 +35,7 @@ SceneEntry soundWaveScene() {
   e.info = {"sound_wave", "1-D periodic sound wave under background pressure P0 (seed §4.1)", {1},
             soundWaveParameters(), 10.0};
   e.info.defaultKappa = 5.0;  // see SceneInfo::defaultKappa: kappa = 3 puts the cut-off on a lattice shell
-  e.particleCount = [](const ParameterValues& p, int) { return static_cast<std::size_t>(p.at("n")); };
+  e.particleCount = [](const RunSpec&, const ParameterValues& p, int) { return static_cast<std::size_t>(p.at("n")); };
   e.build = [](const RunSpec& spec, const ParameterValues& p, int) -> AnySetup {
     SimulationSetup<1> s;
     const int N = static_cast<int>(p.at("n"));

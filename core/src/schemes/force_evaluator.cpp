@@ -13,6 +13,7 @@
 #include <Eigen/LU>
 
 #include "gsph/schemes/pair_forces.hpp"
+#include "gsph/schemes/scheme_registry.hpp"
 
 namespace gsph {
 
@@ -36,8 +37,7 @@ void ForceEvaluator<D>::setClampGhosts(ClampGhosts<D> ghosts) {
 
 template <int D>
 double ForceEvaluator<D>::cutoff() const {
-  const double rc = kernel_.kappa * kernel_.h;
-  return scheme_.method == Method::GodunovSPH ? std::sqrt(2.0) * rc : rc;
+  return cutoffRadius(scheme_.method, kernel_.h, kernel_.kappa);
 }
 
 // Verlet skin: 10 % of the cut-off, less where a periodic box cannot hold cutoff + skin twice.

@@ -2,17 +2,9 @@
 #include "gsph/schemes/scheme_options.hpp"
 
 #include "gsph/errors.hpp"
+#include "gsph/schemes/scheme_registry.hpp"
 
 namespace gsph {
-
-const std::vector<NamedMethod>& methodTable() {
-  static const std::vector<NamedMethod> table = {
-      {"standard", Method::StandardSPH, "standard SPH: pressure terms P/rho^2 with grad W(h) (tensile-unstable at P<0)"},
-      {"standard_as", Method::ArtificialStressSPH, "standard SPH with Monaghan (2000) artificial stress"},
-      {"godunov", Method::GodunovSPH, "Godunov SPH (Inutsuka 2002): interface pressure P*, V^2_ij, grad W(sqrt(2) h)"},
-  };
-  return table;
-}
 
 const std::vector<NamedInterpolation>& interpolationTable() {
   static const std::vector<NamedInterpolation> table = {
@@ -44,9 +36,7 @@ auto parseName(const Table& table, std::string_view name, std::string_view field
 }
 }  // namespace
 
-Method parseMethod(std::string_view name, std::string_view field) {
-  return parseName(methodTable(), name, field, [](const auto& e) { return e.method; });
-}
+Method parseMethod(std::string_view name, std::string_view field) { return findScheme(name, field).method; }
 InterpolationChoice parseInterpolation(std::string_view name, std::string_view field) {
   return parseName(interpolationTable(), name, field, [](const auto& e) { return e.interpolation; });
 }
@@ -55,7 +45,7 @@ InterfacePressure parseInterfacePressure(std::string_view name, std::string_view
 }
 
 std::string_view toString(Method m) {
-  for (const auto& e : methodTable())
+  for (const auto& e : schemeRegistry())
     if (e.method == m) return e.name;
   return "?";
 }

@@ -82,10 +82,11 @@ RunSpec withSceneDefaults(const RunSpec& given) {
   return spec;
 }
 
-std::size_t particleCount(const RunSpec& spec) {
+std::size_t particleCount(const RunSpec& given) {
+  const RunSpec spec = withSceneDefaults(given);
   const SceneEntry& scene = findScene(spec.scene);
   const int d = resolveDimension(scene, spec.dimension);
-  return scene.particleCount(sceneParameters(scene, spec), d);
+  return scene.particleCount(spec, sceneParameters(scene, spec), d);
 }
 
 AnySetup buildSetup(const RunSpec& given) {

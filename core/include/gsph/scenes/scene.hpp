@@ -31,8 +31,9 @@ struct SceneInfo {
 
 struct SceneEntry {
   SceneInfo info;
-  // Number of particles the scene would create (for limits, without building).
-  std::function<std::size_t(const ParameterValues&, int dimension)> particleCount;
+  // Number of particles the scene would create (for limits, without building); spec with the
+  // scene's defaults filled in (withSceneDefaults).
+  std::function<std::size_t(const RunSpec&, const ParameterValues&, int dimension)> particleCount;
   // Builds the setup; parameters are already validated against info.parameters.
   std::function<AnySetup(const RunSpec&, const ParameterValues&, int dimension)> build;
 };

@@ -64,13 +64,8 @@ struct KernelParams {
   double kappa = 3.0;  // truncation radius in units of h (kappa sqrt(2) h for W(., sqrt 2 h))
 };
 
-// Names used in specs, tables and the CLI.
-struct NamedMethod {
-  std::string_view name;
-  Method method;
-  std::string_view doc;
-};
-const std::vector<NamedMethod>& methodTable();
+// Names used in specs, tables and the CLI (the methods' are the scheme registry's,
+// schemes/scheme_registry.hpp).
 struct NamedInterpolation {
   std::string_view name;
   InterpolationChoice interpolation;
@@ -84,7 +79,8 @@ struct NamedInterfacePressure {
 };
 const std::vector<NamedInterfacePressure>& interfacePressureTable();
 
-// Name -> value; throw InvalidArgument naming `field` and listing the allowed names.
+// Name -> value; throw InvalidArgument naming `field` and listing the allowed names. Methods by
+// name or alias (scheme_registry.hpp).
 Method parseMethod(std::string_view name, std::string_view field = "method");
 InterpolationChoice parseInterpolation(std::string_view name, std::string_view field = "interpolation");
 InterfacePressure parseInterfacePressure(std::string_view name, std::string_view field = "interface_pressure");
