@@ -11,7 +11,4 @@ using Vec = Eigen::Matrix<double, D, 1>;
 template <int D>
 using Mat = Eigen::Matrix<double, D, D>;
 
-inline constexpr int kMinDimension = 1;
-inline constexpr int kMaxDimension = 3;
-
 }  // namespace gsph
