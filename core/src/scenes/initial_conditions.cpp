@@ -6,8 +6,8 @@
 //                   ids [N] (unique), fixed [N] (0 or 1), stress_deviatoric [N, D, D] (symmetric;
 //                   makes the run an elastic solid), density [N] (initial continuity density)
 //   attributes      h, cs, rho0_eos (required); dx, box_lower [D], box_length [D], box_periodic [D],
-//   (root or /run)  continuity_density (0 / 1), gradient_correction (0-4; solids, default 4),
-//                   shear_damping (0-10; solids, default 5),
+//   (root or /run)  continuity_density (0 / 1), gradient_correction and shear_damping (solids;
+//                   declared in scenes/solid_options.hpp: a number, or a name such as "bilinear"),
 //                   youngs_modulus, poisson_ratio (required with stress)
 #include <hdf5.h>
 
@@ -19,6 +19,7 @@
 #include "gsph/elastic/material.hpp"
 #include "gsph/errors.hpp"
 #include "gsph/scenes/scenes.hpp"
+#include "gsph/scenes/solid_options.hpp"
 
 namespace gsph {
 
@@ -81,6 +82,26 @@ class InputFile {
     return (*v)[0];
   }
   double scalarOr(const std::string& name, double fallback) const { return attr(name) ? scalar(name) : fallback; }
+
+  // A solid option (scenes/solid_options.hpp) from the root or /run: a number, or for a choice a
+  // name (string attribute); the option's default for solids, else `fluid`.
+  double option(const SolidOption& o, bool solid, double fluid) const {
+    const std::string key(o.name), field = std::string(kField) + "." + key;
+    hid_t owner = -1;
+    if (H5Aexists(file_, key.c_str()) > 0) owner = file_;
+    else if (run_.id >= 0 && H5Aexists(run_, key.c_str()) > 0) owner = run_;
+    if (owner < 0) return solid ? o.defaultValue : fluid;
+    {
+      H5Handle a(H5Aopen(owner, key.c_str(), H5P_DEFAULT), H5Aclose);
+      H5Handle type(H5Aget_type(a), H5Tclose);
+      if (H5Tget_class(type) == H5T_STRING && !o.values.empty() && H5Tis_variable_str(type) <= 0) {
+        std::string s(H5Tget_size(type), '\0');
+        if (H5Aread(a, type, s.data()) < 0) fail("cannot read attribute '" + key + "'");
+        return o.fromName(s.c_str(), field);
+      }
+    }
+    return o.fromNumber(scalar(key), field);
+  }
 
   bool has(const std::string& name) const { return H5Lexists(file_, name.c_str(), H5P_DEFAULT) > 0; }
 
@@ -231,15 +252,10 @@ SimulationSetup<D> buildFromFile(const RunSpec& spec, const InputFile& f) {
     }
   }
   // Free-surface velocity gradient of solids (docs/elastic.md), as the plate's parameter.
-  const double correction = f.scalarOr("gradient_correction", p.S.empty() ? 0.0 : 4.0);
-  if (!(correction == 0 || correction == 1 || correction == 2 || correction == 3 || correction == 4))
-    fail("attribute 'gradient_correction' must be 0, 1, 2, 3 or 4");
-  s.velocityGradientCorrection = static_cast<GradientCorrection>(static_cast<int>(correction));
+  s.velocityGradientCorrection = toGradientCorrection(f.option(gradientCorrectionOption(), !p.S.empty(), 0.0));
   s.scheme = schemeFromSpec<D>(spec, s.dx);
   // Grid-scale shear damping of solids (docs/elastic.md), as the plate's parameter and limit.
-  const double damping = f.scalarOr("shear_damping", p.S.empty() ? 0.0 : 5.0);
-  if (!(damping >= 0 && damping <= 10)) fail("attribute 'shear_damping' must be in [0, 10]");
-  s.scheme.shearDamping = damping;
+  s.scheme.shearDamping = f.option(shearDampingOption(), !p.S.empty(), 0.0);
   if (s.material)
     if (const std::string why = shearDampingProblem(s.scheme, s.velocityGradientCorrection, spec.cfl, *s.material);
         !why.empty())

@@ -6,12 +6,13 @@
 // Layouts: 3-D periodic strip along y (default; plane strain), 3-D plate of finite width with
 // free sides, 2-D plane strain. Particles on a cubic lattice, Delta x = H / (particles across H).
 // The clamp layers within reach are, for the free particles' velocity gradients, ghosts of the
-// velocity field mirrored across the clamp face (clamp_ghosts = 1, elastic/clamp_ghosts.hpp).
+// velocity field mirrored across the clamp face (clamp_ghosts = on, elastic/clamp_ghosts.hpp).
 #include <cmath>
 
 #include "gsph/elastic/material.hpp"
 #include "gsph/errors.hpp"
 #include "gsph/scenes/scenes.hpp"
+#include "gsph/scenes/solid_options.hpp"
 #include "gsph/schemes/scheme_registry.hpp"
 
 namespace gsph {
@@ -32,21 +33,9 @@ const std::vector<ParameterInfo>& plateParameters() {
       {"width", 0.0, 0.0, 1e6, "m",
        "3-D only. Width along y; 0: the narrowest periodic strip the cut-off allows (free_sides = 0) or L (free_sides = 1)"},
       {"continuity_density", 1, 0, 1, "", "1: rho by the continuity equation from rho0 (§5), 0: by summation", true},
-      {"gradient_correction", 4, 0, 4, "",
-       "velocity gradient at free surfaces: 0 plain SPH sum (§5), 1 exact for linear fields, 2 exact for "
-       "quadratic fields, 3 = 2 where P > 0 and 1 where P <= 0, 4 exact for bilinear fields (linear plus "
-       "the products x_a x_b, a != b; bending); the force is its adjoint",
-       true},
-      {"shear_damping", 5.0, 0.0, 10.0, "",
-       "Godunov SPH: factor alpha_s of the grid-scale shear damping (1 = the acoustic shear impedance, 0 off); "
-       "explicit steps need alpha_s C_cfl c_T / c_L <= 2.2; must be 0 with gradient_correction = 0"},
-      {"clamp_ghosts", -1, -1, 1, "",
-       "1: the free particles' velocity gradients see the clamp layers within the cut-off as ghosts of the "
-       "velocity field mirrored across the clamp face (docs/elastic.md); 0: as clamped particles at rest; "
-       "-1: 1 for Godunov SPH, 0 for the standard methods (standard_as cracks with 1). Either way clamped "
-       "particles never move and carry the stress their moving neighbours give them; 1 needs "
-       "gradient_correction 1-4",
-       true},
+      gradientCorrectionOption().parameter(),  // scenes/solid_options.hpp
+      shearDampingOption().parameter(),
+      clampGhostsOption().parameter(),
       {"artificial_stress_eps", 0.3, 0.0, 10.0, "", "epsilon of the tensor artificial stress (method standard_as)"},
   };
   return p;
@@ -140,15 +129,16 @@ SimulationSetup<D> buildPlate(const RunSpec& spec, const ParameterValues& p) {
   s.scheme = schemeFromSpec<D>(spec, dx);
   s.scheme.artificialStressEpsilon = p.at("artificial_stress_eps");
   s.scheme.shearDamping = p.at("shear_damping");
-  s.velocityGradientCorrection = static_cast<GradientCorrection>(static_cast<int>(p.at("gradient_correction")));
+  s.velocityGradientCorrection = toGradientCorrection(p.at("gradient_correction"));
   if (const std::string why = shearDampingProblem(s.scheme, s.velocityGradientCorrection, spec.cfl, mat); !why.empty())
     throw InvalidArgument("scene_parameters.shear_damping", why);
-  const double clampGhosts = p.at("clamp_ghosts");
-  if (clampGhosts == 1 || (clampGhosts == -1 && s.scheme.method == Method::GodunovSPH)) {
+  const ClampGhostMode clampGhosts = toClampGhostMode(p.at("clamp_ghosts"));
+  if (clampGhosts == ClampGhostMode::On ||
+      (clampGhosts == ClampGhostMode::Auto && s.scheme.method == Method::GodunovSPH)) {
     if (!isCorrected(s.velocityGradientCorrection))
       throw InvalidArgument("scene_parameters.clamp_ghosts",
-                            "must be 0 with gradient_correction = 0 (the default -1 means 1 for Godunov SPH; the "
-                            "ghosts need a corrected gradient, gradient_correction 1-4)");
+                            "must be off (0) with gradient_correction = plain (0) (the default auto (-1) means on for "
+                            "Godunov SPH; the ghosts need a corrected gradient, gradient_correction 1-4)");
     // Ghosts in the clamp layers within reach of the free part (the Godunov cut-off kappa sqrt2 h
     // plus one spacing); layer a < 0 mirrors layer -a - 1, whose particles start at the mirror points.
     // Particle (a, w, c) has index ((a + nClamp) nWidth + w) nThick + c.

@@ -55,12 +55,8 @@ std::string_view toString(InterpolationChoice i) {
   return "?";
 }
 std::string_view toString(Interpolation i) {
-  switch (i) {
-    case Interpolation::Linear: return "linear";
-    case Interpolation::Cubic: return "cubic";
-    case Interpolation::Quintic: return "quintic";
-  }
-  return "?";
+  static constexpr std::string_view names[] = {"linear", "cubic", "quintic"};  // in the enum's order
+  return names[static_cast<int>(i)];
 }
 
 InterpolationRule interpolationRule(InterpolationChoice choice, const SignRule& autoRule) {

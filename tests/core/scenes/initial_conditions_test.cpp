@@ -1,5 +1,7 @@
 // initial_conditions scene: particles from a user's HDF5 file, validated on load.
 #include <gtest/gtest.h>
+
+#include <algorithm>
 #include <hdf5.h>
 
 #include <filesystem>
@@ -10,6 +12,7 @@
 
 #include "gsph/errors.hpp"
 #include "gsph/scenes/scenes.hpp"
+#include "gsph/scenes/solid_options.hpp"
 #include "gsph/setup/setup.hpp"
 
 namespace gsph {
@@ -161,6 +164,75 @@ TEST(InitialConditionsScene, BadFilesGetErrorsNamingTheProblem) {
   wrongDim.dimension = 3;
   EXPECT_NE(errorOf(wrongDim).find("2-D configuration"), std::string::npos);
   std::filesystem::remove(path);
+}
+
+// Solid options in the file: a name (string attribute) or the number (scenes/solid_options.hpp).
+void writeStringAttr(const std::string& path, const char* name, const std::string& value) {
+  const hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+  const hid_t type = H5Tcopy(H5T_C_S1);
+  H5Tset_size(type, value.size());
+  const hid_t space = H5Screate(H5S_SCALAR);
+  const hid_t a = H5Acreate2(f, name, type, space, H5P_DEFAULT, H5P_DEFAULT);
+  H5Awrite(a, type, value.data());
+  H5Aclose(a);
+  H5Sclose(space);
+  H5Tclose(type);
+  H5Fclose(f);
+}
+
+TEST(InitialConditionsScene, SolidOptionsTakeNamesOrNumbers) {
+  const std::string path = tempPath("options.h5");
+  writeBlock(path, true);
+  EXPECT_EQ(std::get<SimulationSetup<2>>(buildSetup(icSpec(path))).velocityGradientCorrection,
+            GradientCorrection::Bilinear);  // the solids' default
+  writeStringAttr(path, "gradient_correction", "linear");
+  EXPECT_EQ(std::get<SimulationSetup<2>>(buildSetup(icSpec(path))).velocityGradientCorrection, GradientCorrection::Linear);
+  writeBlock(path, true);
+  writeStringAttr(path, "gradient_correction", "cubic");
+  // The error names the attribute and lists the allowed names with their numbers.
+  auto expectRefused = [&](const char* listed) {
+    try {
+      buildSetup(icSpec(path));
+      ADD_FAILURE() << "accepted";
+    } catch (const InvalidArgument& e) {
+      EXPECT_EQ(e.field(), "input_file.gradient_correction");
+      EXPECT_NE(std::string(e.what()).find(listed), std::string::npos) << e.what();
+    }
+  };
+  expectRefused("bilinear (4)");
+  {
+    writeBlock(path, true);
+    const hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+    const hid_t space = H5Screate(H5S_SCALAR);
+    const hid_t a = H5Acreate2(f, "gradient_correction", H5T_NATIVE_DOUBLE, space, H5P_DEFAULT, H5P_DEFAULT);
+    const double seven = 7;
+    H5Awrite(a, H5T_NATIVE_DOUBLE, &seven);
+    H5Aclose(a);
+    H5Sclose(space);
+    H5Fclose(f);
+  }
+  expectRefused("plain (0)");
+  std::filesystem::remove(path);
+}
+
+// The plate's parameters are the declarations: defaults, ranges and the listed names.
+TEST(SolidOptions, PlateParametersComeFromTheDeclarations) {
+  const auto& params = findScene("plate").info.parameters;
+  for (const SolidOption* o : {&gradientCorrectionOption(), &clampGhostsOption(), &shearDampingOption()}) {
+    const auto it = std::find_if(params.begin(), params.end(), [&](const ParameterInfo& p) { return p.name == o->name; });
+    ASSERT_NE(it, params.end()) << o->name;
+    EXPECT_EQ(it->defaultValue, o->defaultValue);
+    for (const OptionValue& v : o->values) {
+      EXPECT_NE(it->doc.find(std::string(v.name)), std::string::npos) << v.name;
+      EXPECT_EQ(o->fromName(v.name, "f"), v.number);
+      EXPECT_GE(v.number, it->min);
+      EXPECT_LE(v.number, it->max);
+    }
+  }
+  EXPECT_EQ(gradientCorrectionOption().defaultValue, 4);  // bilinear, as before
+  EXPECT_EQ(clampGhostsOption().fromName("auto", "f"), -1);
+  EXPECT_EQ(toString(GradientCorrection::SignAware), "sign_aware");
+  EXPECT_THROW(shearDampingOption().fromNumber(11, "shear_damping"), InvalidArgument);
 }
 
 }  // namespace
