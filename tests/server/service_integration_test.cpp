@@ -12,6 +12,7 @@
 
 #include "gsph/analysis/stability_table.hpp"
 #include "gsph/scenes/scene.hpp"
+#include "gsph/schemes/scheme_registry.hpp"
 #include "grpc/health/v1/health.grpc.pb.h"
 #include "service_util.hpp"
 #include "status.hpp"
@@ -54,6 +55,12 @@ TEST(ServiceIntegration, SubmitWatchFetchMatchesOfflineRun) {
   const v1::Job done = getJob(*s.stub, job.id());
   EXPECT_EQ(done.state(), v1::JOB_STATE_SUCCEEDED);
   EXPECT_EQ(done.step(), lastStep);  // the last progress event is the last step
+  // The status reports the interpolation rule of the job's setup (auto resolved).
+  const InterpolationRule rule = std::visit([](const auto& st) { return st.scheme.interpolation; }, buildSetup(toRunSpec(spec)));
+  ASSERT_TRUE(done.has_interpolation_rule());
+  EXPECT_EQ(done.interpolation_rule().positive(), std::string(toString(rule.positive)));
+  EXPECT_EQ(done.interpolation_rule().non_positive(), std::string(toString(rule.nonPositive)));
+  EXPECT_EQ(done.interpolation_rule().safeguard(), rule.safeguard);
 
   const auto files = fetchAll(*s.stub, job.id(), tmp.path() / "fetched");
   const RunResult ref = offlineRun(spec, tmp.path() / "offline");
@@ -143,6 +150,7 @@ TEST(ServiceIntegration, RestartResumesFromCheckpointBitIdentically) {
 
   const v1::Job b = waitDone(*s.stub, idB);
   EXPECT_EQ(b.state(), v1::JOB_STATE_SUCCEEDED) << b.message();
+  EXPECT_TRUE(b.has_interpolation_rule());  // built again by the restarted server
   EXPECT_EQ(b.resumes(), 1u);
   EXPECT_EQ(waitDone(*s.stub, idC).state(), v1::JOB_STATE_SUCCEEDED);
   EXPECT_FALSE(fs::exists(data / "jobs" / idB / kCheckpointName));
@@ -378,7 +386,10 @@ TEST(ServiceIntegration, ListingsPagingIdempotencyAndFieldFrames) {
   EXPECT_EQ(static_cast<std::size_t>(scenes.scenes(0).parameters_size()), sceneTable()[0].info.parameters.size());
   v1::ListSchemesResponse schemes;
   ASSERT_TRUE(s.stub->ListSchemes(&c2, {}, &schemes).ok());
-  EXPECT_EQ(static_cast<std::size_t>(schemes.methods_size()), methodTable().size());
+  EXPECT_EQ(static_cast<std::size_t>(schemes.methods_size()), schemeRegistry().size());
+  ASSERT_EQ(static_cast<std::size_t>(schemes.schemes_size()), schemeRegistry().size());
+  EXPECT_EQ(schemes.schemes(2).cutoff(), "kappa sqrt(2) h");
+  EXPECT_EQ(schemes.schemes(1).aliases(0), "artificial_stress");
   EXPECT_EQ(static_cast<std::size_t>(schemes.interpolations_size()), interpolationTable().size());
 }
 

@@ -11,6 +11,7 @@
 #include "gsph/parameters.hpp"
 #include "gsph/schemes/force_evaluator.hpp"
 #include "gsph/schemes/pair_forces.hpp"
+#include "gsph/schemes/scheme_registry.hpp"
 
 namespace gsph {
 
@@ -257,9 +258,8 @@ std::vector<double> kGrid(const Branch& b, int M) {
 SchemeOptions dispersionScheme(const DispersionSpec& s) {
   SchemeOptions o;
   o.method = s.method;
-  o.interpolation = s.interpolation;
+  o.interpolation = interpolationRule(s.interpolation, s.autoRule);
   o.interfacePressure = s.interfacePressure;
-  o.autoRule = s.autoRule;
   o.artificialViscosity = false;  // velocity terms do not enter omega^2 of a static displacement
   o.artificialStressEpsilon = s.artificialStressEpsilon;
   o.initialSpacing = 1.0;
@@ -273,9 +273,6 @@ DispersionRelation::DispersionRelation(const DispersionSpec& spec) : spec_(spec)
   checkRange("kappa", spec.kappa, DispersionLimits::kappaMin, DispersionLimits::kappaMax);
   checkRange("p0", spec.p0, DispersionLimits::p0Min, DispersionLimits::p0Max);
   checkRange("amplitude", spec.amplitude, DispersionLimits::amplitudeMin, DispersionLimits::amplitudeMax);
-  if (spec.interpolation == Interpolation::Auto &&
-      (spec.autoRule.positive == Interpolation::Auto || spec.autoRule.nonPositive == Interpolation::Auto))
-    throw InvalidArgument("auto_rule", "the sign rule must name concrete interpolations");
   switch (spec.dimension) {
     case 1: rhoBar_ = engineLatticeRho<1>(*this); break;
     case 2: rhoBar_ = engineLatticeRho<2>(*this); break;
@@ -284,8 +281,7 @@ DispersionRelation::DispersionRelation(const DispersionSpec& spec) : spec_(spec)
 }
 
 double DispersionRelation::cutoff() const {
-  const double rc = effectiveKappa() * spec_.eta;
-  return spec_.method == Method::GodunovSPH ? std::sqrt(2.0) * rc : rc;
+  return cutoffRadius(spec_.method, spec_.eta, effectiveKappa());
 }
 
 std::array<int, 3> DispersionRelation::slabCells(const Branch& b, double k) const {

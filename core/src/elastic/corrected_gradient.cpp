@@ -4,7 +4,6 @@
 #include <array>
 #include <cmath>
 
-#include <Eigen/LU>
 
 namespace gsph {
 

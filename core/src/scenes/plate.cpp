@@ -6,12 +6,14 @@
 // Layouts: 3-D periodic strip along y (default; plane strain), 3-D plate of finite width with
 // free sides, 2-D plane strain. Particles on a cubic lattice, Delta x = H / (particles across H).
 // The clamp layers within reach are, for the free particles' velocity gradients, ghosts of the
-// velocity field mirrored across the clamp face (clamp_ghosts = 1, elastic/clamp_ghosts.hpp).
+// velocity field mirrored across the clamp face (clamp_ghosts = on, elastic/clamp_ghosts.hpp).
 #include <cmath>
 
 #include "gsph/elastic/material.hpp"
 #include "gsph/errors.hpp"
 #include "gsph/scenes/scenes.hpp"
+#include "gsph/scenes/solid_options.hpp"
+#include "gsph/schemes/scheme_registry.hpp"
 
 namespace gsph {
 
@@ -31,22 +33,10 @@ const std::vector<ParameterInfo>& plateParameters() {
       {"width", 0.0, 0.0, 1e6, "m",
        "3-D only. Width along y; 0: the narrowest periodic strip the cut-off allows (free_sides = 0) or L (free_sides = 1)"},
       {"continuity_density", 1, 0, 1, "", "1: rho by the continuity equation from rho0 (§5), 0: by summation", true},
-      {"gradient_correction", 4, 0, 4, "",
-       "velocity gradient at free surfaces: 0 plain SPH sum (§5), 1 exact for linear fields, 2 exact for "
-       "quadratic fields, 3 = 2 where P > 0 and 1 where P <= 0, 4 exact for bilinear fields (linear plus "
-       "the products x_a x_b, a != b; bending); the force is its adjoint",
-       true},
-      {"shear_damping", 5.0, 0.0, 10.0, "",
-       "Godunov SPH: factor alpha_s of the grid-scale shear damping (1 = the acoustic shear impedance, 0 off); "
-       "explicit steps need alpha_s C_cfl c_T / c_L <= 2.2; must be 0 with gradient_correction = 0"},
-      {"clamp_ghosts", -1, -1, 1, "",
-       "1: the free particles' velocity gradients see the clamp layers within the cut-off as ghosts of the "
-       "velocity field mirrored across the clamp face (docs/elastic.md); 0: as clamped particles at rest; "
-       "-1: 1 for Godunov SPH, 0 for the standard methods (standard_as cracks with 1). Either way clamped "
-       "particles never move and carry the stress their moving neighbours give them; 1 needs "
-       "gradient_correction 1-4",
-       true},
-      {"artificial_stress_eps", 0.3, 0.0, 10.0, "", "epsilon of the tensor artificial stress (method artificial_stress)"},
+      gradientCorrectionOption().parameter(),  // scenes/solid_options.hpp
+      shearDampingOption().parameter(),
+      clampGhostsOption().parameter(),
+      {"artificial_stress_eps", 0.3, 0.0, 10.0, "", "epsilon of the tensor artificial stress (method standard_as)"},
   };
   return p;
 }
@@ -70,8 +60,10 @@ PlateGeometry plateGeometry(const ParameterValues& p, int D, double kappa) {
     g.periodicWidth = p.at("free_sides") == 0;
     double w = p.at("width");
     if (g.periodicWidth) {
-      // The periodic axis must hold twice the Godunov cut-off kappa sqrt(2) h (minimum image).
-      const int minimum = static_cast<int>(std::ceil(2.0 * kappa * std::sqrt(2.0) * p.at("eta") - 1e-9));
+      // The periodic axis must hold twice the Godunov cut-off kappa sqrt(2) h (minimum image), the
+      // widest of the schemes, whichever runs.
+      const int minimum =
+          static_cast<int>(std::ceil(2.0 * cutoffRadius(CutoffRule::KappaSqrt2H, p.at("eta"), kappa) - 1e-9));
       g.nWidth = w > 0 ? static_cast<int>(std::lround(w / g.dx)) : minimum;
       if (g.nWidth < minimum)
         throw InvalidArgument("scene_parameters.width", "periodic strip of " + std::to_string(g.nWidth) +
@@ -137,22 +129,23 @@ SimulationSetup<D> buildPlate(const RunSpec& spec, const ParameterValues& p) {
   s.scheme = schemeFromSpec<D>(spec, dx);
   s.scheme.artificialStressEpsilon = p.at("artificial_stress_eps");
   s.scheme.shearDamping = p.at("shear_damping");
-  s.velocityGradientCorrection = static_cast<GradientCorrection>(static_cast<int>(p.at("gradient_correction")));
+  s.velocityGradientCorrection = toGradientCorrection(p.at("gradient_correction"));
   if (const std::string why = shearDampingProblem(s.scheme, s.velocityGradientCorrection, spec.cfl, mat); !why.empty())
     throw InvalidArgument("scene_parameters.shear_damping", why);
-  const double clampGhosts = p.at("clamp_ghosts");
-  if (clampGhosts == 1 || (clampGhosts == -1 && s.scheme.method == Method::GodunovSPH)) {
+  const ClampGhostMode clampGhosts = toClampGhostMode(p.at("clamp_ghosts"));
+  if (clampGhosts == ClampGhostMode::On ||
+      (clampGhosts == ClampGhostMode::Auto && s.scheme.method == Method::GodunovSPH)) {
     if (!isCorrected(s.velocityGradientCorrection))
       throw InvalidArgument("scene_parameters.clamp_ghosts",
-                            "must be 0 with gradient_correction = 0 (the default -1 means 1 for Godunov SPH; the "
-                            "ghosts need a corrected gradient, gradient_correction 1-4)");
+                            "must be off (0) with gradient_correction = plain (0) (the default auto (-1) means on for "
+                            "Godunov SPH; the ghosts need a corrected gradient, gradient_correction 1-4)");
     // Ghosts in the clamp layers within reach of the free part (the Godunov cut-off kappa sqrt2 h
     // plus one spacing); layer a < 0 mirrors layer -a - 1, whose particles start at the mirror points.
     // Particle (a, w, c) has index ((a + nClamp) nWidth + w) nThick + c.
     auto index = [&g](int a, int w, int c) {
       return static_cast<std::uint32_t>((static_cast<std::int64_t>(a + g.nClamp) * g.nWidth + w) * g.nThick + c);
     };
-    const double reach = std::sqrt(2.0) * spec.kappa * s.kernel.h + dx;
+    const double reach = cutoffRadius(CutoffRule::KappaSqrt2H, s.kernel.h, spec.kappa) + dx;
     for (int a = -g.nClamp; a < 0; ++a) {
       if (-a - 1 >= g.nLength || (-a - 0.5) * dx > reach) continue;
       for (int w = 0; w < g.nWidth; ++w)
@@ -189,8 +182,8 @@ SceneEntry plateScene() {
   // (2-D, 6 across H, G = 3: 0.7 runs a period with the period unchanged to 1e-5, 0.8 fails
   // within 30 steps); 0.5 keeps a margin of 1.4 and every method of the study runs a period at it.
   e.info.defaultCfl = 0.5;
-  e.particleCount = [](const ParameterValues& p, int d) {
-    const PlateGeometry g = plateGeometry(p, d, 3.0);
+  e.particleCount = [](const RunSpec& spec, const ParameterValues& p, int d) {
+    const PlateGeometry g = plateGeometry(p, d, spec.kappa);
     return static_cast<std::size_t>(g.nClamp + g.nLength) * g.nThick * g.nWidth;
   };
   e.build = [](const RunSpec& spec, const ParameterValues& p, int d) -> AnySetup {

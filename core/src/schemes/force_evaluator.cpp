@@ -10,6 +10,7 @@
 
 #include "gsph/passes/density.hpp"
 #include "gsph/passes/fluid_forces.hpp"
+#include "gsph/schemes/scheme_registry.hpp"
 
 namespace gsph {
 
@@ -32,8 +33,7 @@ void ForceEvaluator<D>::setClampGhosts(ClampGhosts<D> ghosts) {
 
 template <int D>
 double ForceEvaluator<D>::cutoff() const {
-  const double rc = kernel_.kappa * kernel_.h;
-  return scheme_.method == Method::GodunovSPH ? std::sqrt(2.0) * rc : rc;
+  return cutoffRadius(scheme_.method, kernel_.h, kernel_.kappa);
 }
 
 // Verlet skin: 10 % of the cut-off, less where a periodic box cannot hold cutoff + skin twice.
@@ -49,8 +49,7 @@ double ForceEvaluator<D>::skin() const {
 namespace {
 bool uses(const SchemeOptions& o, Interpolation which) {
   if (o.method != Method::GodunovSPH) return false;
-  if (o.interpolation == which) return true;
-  return o.interpolation == Interpolation::Auto && (o.autoRule.positive == which || o.autoRule.nonPositive == which);
+  return o.interpolation.positive == which || o.interpolation.nonPositive == which;
 }
 }  // namespace
 

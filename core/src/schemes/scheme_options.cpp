@@ -2,24 +2,16 @@
 #include "gsph/schemes/scheme_options.hpp"
 
 #include "gsph/errors.hpp"
+#include "gsph/schemes/scheme_registry.hpp"
 
 namespace gsph {
 
-const std::vector<NamedMethod>& methodTable() {
-  static const std::vector<NamedMethod> table = {
-      {"standard", Method::StandardSPH, "standard SPH: pressure terms P/rho^2 with grad W(h) (tensile-unstable at P<0)"},
-      {"standard_as", Method::ArtificialStressSPH, "standard SPH with Monaghan (2000) artificial stress"},
-      {"godunov", Method::GodunovSPH, "Godunov SPH (Inutsuka 2002): interface pressure P*, V^2_ij, grad W(sqrt(2) h)"},
-  };
-  return table;
-}
-
 const std::vector<NamedInterpolation>& interpolationTable() {
   static const std::vector<NamedInterpolation> table = {
-      {"linear", Interpolation::Linear, "1/rho linear along the pair axis (seed eq. 4-6)"},
-      {"cubic", Interpolation::Cubic, "cubic Hermite spline of 1/rho through V and V'"},
-      {"quintic", Interpolation::Quintic, "quintic Hermite spline through V, V', V''"},
-      {"auto", Interpolation::Auto, "per pair from the sign of P* and the dimension (stability table)"},
+      {"linear", InterpolationChoice::Linear, "1/rho linear along the pair axis (seed eq. 4-6)"},
+      {"cubic", InterpolationChoice::Cubic, "cubic Hermite spline of 1/rho through V and V'"},
+      {"quintic", InterpolationChoice::Quintic, "quintic Hermite spline through V, V', V''"},
+      {"auto", InterpolationChoice::Auto, "per pair from the sign of P* and the dimension (stability table)"},
   };
   return table;
 }
@@ -44,10 +36,8 @@ auto parseName(const Table& table, std::string_view name, std::string_view field
 }
 }  // namespace
 
-Method parseMethod(std::string_view name, std::string_view field) {
-  return parseName(methodTable(), name, field, [](const auto& e) { return e.method; });
-}
-Interpolation parseInterpolation(std::string_view name, std::string_view field) {
+Method parseMethod(std::string_view name, std::string_view field) { return findScheme(name, field).method; }
+InterpolationChoice parseInterpolation(std::string_view name, std::string_view field) {
   return parseName(interpolationTable(), name, field, [](const auto& e) { return e.interpolation; });
 }
 InterfacePressure parseInterfacePressure(std::string_view name, std::string_view field) {
@@ -55,14 +45,28 @@ InterfacePressure parseInterfacePressure(std::string_view name, std::string_view
 }
 
 std::string_view toString(Method m) {
-  for (const auto& e : methodTable())
+  for (const auto& e : schemeRegistry())
     if (e.method == m) return e.name;
   return "?";
 }
-std::string_view toString(Interpolation i) {
+std::string_view toString(InterpolationChoice i) {
   for (const auto& e : interpolationTable())
     if (e.interpolation == i) return e.name;
   return "?";
+}
+std::string_view toString(Interpolation i) {
+  static constexpr std::string_view names[] = {"linear", "cubic", "quintic"};  // in the enum's order
+  return names[static_cast<int>(i)];
+}
+
+InterpolationRule interpolationRule(InterpolationChoice choice, const SignRule& autoRule) {
+  switch (choice) {
+    case InterpolationChoice::Linear: return {Interpolation::Linear, Interpolation::Linear, false};
+    case InterpolationChoice::Cubic: return {Interpolation::Cubic, Interpolation::Cubic, false};
+    case InterpolationChoice::Quintic: return {Interpolation::Quintic, Interpolation::Quintic, false};
+    case InterpolationChoice::Auto: break;
+  }
+  return {autoRule.positive, autoRule.nonPositive, true};
 }
 std::string_view toString(InterfacePressure p) {
   for (const auto& e : interfacePressureTable())

@@ -7,7 +7,7 @@
 // bilinear (4: linear plus r_a r_b, a != b) velocity fields then give the exact gradient at every
 // particle, also where a free surface cuts the kernel support.
 #pragma once
-#include <Eigen/Core>
+#include "gsph/eigen.hpp"
 
 #include "gsph/elastic/gradient_correction.hpp"
 #include "gsph/types.hpp"
