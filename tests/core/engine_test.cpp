@@ -23,6 +23,7 @@ namespace {
 using testing::allSchemes;
 using testing::latticeSpec;
 using testing::SchemeCase;
+using testing::smallPlateSpec;
 using testing::schemeByLabel;
 using testing::smallestLattice;
 
@@ -167,11 +168,7 @@ TEST(EngineSchemes, AreFoundByTheirLabel) {
 // A small 2-D plate with the scene's defaults for solids: bilinear surface gradient, shear damping,
 // ghost clamp, continuity density, Riemann P*, auto interpolation.
 TEST(EngineThreads, PlateIsBitIdenticalWithOneAndTwoThreads) {
-  RunSpec spec;
-  spec.scene = "plate";
-  spec.dimension = 2;
-  spec.sceneParameters = {{"n_thickness", 4}, {"length", 0.1}, {"clamp", 0.02}};
-  spec.allowUnstable = true;
+  const RunSpec spec = smallPlateSpec(0.1, 0.02);
   const auto setup = std::get<SimulationSetup<2>>(buildSetup(spec));
   ASSERT_EQ(setup.velocityGradientCorrection, GradientCorrection::Bilinear);
   ASSERT_GT(setup.scheme.shearDamping, 0.0);

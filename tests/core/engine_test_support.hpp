@@ -73,4 +73,15 @@ inline ParameterValues soundWaveParameters(const RunSpec& spec) {
 // Smallest lattice (particles per axis) whose periodic box holds twice the Godunov cut-off.
 inline int smallestLattice(double kappa = 3.0) { return static_cast<int>(std::ceil(2 * kappa * std::sqrt(2.0))) + 1; }
 
+// A short 2-D plate with the scene's defaults otherwise (n = 4 across H), for runs of a few
+// dozen steps.
+inline RunSpec smallPlateSpec(double length, double clamp) {
+  RunSpec spec;
+  spec.scene = "plate";
+  spec.dimension = 2;
+  spec.sceneParameters = {{"n_thickness", 4}, {"length", length}, {"clamp", clamp}};
+  spec.allowUnstable = true;
+  return spec;
+}
+
 }  // namespace gsph::testing

@@ -1,4 +1,4 @@
-// Helpers of the core io tests: a temporary directory and a file's bytes.
+// Helpers of the io tests (core and server): a temporary directory and a file's bytes.
 #pragma once
 #include <filesystem>
 #include <fstream>
@@ -13,7 +13,7 @@ class TempDir {
  public:
   TempDir() {
     std::random_device rd;
-    path_ = std::filesystem::temp_directory_path() / ("gsph-core-test-" + std::to_string(rd()) + "-" + std::to_string(rd()));
+    path_ = std::filesystem::temp_directory_path() / ("gsph-test-" + std::to_string(rd()) + "-" + std::to_string(rd()));
     std::filesystem::create_directories(path_);
   }
   ~TempDir() {

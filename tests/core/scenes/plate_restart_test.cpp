@@ -5,6 +5,7 @@
 
 #include <filesystem>
 
+#include "../engine_test_support.hpp"
 #include "gsph/io/snapshot.hpp"
 #include "gsph/scenes/scenes.hpp"
 
@@ -12,11 +13,7 @@ namespace gsph {
 namespace {
 
 TEST(PlateRestart, CheckpointRoundTripAndBitIdenticalRestart) {
-  RunSpec spec;
-  spec.scene = "plate";
-  spec.dimension = 2;
-  spec.sceneParameters = {{"n_thickness", 4}, {"length", 0.04}, {"clamp", 0.01}};
-  spec.allowUnstable = true;
+  const RunSpec spec = testing::smallPlateSpec(0.04, 0.01);
   const auto path = std::filesystem::temp_directory_path() / ("gsph_plate_ckpt_" + std::to_string(::getpid()) + ".h5");
   Simulation<2> a(std::get<SimulationSetup<2>>(buildSetup(spec)));
   for (int n = 0; n < 15; ++n) a.advance();
