@@ -158,7 +158,7 @@ TEST(EngineThreads, FluidsAreBitIdenticalWithOneAndTwoThreads) {
 TEST(EngineSchemes, AreFoundByTheirLabel) {
   const SchemeCase r = schemeByLabel("godunov/auto/riemann"), m = schemeByLabel("godunov/auto/mean");
   EXPECT_EQ(r.method, Method::GodunovSPH);
-  EXPECT_EQ(r.interpolation, Interpolation::Auto);
+  EXPECT_EQ(r.interpolation, InterpolationChoice::Auto);
   EXPECT_EQ(r.pstar, InterfacePressure::Riemann);
   EXPECT_EQ(m.pstar, InterfacePressure::Mean);
   EXPECT_EQ(schemeByLabel("standard_as").method, Method::ArtificialStressSPH);

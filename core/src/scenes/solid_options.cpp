@@ -15,17 +15,38 @@ std::string fmt(double v) {
 }
 }  // namespace
 
+// Strings are built by appending: "literal" + std::string gives a false -Wrestrict of GCC 12 at -O3.
 std::string SolidOption::allowed() const {
-  if (values.empty()) return "[" + fmt(min) + ", " + fmt(max) + "]";
   std::string s;
-  for (const OptionValue& v : values) s += (s.empty() ? "" : ", ") + std::string(v.name) + " (" + std::to_string(v.number) + ")";
+  if (values.empty()) {
+    s += '[';
+    s += fmt(min);
+    s += ", ";
+    s += fmt(max);
+    s += ']';
+    return s;
+  }
+  for (const OptionValue& v : values) {
+    if (!s.empty()) s += ", ";
+    s += v.name;
+    s += " (";
+    s += std::to_string(v.number);
+    s += ')';
+  }
   return s;
 }
 
 ParameterInfo SolidOption::parameter() const {
   if (values.empty()) return {std::string(name), defaultValue, min, max, "", std::string(help)};
   std::string doc(help);
-  for (const OptionValue& v : values) doc += "; " + std::to_string(v.number) + " (" + std::string(v.name) + "): " + std::string(v.doc);
+  for (const OptionValue& v : values) {
+    doc += "; ";
+    doc += std::to_string(v.number);
+    doc += " (";
+    doc += v.name;
+    doc += "): ";
+    doc += v.doc;
+  }
   return {std::string(name), defaultValue, double(values.front().number), double(values.back().number), "", doc, true};
 }
 

@@ -76,7 +76,7 @@ std::string stabilityTableJson(const StabilityTable& table);
 std::string stabilityTableCsv(const StabilityTable& table);
 std::string stabilityTableText(const StabilityTable& table);
 
-// Sign rule of Interpolation::Auto for a dimension, h/Delta x and kappa: for each sign of the pair
+// Sign rule of InterpolationChoice::Auto for a dimension, h/Delta x and kappa: for each sign of the pair
 // pressure the first of linear, cubic, quintic that is stable on every branch; if none is, the
 // first whose growth rate on every branch stays below kRuleTolerableRate (|P0| = 0.5 rho Cs^2,
 // P* = mean, 16 k per branch, every branch of the dimension). Cached per (dimension, eta, kappa).
