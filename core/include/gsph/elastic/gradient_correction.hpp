@@ -1,5 +1,5 @@
 // Order of the surface-corrected velocity gradient of solids (docs/equations.md §5; the
-// weights are in elastic/gradient_correction.hpp's pass, ForceEvaluator::computeSolidRates).
+// weights are in elastic/corrected_gradient.hpp, used by passes/solid_rates.cpp).
 // The numbers are those the API has always accepted for `gradient_correction`.
 #pragma once
 
