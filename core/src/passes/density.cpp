@@ -45,7 +45,7 @@ void computeDensity(ParticleSet<D>& p, const PassContext<D>& ctx, DensityDerivat
                     std::vector<double>& kernelValues) {
   const GaussianKernel<D> W = ctx.kernelH();
   fillPairEntries<D>(ctx.neighbors, ctx.box, p, W.cutoff2(), kernelValues,
-                     [&](std::size_t, std::size_t, const Vec<D>&, double r2) { return W.W(r2); });
+                     [&](std::size_t, std::size_t, const Vec<D>&, double r2) GSPH_ALWAYS_INLINE { return W.W(r2); });
   const std::size_t N = p.size();
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < N; ++i)

@@ -14,12 +14,12 @@ void computeFluidPairScalars(const ParticleSet<D>& p, const PassContext<D>& ctx,
   const GaussianKernel<D> Wh = ctx.kernelH(), W2 = ctx.kernelSqrt2H();
   const double h = ctx.kernel.h;
   const bool godunov = ctx.godunov();
-  auto scalar = [&](std::size_t a, std::size_t b, const Vec<D>& xab, double r2) {
+  auto scalar = [&](std::size_t a, std::size_t b, const Vec<D>& xab, double r2) GSPH_ALWAYS_INLINE {
     return godunov ? godunovPairScalar<D>(s[a], s[b], xab, r2, W2, h, ctx.scheme, ctx.eos)
                    : standardPairScalar<D>(s[a], s[b], xab, r2, Wh, ctx.scheme, ctx.eos);
   };
   fillPairEntries<D>(ctx.neighbors, ctx.box, p, ctx.cutoff * ctx.cutoff, pairScalar,
-                     [&](std::size_t i, std::size_t j, const Vec<D>& xij, double r2) {
+                     [&](std::size_t i, std::size_t j, const Vec<D>& xij, double r2) GSPH_ALWAYS_INLINE {
                        return i < j ? scalar(i, j, xij, r2) : scalar(j, i, Vec<D>(-xij), r2);
                      });
 }
@@ -36,7 +36,7 @@ ForceStats gatherFluidAccelerations(ParticleSet<D>& p, const PassContext<D>& ctx
   for (std::size_t i = 0; i < N; ++i) {
     Vec<D> acc = Vec<D>::Zero();
     double div = 0.0, dmin2 = std::numeric_limits<double>::infinity();
-    forEachPairOf<D>(i, ctx.neighbors, ctx.box, p, rc2, [&](std::size_t e, std::uint32_t j, const Vec<D>& r, double r2) {
+    forEachPairOf<D>(i, ctx.neighbors, ctx.box, p, rc2, [&](std::size_t e, std::uint32_t j, const Vec<D>& r, double r2) GSPH_ALWAYS_INLINE {
       ++pairs;
       dmin2 = std::min(dmin2, r2);
       const double c = pairScalar[e];
@@ -67,7 +67,7 @@ void computeContinuityRate(ParticleSet<D>& p, const PassContext<D>& ctx) {
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < p.size(); ++i) {
     double drho = 0.0;
-    forEachPairOf<D>(i, ctx.neighbors, ctx.box, p, Wh.cutoff2(), [&](std::size_t e, std::uint32_t j, const Vec<D>& r, double) {
+    forEachPairOf<D>(i, ctx.neighbors, ctx.box, p, Wh.cutoff2(), [&](std::size_t e, std::uint32_t j, const Vec<D>& r, double) GSPH_ALWAYS_INLINE {
       drho += p.m[j] * Wh.gradFactorOfW(ctx.kernelValues[e]) * (p.v[i] - p.v[j]).dot(r);
     });
     p.drhodt[i] = drho;

@@ -49,7 +49,7 @@ ForceStats computeSolidAccelerations(ParticleSet<D>& p, const PassContext<D>& ct
     double dmin2 = std::numeric_limits<double>::infinity();
     const bool fixedRow = p.isFixed(i);
     const std::int32_t ghostRow = withGhosts ? ghosts.slot(i) : -1;  // a ghost's free neighbours j see its view
-    forEachPairOf<D>(i, ctx.neighbors, ctx.box, p, rc2, [&](std::size_t e, std::uint32_t j, const Vec<D>& xij, double r2) {
+    forEachPairOf<D>(i, ctx.neighbors, ctx.box, p, rc2, [&](std::size_t e, std::uint32_t j, const Vec<D>& xij, double r2) GSPH_ALWAYS_INLINE {
       ++pairs;
       dmin2 = std::min(dmin2, r2);
       if (fixedRow && p.isFixed(j)) return;  // moves nothing

@@ -26,11 +26,11 @@ void computeSolidPairState(const ParticleSet<D>& p, const PassContext<D>& ctx, c
   const GaussianKernel<D> W2 = ctx.kernelSqrt2H();
   const double h = ctx.kernel.h;
   const auto& s = in.states;
-  auto scalars = [&](std::size_t a, std::size_t b, const Vec<D>& xab) {
+  auto scalars = [&](std::size_t a, std::size_t b, const Vec<D>& xab) GSPH_ALWAYS_INLINE {
     return godunovSolidScalars<D>(s[a], s[b], xab, W2, h, ctx.scheme, ctx.eos);
   };
   fillPairEntries<D>(ctx.neighbors, ctx.box, p, ctx.cutoff * ctx.cutoff, cache,
-                     [&](std::size_t i, std::size_t j, const Vec<D>& xij, double r2) {
+                     [&](std::size_t i, std::size_t j, const Vec<D>& xij, double r2) GSPH_ALWAYS_INLINE {
                        SolidPairCache c;
                        // Coincident particles (r = 0) have no pair axis: they get no weight (g = 0), not 0/0.
                        if (r2 == 0.0) c.scalars = {0.0, 0.0};

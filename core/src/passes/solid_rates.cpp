@@ -40,7 +40,7 @@ ForceStats computeSolidRates(ParticleSet<D>& p, const PassContext<D>& ctx, const
     typename CG::Moments M = CG::Moments::Zero();
     typename CG::Weights Y = CG::Weights::Zero();
     double div = 0.0, drho = 0.0;
-    forEachPairOf<D>(i, ctx.neighbors, ctx.box, p, rc2, [&](std::size_t e, std::uint32_t j, const Vec<D>& xij, double r2) {
+    forEachPairOf<D>(i, ctx.neighbors, ctx.box, p, rc2, [&](std::size_t e, std::uint32_t j, const Vec<D>& xij, double r2) GSPH_ALWAYS_INLINE {
       ++pairs;
       const SolidPairCache* c = godunov ? &cache[e] : nullptr;
       const Vec<D> g = c ? Vec<D>(c->scalars.gradientFactor * xij)

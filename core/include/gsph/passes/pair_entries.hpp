@@ -11,12 +11,16 @@
 #include "gsph/neighbors/neighbor_list.hpp"
 #include "gsph/particles.hpp"
 
+// The pair loops below and the lambdas the passes give them are inlined into each pass's
+// parallel loop: left to the compiler's budget they were called per pair, through the closure.
+#define GSPH_ALWAYS_INLINE __attribute__((always_inline))
+
 namespace gsph {
 
 // pair(e, j, x_ij, r2) for every entry e of row i, in list order, with r2 = |x_ij|^2 <= rc2
 // (entries in the Verlet skin are skipped): the gather of every pass.
 template <int D, class Pair>
-void forEachPairOf(std::size_t i, const NeighborList<D>& nl, const Box<D>& box, const ParticleSet<D>& p, double rc2,
+GSPH_ALWAYS_INLINE inline void forEachPairOf(std::size_t i, const NeighborList<D>& nl, const Box<D>& box, const ParticleSet<D>& p, double rc2,
                    Pair&& pair) {
   const auto nbrs = nl.of(i);
   const std::size_t base = nl.offset(i);

@@ -205,7 +205,7 @@ SolidPairTerm<D> godunovSolidPair(const PairParticle<D>& i, const Mat<D>& Si, co
 // plain pair weight g_ij = F x_ij (F < 0) the acceleration of i per unit m_j is
 // -alpha rho c_T |x_ij| F dv_t, along dv_t; antisymmetric in (i, j), so momentum is conserved.
 template <int D>
-Vec<D> shearDampingAcceleration(const Vec<D>& vi, const Vec<D>& vj, const Mat<D>& Li, const Mat<D>& Lj,
+__attribute__((always_inline)) inline Vec<D> shearDampingAcceleration(const Vec<D>& vi, const Vec<D>& vj, const Mat<D>& Li, const Mat<D>& Lj,
                                 const Vec<D>& xij, double gradientFactor, double rhoBar, double shearModulus,
                                 double alpha) {
   const double r2 = xij.squaredNorm();
