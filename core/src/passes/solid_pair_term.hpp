@@ -10,8 +10,8 @@ SolidPairTerm<D> standardSolidPairFrom(const ParticleSet<D>& p, const PassContex
                                        const SolidPassInputs<D>& in, const GaussianKernel<D>& Wh, std::size_t i,
                                        std::uint32_t j, const Vec<D>& xij) {
   const auto& s = in.states;
-  static const Mat<D> kNoStress = Mat<D>::Zero();
-  auto R = [&](std::size_t k) -> const Mat<D>& { return in.artificialStress.empty() ? kNoStress : in.artificialStress[k]; };
+  // R is filled only for Method::ArtificialStressSPH (fillArtificialStress); zero otherwise.
+  auto R = [&](std::size_t k) { return in.artificialStress.empty() ? Mat<D>(Mat<D>::Zero()) : in.artificialStress[k]; };
   auto pair = [&](std::size_t a, std::size_t b, const Vec<D>& r) {
     return standardSolidPair<D>(s[a], p.S[a], R(a), s[b], p.S[b], R(b), r, Wh, ctx.scheme, ctx.eos);
   };
