@@ -20,6 +20,7 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(OpenMP REQUIRED)
 find_package(HDF5 REQUIRED COMPONENTS C CXX)
 find_package(spdlog REQUIRED)
+find_package(hwy REQUIRED)  # run-time-dispatched SIMD (core/src/simd)
 
 # Warnings for every project target; Eigen, HDF5, gRPC and GoogleTest come in through imported
 # targets, whose include directories are SYSTEM (not warned about). gsph/eigen.hpp silences GCC's

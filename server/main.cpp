@@ -11,6 +11,7 @@
 #include "convert.hpp"
 #include "gsph/errors.hpp"
 #include "gsph/setup/setup.hpp"
+#include "gsph/simd/godunov_pair_lanes.hpp"
 #include "server_app.hpp"
 
 namespace {
@@ -79,6 +80,11 @@ int main(int argc, char** argv) {
   app.add_option("--max-input-bytes", o.maxInputBytes, "largest input file accepted by UploadInput")
       ->capture_default_str()->check(CLI::PositiveNumber);
   app.add_option("--log-level", logLevel, "trace, debug, info, warn, error")->capture_default_str();
+  std::string simd = "auto";
+  app.add_option("--simd", simd,
+                 "pair kernels' instruction set: auto (the best this CPU has) or baseline (the portable path of "
+                 "any x86-64); results are the same bit for bit")
+      ->capture_default_str()->check(CLI::IsMember({"auto", "baseline"}));
 
   auto* run = app.add_subcommand("run", "run one spec offline (no server) into a directory, same files as a job");
   std::string specFile, outDir = "gsph-out";
@@ -94,6 +100,7 @@ int main(int argc, char** argv) {
     return app.exit(e);
   }
   spdlog::set_level(spdlog::level::from_str(logLevel));
+  gsph::restrictSimdToBaseline(simd == "baseline");
   if (*run) {
     try {
       return runOffline(specFile, outDir, offlineThreads);
@@ -111,6 +118,7 @@ int main(int argc, char** argv) {
   pthread_sigmask(SIG_BLOCK, &sigs, nullptr);
 
   o.manager.dataDir = dataDir;
+  spdlog::info("pair kernels: {} instructions", gsph::simdTargetName());
   try {
     ServerApp server(o);
     std::cout << "gsphd listening on port " << server.port() << std::endl;

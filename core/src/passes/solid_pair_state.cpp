@@ -1,5 +1,6 @@
 // Solid pair state and the standard-SPH pair term seen from either particle (see
 // passes/solid_forces.hpp).
+#include "gsph/passes/godunov_pair_entries.hpp"
 #include "gsph/passes/pair_entries.hpp"
 #include "gsph/passes/solid_forces.hpp"
 #include "solid_pair_term.hpp"
@@ -23,9 +24,14 @@ void fillArtificialStress(const ParticleSet<D>& p, const SchemeOptions& scheme, 
 template <int D>
 void computeSolidPairState(const ParticleSet<D>& p, const PassContext<D>& ctx, const SolidPassInputs<D>& in,
                            std::vector<SolidPairCache>& cache) {
+  const auto& s = in.states;
+  if (godunovPairLanesCover(ctx.scheme)) {  // SIMD lanes, the same values
+    fillGodunovPairEntries<D>(ctx, p, s, cache, SolidPairCache{{0.0, 0.0}},
+                              [](double Pstar, double V2, double F) { return SolidPairCache{{Pstar, V2 * F}}; });
+    return;
+  }
   const GaussianKernel<D> W2 = ctx.kernelSqrt2H();
   const double h = ctx.kernel.h;
-  const auto& s = in.states;
   auto scalars = [&](std::size_t a, std::size_t b, const Vec<D>& xab) GSPH_ALWAYS_INLINE {
     return godunovSolidScalars<D>(s[a], s[b], xab, W2, h, ctx.scheme, ctx.eos);
   };

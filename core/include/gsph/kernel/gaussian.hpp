@@ -20,6 +20,7 @@ class GaussianKernel {
   double cutoff() const { return kappa_ * h_; }
   double cutoff2() const { return cutoff2_; }
   double W0() const { return norm_; }
+  double invH2() const { return invH2_; }  // 1 / h^2
 
   // W as a function of r^2 (zero beyond the cut-off).
   double W(double r2) const { return r2 > cutoff2_ ? 0.0 : norm_ * std::exp(-r2 * invH2_); }
