@@ -9,7 +9,7 @@ ARG DEBIAN_FRONTEND=noninteractive
 RUN apt-get update \
  && apt-get install -y --no-install-recommends \
       g++ make cmake \
-      libeigen3-dev libhdf5-dev libspdlog-dev libcli11-dev libsqlite3-dev \
+      libeigen3-dev libhdf5-dev libspdlog-dev libcli11-dev libsqlite3-dev libhwy-dev \
       libgrpc++-dev protobuf-compiler-grpc libprotobuf-dev protobuf-compiler libssl-dev \
       libgtest-dev libgmock-dev \
  && rm -rf /var/lib/apt/lists/*
@@ -31,7 +31,7 @@ FROM debian:bookworm-slim
 ARG DEBIAN_FRONTEND=noninteractive
 RUN apt-get update \
  && apt-get install -y --no-install-recommends \
-      libgrpc++1.51 libprotobuf32 libhdf5-103-1 libspdlog1.10 libsqlite3-0 libgomp1 \
+      libgrpc++1.51 libprotobuf32 libhdf5-103-1 libspdlog1.10 libsqlite3-0 libgomp1 libhwy1 \
  && apt-get clean && rm -rf /var/lib/apt/lists/* \
  && useradd --system --uid 10001 --user-group --home-dir /data --no-create-home --shell /usr/sbin/nologin gsph \
  && install -d -o gsph -g gsph -m 0750 /data

@@ -3,7 +3,7 @@
 set -euo pipefail
 packages=(
   build-essential cmake pkg-config git
-  libeigen3-dev libhdf5-dev libspdlog-dev libcli11-dev libsqlite3-dev
+  libeigen3-dev libhdf5-dev libspdlog-dev libcli11-dev libsqlite3-dev libhwy-dev
   libgrpc++-dev protobuf-compiler-grpc libprotobuf-dev protobuf-compiler libssl-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   clang-14 libclang-rt-14-dev

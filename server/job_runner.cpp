@@ -103,6 +103,9 @@ RunResult runSpec(const RunSpec& spec, const fs::path& dir, bool resume, std::st
   const fs::path ckpt = dir / kCheckpointName;
   std::int64_t index = 0;
   std::optional<Engine> engine;
+  // Before the engine is built: its set-up (stability probe, first evaluation) would otherwise
+  // start the default team, whose idle threads then spin beside a one-thread run (CPU time).
+  if (hooks.threads > 0) omp_set_num_threads(hooks.threads);
   if (resume && fs::exists(ckpt)) {
     engine.emplace(setup ? io::loadCheckpoint(ckpt, std::move(*setup)) : io::loadCheckpoint(ckpt, spec));
     index = io::readHeader(ckpt).snapshotIndex;
@@ -112,7 +115,6 @@ RunResult runSpec(const RunSpec& spec, const fs::path& dir, bool resume, std::st
     io::writeSnapshot(dir / snapshotName(0), *engine, spec, io::SnapshotKind::Snapshot, 0);
     index = 1;
   }
-  if (hooks.threads > 0) omp_set_num_threads(hooks.threads);
 
   using Clock = std::chrono::steady_clock;
   const auto start = Clock::now();

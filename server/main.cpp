@@ -1,5 +1,6 @@
 // gsphd: the gsph job server, and `gsphd run SPEC.json -o DIR`, the same run without a server.
 #include <CLI/CLI.hpp>
+#include <omp.h>
 #include <spdlog/spdlog.h>
 
 #include <csignal>
@@ -27,6 +28,7 @@ int runOffline(const std::string& specFile, const std::string& outDir, int threa
   ss << in.rdbuf();
   gsph::RunSpec spec;
   std::optional<gsph::AnySetup> setup;
+  omp_set_num_threads(threads);  // before the set-up's parallel loops (stability probe)
   try {
     spec = toRunSpec(specFromJson(ss.str()));
     setup = gsph::buildSetup(spec);  // validate before touching the output directory

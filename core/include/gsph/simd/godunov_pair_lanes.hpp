@@ -1,6 +1,6 @@
 // The Godunov pair state (P*, V2_ij, F_ij; docs/equations.md §3-§4) for a batch of pairs at once,
 // in SIMD lanes chosen at run time (Google Highway: AVX-512, AVX2, SSE4, SSSE3 or the portable
-// 128-bit path, core/src/simd/godunov_pair_lanes.cpp). Every lane performs the operations of the
+// scalar path of any x86-64, core/src/simd/godunov_pair_lanes.cpp). Every lane performs the operations of the
 // scalar pair functions (schemes/pair_forces.hpp) in their order, IEEE add, mul, div and sqrt
 // without contraction into FMA, and takes exp and expm1 from the same libm calls, so each value
 // is bit for bit the scalar one on every instruction set: the batch changes speed, not results.
