@@ -16,13 +16,7 @@ typename CorrectedGradient<D>::Weights CorrectedGradient<D>::weights(const Momen
   // v = v0 + B r + sum_{a<b} c_ab r_a r_b; its moments are the sub-matrix of M on those
   // monomials (D + D(D-1)/2 of them: 3 in 2-D, 6 in 3-D), and the diagonal monomials get no weight.
   if (order == GradientCorrection::Bilinear) {
-    constexpr int KB = D + D * (D - 1) / 2;
-    std::array<int, KB> index{};
-    int q = D, n = 0;
-    for (int a = 0; a < D; ++a) index[n++] = a;
-    for (int a = 0; a < D; ++a)
-      for (int b = a; b < D; ++b, ++q)
-        if (a != b) index[n++] = q;
+    constexpr std::array<int, KB> index = bilinearIndex();
     Eigen::Matrix<double, KB, KB> MB;
     for (int r = 0; r < KB; ++r)
       for (int c = 0; c < KB; ++c) MB(r, c) = M(index[r], index[c]);

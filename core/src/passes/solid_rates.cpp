@@ -53,7 +53,7 @@ ForceStats computeSolidRates(ParticleSet<D>& p, const PassContext<D>& ctx, const
         // g = gamma r with r = x_j - x_i; for Godunov gamma = -V2 F (as in the force pass).
         const double gamma = c ? -c->scalars.gradientFactor : (r2 > 0 ? -g.dot(xij) / r2 : 0.0);
         const typename CG::Basis phi = CG::basis(Vec<D>(-xij), invH);
-        M.noalias() += (p.m[j] * gamma) * (phi * phi.transpose());
+        CG::accumulateMoments(M, p.m[j] * gamma, phi, in.correction);
         Y.noalias() += (p.m[j] * gamma) * (dv * phi.transpose());
       } else {
         L += p.m[j] * dv * g.transpose();

@@ -7,6 +7,8 @@
 // bilinear (4: linear plus r_a r_b, a != b) velocity fields then give the exact gradient at every
 // particle, also where a free surface cuts the kernel support.
 #pragma once
+#include <array>
+
 #include "gsph/eigen.hpp"
 
 #include "gsph/elastic/gradient_correction.hpp"
@@ -28,6 +30,33 @@ struct CorrectedGradient {
     for (int a = 0; a < D; ++a)
       for (int b = a; b < D; ++b) phi[q++] = r[a] * r[b] * invH * invH;
     return phi;
+  }
+
+  // The monomials of the bilinear order (4): r_a and r_a r_b (a < b), as indices into phi.
+  static constexpr int KB = D + D * (D - 1) / 2;
+  static constexpr std::array<int, KB> bilinearIndex() {
+    std::array<int, KB> index{};
+    int q = D, n = 0;
+    for (int a = 0; a < D; ++a) index[n++] = a;
+    for (int a = 0; a < D; ++a)
+      for (int b = a; b < D; ++b, ++q)
+        if (a != b) index[n++] = q;
+    return index;
+  }
+
+  // M += w phi phi^T, each entry as Eigen's outer product forms it, (w phi_r) phi_c; for the
+  // bilinear order only the entries weights() reads (its sub-matrix: 9 of 25 in 2-D, 36 of 81 in
+  // 3-D), the others stay as they are.
+  static void accumulateMoments(Moments& M, double w, const Basis& phi, GradientCorrection order) {
+    if (order != GradientCorrection::Bilinear) {
+      M.noalias() += w * (phi * phi.transpose());
+      return;
+    }
+    constexpr std::array<int, KB> index = bilinearIndex();
+    for (int c : index) {
+      const double pc = phi[c];
+      for (int r : index) M(r, c) += (w * phi[r]) * pc;
+    }
   }
 
   // Q_i from the moments M = sum_j m_j gamma_ij phi phi^T of particle i with pressure P_i.
