@@ -4,6 +4,7 @@
 //   rule     the sign rule `auto` uses for a dimension, h/dx and kappa
 //   confirm  perturbed-lattice simulations: measured against predicted growth rates
 //   study    how the table changes with h/dx and kappa
+//   solid    eigenmodes of the elastic-solid scheme at given wave vectors (table --solid: its table)
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <filesystem>
@@ -12,6 +13,7 @@
 #include <sstream>
 
 #include "gsph/setup/growth_run.hpp"
+#include "gsph/analysis/solid_stability_table.hpp"
 #include "gsph/analysis/stability_table.hpp"
 #include "gsph/errors.hpp"
 
@@ -91,6 +93,16 @@ int main(int argc, char** argv) {
   table->add_option("--out", outDir, "directory for <prefix>.json and <prefix>.csv");
   table->add_option("--prefix", prefix, "file name prefix (default stability_table[_all])");
   table->add_flag("--json", asJson, "print JSON instead of text");
+  bool solidTable = false;
+  SolidTableOptions sopt;
+  std::vector<int> solidCorrections{0, 4};
+  table->add_flag("--solid", solidTable, "the elastic-solid table (continuity density, gradient_correction, mu, shear damping)");
+  table->add_option("--solid-nk", sopt.nk, "solid table: k values per direction")->capture_default_str();
+  table->add_option("--mus", sopt.mus, "solid table: mu / (rho Cs^2) values")->capture_default_str();
+  table->add_option("--corrections", solidCorrections, "solid table: gradient_correction orders")->capture_default_str();
+  table->add_option("--shear-damping", sopt.shearDamping, "solid table: alpha_s where G > 0 and mu > 0")->capture_default_str();
+  table->add_option("--p0-max", sopt.p0Max, "solid table: largest |P0|")->capture_default_str();
+  table->add_flag("!--axis-only", sopt.diagonals, "solid table: only k along x");
 
   // omega2
   DispersionSpec ds;
@@ -153,9 +165,73 @@ int main(int argc, char** argv) {
   study->add_option("--out", outDir, "directory for study.csv");
   study->add_option("--prefix", prefix, "file name (without .csv)");
 
+  // solid
+  SolidDispersionSpec sd;
+  std::string sInterp = "cubic", sPstar = "mean";
+  int sCorrection = 4;
+  std::vector<int> sDir{1, 0, 0};
+  std::vector<double> sks;
+  auto* sol = app.add_subcommand("solid", "eigenmodes (growth, frequency, kind) of the solid scheme, as JSON");
+  sol->add_option("--dim", sd.dimension, "dimension")->capture_default_str();
+  sol->add_option("--interpolation", sInterp, "linear, cubic or quintic")->capture_default_str();
+  sol->add_option("--pstar", sPstar, "interface pressure: mean or riemann")->capture_default_str();
+  sol->add_option("--correction", sCorrection, "gradient_correction order 0-4")->capture_default_str();
+  sol->add_option("--shear-damping", sd.shearDamping, "alpha_s")->capture_default_str();
+  sol->add_option("--mu", sd.mu, "shear modulus / (rho Cs^2)")->capture_default_str();
+  sol->add_option("--p0", sd.p0, "isotropic pre-stress P0 / (rho Cs^2)")->capture_default_str();
+  sol->add_option("--s0", sd.s0, "uniaxial deviatoric pre-stress S0_xx / (rho Cs^2)")->capture_default_str();
+  sol->add_option("--eta", sd.eta, "h / dx")->capture_default_str();
+  sol->add_option("--kappa", sd.kappa, "kernel truncation in h")->capture_default_str();
+  sol->add_option("--direction", sDir, "lattice direction of k")->expected(1, 3)->capture_default_str();
+  sol->add_option("--k", sks, "|k| values in 1/dx")->required();
+
   CLI11_PARSE(app, argc, argv);
   try {
-    if (*table) {
+    if (*table && solidTable) {
+      sopt.eta = topt.eta;
+      sopt.kappa = topt.kappa;
+      sopt.dimensions = topt.dimensions;
+      sopt.interfacePressure = lookup<InterfacePressure>(interfacePressureTable(), pstar, "pstar");
+      sopt.corrections.clear();
+      for (int g : solidCorrections) {
+        if (g < 0 || g > 4) throw InvalidArgument("corrections", "gradient_correction orders are 0-4");
+        sopt.corrections.push_back(static_cast<GradientCorrection>(g));
+      }
+      const SolidStabilityTable t = computeSolidStabilityTable(sopt);
+      std::cout << solidStabilityTableText(t);
+      if (!outDir.empty()) {
+        const std::string base = prefix.empty() ? "solid_stability_table" : prefix;
+        writeFile(std::filesystem::path(outDir) / (base + ".md"), solidStabilityTableText(t));
+        writeFile(std::filesystem::path(outDir) / (base + ".csv"), solidStabilityTableCsv(t));
+      }
+    } else if (*sol) {
+      sd.interpolation = lookup<InterpolationChoice>(interpolationTable(), sInterp, "interpolation");
+      sd.interfacePressure = lookup<InterfacePressure>(interfacePressureTable(), sPstar, "pstar");
+      if (sCorrection < 0 || sCorrection > 4) throw InvalidArgument("correction", "gradient_correction is 0-4");
+      sd.gradientCorrection = static_cast<GradientCorrection>(sCorrection);
+      std::array<int, 3> dir{0, 0, 0};
+      for (std::size_t a = 0; a < sDir.size(); ++a) dir[a] = sDir[a];
+      const SolidDispersion rel(sd);
+      std::ostringstream o;
+      o << "{\"dimension\": " << sd.dimension << ", \"interpolation\": \"" << sInterp << "\", \"pstar\": \"" << sPstar
+        << "\", \"correction\": " << sCorrection << ", \"shear_damping\": " << num(sd.shearDamping) << ", \"mu\": "
+        << num(sd.mu) << ", \"p0\": " << num(sd.p0) << ", \"s0\": " << num(sd.s0) << ", \"rho_bar\": " << num(rel.rhoBar())
+        << ",\n \"k\": [";
+      for (std::size_t j = 0; j < sks.size(); ++j) {
+        const std::array<double, 3> kv = waveVector(dir, sks[j]);
+        o << (j ? ",\n  " : "") << "{\"k\": " << num(sks[j]) << ", \"modes\": [";
+        const std::vector<SolidMode> ms = rel.modes(kv);
+        for (std::size_t m = 0; m < ms.size(); ++m)
+          o << (m ? ", " : "") << "{\"growth\": " << num(ms[m].growth) << ", \"frequency\": " << num(ms[m].frequency)
+            << ", \"omega2\": " << num(ms[m].omega2) << ", \"kind\": \"" << ms[m].kind << "\", \"longitudinal\": "
+            << num(ms[m].longitudinal) << "}";
+        o << "]}";
+        std::cout << o.str();
+        o.str("");
+        std::cout.flush();
+      }
+      std::cout << "]}\n";
+    } else if (*table) {
       topt.allBranches = branches == "all";
       topt.interfacePressure = lookup<InterfacePressure>(interfacePressureTable(), pstar, "pstar");
       const StabilityTable t = computeStabilityTable(topt);

@@ -1,0 +1,163 @@
+// The solid stability table (see analysis/solid_stability_table.hpp; docs/stability.md, "Solids").
+#include "gsph/analysis/solid_stability_table.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <numbers>
+#include <sstream>
+
+#include "gsph/errors.hpp"
+
+namespace gsph {
+
+namespace {
+
+std::string directionName(const std::array<int, 3>& d, int dim) {
+  std::string s = "[";
+  for (int a = 0; a < dim; ++a) s += std::to_string(d[a]);
+  return s + "]";
+}
+
+std::string fmt(const char* f, double v) {
+  char b[48];
+  std::snprintf(b, sizeof b, f, v);
+  return b;
+}
+
+// The contiguous range of stable P0 from 0 outwards on one side (-1 if P0 = 0 itself grows).
+double stableRange(const std::vector<double>& p0, const std::vector<double>& growth, int sign) {
+  double range = -1;
+  const std::size_t zero = p0.size() / 2;  // the grid is symmetric about 0
+  for (std::size_t s = 0; s <= zero; ++s) {
+    const std::size_t i = sign > 0 ? zero + s : zero - s;
+    if (growth[i] > kSolidUnstableRate) break;
+    range = std::abs(p0[i]);
+  }
+  return range;
+}
+
+}  // namespace
+
+std::vector<std::array<int, 3>> solidTableDirections(int dimension, bool diagonals) {
+  if (dimension == 1) return {{1, 0, 0}};
+  if (dimension == 2) return diagonals ? std::vector<std::array<int, 3>>{{1, 0, 0}, {1, 1, 0}} : std::vector<std::array<int, 3>>{{1, 0, 0}};
+  if (dimension == 3)
+    return diagonals ? std::vector<std::array<int, 3>>{{1, 0, 0}, {1, 1, 0}, {1, 1, 1}} : std::vector<std::array<int, 3>>{{1, 0, 0}};
+  throw InvalidArgument("dimension", "must be 1, 2 or 3, got " + std::to_string(dimension));
+}
+
+SolidTableRow computeSolidTableRow(const SolidTableOptions& o, int dimension, InterpolationChoice interpolation,
+                                   GradientCorrection correction, double mu) {
+  if (interpolation == InterpolationChoice::Auto)
+    throw InvalidArgument("interpolation", "the solid table has rows for linear, cubic and quintic; auto combines two of them");
+  if (!(o.p0Step > 0) || !(o.p0Max > 0) || o.p0Max > SolidDispersionLimits::p0Max)
+    throw InvalidArgument("p0_max", "must be in (0, " + std::to_string(SolidDispersionLimits::p0Max) + "] with p0_step > 0");
+  if (o.nk < 1 || o.nk > 64) throw InvalidArgument("nk", "must be in [1, 64]");
+  const auto t0 = std::chrono::steady_clock::now();
+  SolidTableRow row;
+  row.dimension = dimension;
+  row.interpolation = std::string(toString(interpolation));
+  row.correction = static_cast<int>(correction);
+  row.mu = mu;
+  row.shearDamping = (isCorrected(correction) && mu > 0) ? o.shearDamping : 0.0;
+  const int steps = static_cast<int>(std::round(o.p0Max / o.p0Step));
+  for (int s = -steps; s <= steps; ++s) row.p0.push_back(s * o.p0Step);
+  row.growth.assign(row.p0.size(), -1e300);
+  row.where.assign(row.p0.size(), "");
+  SolidDispersionSpec spec;
+  spec.dimension = dimension;
+  spec.interpolation = interpolation;
+  spec.interfacePressure = o.interfacePressure;
+  spec.gradientCorrection = correction;
+  spec.shearDamping = row.shearDamping;
+  spec.mu = mu;
+  spec.eta = o.eta;
+  spec.kappa = o.kappa;
+  spec.p0 = -0.5;
+  const SolidDispersion minus(spec);
+  spec.p0 = 0.5;
+  const SolidDispersion plus(spec);
+  double best = -1e300;
+  for (const std::array<int, 3>& dir : solidTableDirections(dimension, o.diagonals)) {
+    int nz = 0;
+    for (int c : dir) nz += c != 0;
+    const double zone = std::numbers::pi * std::sqrt(static_cast<double>(nz));
+    for (int j = 1; j <= o.nk; ++j) {
+      const double kn = zone * j / o.nk;
+      const std::array<double, 3> k = waveVector(dir, kn);
+      const Eigen::MatrixXcd Jm = minus.blochMatrix(k), Jp = plus.blochMatrix(k);
+      row.blochMatrices += 2;
+      for (std::size_t q = 0; q < row.p0.size(); ++q) {
+        // J affine in P0 (header): J(P0) = J(-1/2) + (P0 + 1/2) (J(1/2) - J(-1/2)).
+        const Eigen::MatrixXcd J = Jm + (row.p0[q] + 0.5) * (Jp - Jm);
+        const std::vector<SolidMode> modes = solidModes(J, k, dimension);
+        const SolidMode& top = modes.front();
+        if (top.growth > row.growth[q]) {
+          row.growth[q] = top.growth;
+          row.where[q] = directionName(dir, dimension) + " k=" + fmt("%.3f", kn) + " " + top.kind;
+        }
+        if (std::abs(row.p0[q] + 0.5) < 1e-12 && top.growth > best) {
+          best = top.growth;
+          row.omega2AtMinusHalf = top.omega2;
+          row.kAtMinusHalf = kn;
+          row.kindAtMinusHalf = directionName(dir, dimension) + " " + top.kind;
+        }
+      }
+    }
+  }
+  for (std::size_t q = 0; q < row.p0.size(); ++q) {
+    if (std::abs(row.p0[q] + 0.5) < 1e-12) row.growthAtMinusHalf = row.growth[q];
+    if (std::abs(row.p0[q] - 0.5) < 1e-12) row.growthAtPlusHalf = row.growth[q];
+  }
+  row.stableNegative = stableRange(row.p0, row.growth, -1);
+  row.stablePositive = stableRange(row.p0, row.growth, 1);
+  row.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return row;
+}
+
+SolidStabilityTable computeSolidStabilityTable(const SolidTableOptions& o) {
+  const auto t0 = std::chrono::steady_clock::now();
+  SolidStabilityTable t;
+  t.options = o;
+  for (int d : o.dimensions)
+    for (double mu : o.mus)
+      for (GradientCorrection g : o.corrections)
+        for (InterpolationChoice i : o.interpolations) t.rows.push_back(computeSolidTableRow(o, d, i, g, mu));
+  t.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return t;
+}
+
+std::string solidStabilityTableText(const SolidStabilityTable& t) {
+  std::ostringstream s;
+  const SolidTableOptions& o = t.options;
+  s << "Solid stability table: h/dx = " << o.eta << ", kappa = " << o.kappa << ", " << o.nk
+    << " k per direction, P* = " << toString(o.interfacePressure) << ", continuity density; stable: growth <= "
+    << kSolidUnstableRate << " Cs/dx\n";
+  s << "| dim | interpolation | G | mu/K | alpha_s | stable P0 < 0 up to | stable P0 > 0 up to | growth at P0=-0.5 (where) "
+       "| omega^2 there | growth at P0=+0.5 (where) | s |\n|---|---|---|---|---|---|---|---|---|---|---|\n";
+  auto range = [](double r) { return r < 0 ? std::string("unstable at 0") : fmt("%.2f", r); };
+  for (const SolidTableRow& r : t.rows) {
+    const std::size_t im = r.p0.size() / 2 - static_cast<std::size_t>(std::round(0.5 / o.p0Step));
+    const std::size_t ip = r.p0.size() / 2 + static_cast<std::size_t>(std::round(0.5 / o.p0Step));
+    s << "| " << r.dimension << " | " << r.interpolation << " | " << r.correction << " | " << fmt("%.3f", r.mu) << " | "
+      << r.shearDamping << " | " << range(r.stableNegative) << " | " << range(r.stablePositive) << " | "
+      << fmt("%.4f", r.growthAtMinusHalf) << " (" << r.where[im] << ") | " << fmt("%.4f", r.omega2AtMinusHalf) << " | "
+      << fmt("%.4f", r.growthAtPlusHalf) << " (" << r.where[ip] << ") | " << fmt("%.1f", r.seconds) << " |\n";
+  }
+  s << "total " << fmt("%.1f", t.seconds) << " s\n";
+  return s.str();
+}
+
+std::string solidStabilityTableCsv(const SolidStabilityTable& t) {
+  std::ostringstream s;
+  s << "dimension,interpolation,correction,mu,shear_damping,pstar,p0,growth,where\n";
+  for (const SolidTableRow& r : t.rows)
+    for (std::size_t q = 0; q < r.p0.size(); ++q)
+      s << r.dimension << "," << r.interpolation << "," << r.correction << "," << fmt("%.6g", r.mu) << ","
+        << r.shearDamping << "," << toString(t.options.interfacePressure) << "," << fmt("%.4f", r.p0[q]) << ","
+        << fmt("%.6g", r.growth[q]) << "," << r.where[q] << "\n";
+  return s.str();
+}
+
+}  // namespace gsph
