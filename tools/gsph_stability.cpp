@@ -5,6 +5,7 @@
 //   confirm  perturbed-lattice simulations: measured against predicted growth rates
 //   study    how the table changes with h/dx and kappa
 //   solid    eigenmodes of the elastic-solid scheme at given wave vectors (table --solid: its table)
+//   solid-confirm  perturbed solid lattices run by the engine against the solid prediction
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <filesystem>
@@ -13,6 +14,7 @@
 #include <sstream>
 
 #include "gsph/setup/growth_run.hpp"
+#include "gsph/analysis/solid_growth.hpp"
 #include "gsph/analysis/solid_stability_table.hpp"
 #include "gsph/analysis/stability_table.hpp"
 #include "gsph/errors.hpp"
@@ -185,9 +187,67 @@ int main(int argc, char** argv) {
   sol->add_option("--direction", sDir, "lattice direction of k")->expected(1, 3)->capture_default_str();
   sol->add_option("--k", sks, "|k| values in 1/dx")->required();
 
+  // solid-confirm
+  SolidGrowthSpec sg;
+  sg.scheme.kappa = 4.05;
+  std::string sgInterp = "cubic", sgPstar = "mean";
+  int sgCorrection = 4;
+  bool sgCases = false;
+  auto* sconf = app.add_subcommand("solid-confirm", "perturbed solid lattice run by the engine: measured against predicted growth");
+  sconf->add_option("--dim", sg.scheme.dimension, "dimension")->capture_default_str();
+  sconf->add_option("--interpolation", sgInterp, "linear, cubic or quintic")->capture_default_str();
+  sconf->add_option("--pstar", sgPstar, "interface pressure: mean or riemann")->capture_default_str();
+  sconf->add_option("--correction", sgCorrection, "gradient_correction order 0-4")->capture_default_str();
+  sconf->add_option("--shear-damping", sg.scheme.shearDamping, "alpha_s")->capture_default_str();
+  sconf->add_option("--mu", sg.scheme.mu, "shear modulus / (rho Cs^2)")->capture_default_str();
+  sconf->add_option("--p0", sg.scheme.p0, "isotropic pre-stress P0 / (rho Cs^2)")->capture_default_str();
+  sconf->add_option("--s0", sg.scheme.s0, "uniaxial deviatoric pre-stress S0_xx / (rho Cs^2)")->capture_default_str();
+  sconf->add_option("--kappa", sg.scheme.kappa, "kernel truncation (4.05: no lattice shell on the cut-off)")->capture_default_str();
+  sconf->add_option("--n", sg.n, "particles per axis")->capture_default_str();
+  sconf->add_option("--tmax", sg.tMax, "run length, dx/Cs")->capture_default_str();
+  sconf->add_flag("--cases", sgCases, "the documented set of cases (docs/stability.md) instead of one");
+
   CLI11_PARSE(app, argc, argv);
   try {
-    if (*table && solidTable) {
+    if (*sconf) {
+      std::vector<SolidGrowthSpec> runs;
+      if (sgCases) {
+        auto mk = [&](int d, InterpolationChoice i, int G, double mu, double alpha, double p0, InterfacePressure ps, int n) {
+          SolidGrowthSpec r = sg;
+          r.scheme.dimension = d, r.scheme.interpolation = i, r.scheme.gradientCorrection = static_cast<GradientCorrection>(G);
+          r.scheme.mu = mu, r.scheme.shearDamping = alpha, r.scheme.p0 = p0, r.scheme.interfacePressure = ps, r.n = n;
+          return r;
+        };
+        using IC = InterpolationChoice;
+        const double mu = kPlateShearRatio;
+        const InterfacePressure M = InterfacePressure::Mean, R = InterfacePressure::Riemann;
+        runs = {mk(1, IC::Quintic, 4, 0, 0, -0.5, M, 32),  mk(1, IC::Quintic, 4, 0, 0, -0.2, M, 32),
+                mk(1, IC::Quintic, 4, mu, 5, -0.5, R, 32), mk(2, IC::Cubic, 4, 0, 0, -0.5, M, 16),
+                mk(2, IC::Cubic, 4, mu, 5, -0.5, M, 16),   mk(2, IC::Cubic, 4, mu, 5, -0.5, R, 16),
+                mk(2, IC::Linear, 4, mu, 5, 0.5, M, 16),   mk(2, IC::Cubic, 0, 0, 0, -0.5, M, 16)};
+      } else {
+        sg.scheme.interpolation = lookup<InterpolationChoice>(interpolationTable(), sgInterp, "interpolation");
+        sg.scheme.interfacePressure = lookup<InterfacePressure>(interfacePressureTable(), sgPstar, "pstar");
+        if (sgCorrection < 0 || sgCorrection > 4) throw InvalidArgument("correction", "gradient_correction is 0-4");
+        sg.scheme.gradientCorrection = static_cast<GradientCorrection>(sgCorrection);
+        runs = {sg};
+      }
+      int failures = 0;
+      std::printf("| dim | interp | P* | G | mu/K | alpha_s | P0 | n | predicted (box) | kind | measured | max ln growth | t_end | result | s |\n"
+                  "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+      for (const SolidGrowthSpec& r : runs) {
+        const SolidGrowthMeasurement m = measureSolidGrowth(r);
+        failures += !m.pass;
+        std::printf("| %d | %s | %s | %d | %.3f | %g | %+.2f | %d | %.4f | %s | %.4f | %.3f | %.2f | %s | %.1f |\n",
+                    r.scheme.dimension, std::string(toString(r.scheme.interpolation)).c_str(),
+                    std::string(toString(r.scheme.interfacePressure)).c_str(), static_cast<int>(r.scheme.gradientCorrection),
+                    r.scheme.mu, r.scheme.shearDamping, r.scheme.p0, r.n, m.predictedRate, m.predictedKind.c_str(),
+                    m.measuredRate, m.lnGrowth, m.tEnd, m.pass ? "pass" : "FAIL", m.seconds);
+        std::fflush(stdout);
+      }
+      std::printf("%d of %zu runs failed their criterion\n", failures, runs.size());
+      return failures ? 1 : 0;
+    } else if (*table && solidTable) {
       sopt.eta = topt.eta;
       sopt.kappa = topt.kappa;
       sopt.dimensions = topt.dimensions;

@@ -3,6 +3,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <ctime>
 #include <cstdio>
 #include <numbers>
 #include <sstream>
@@ -26,12 +27,12 @@ std::string fmt(const char* f, double v) {
 }
 
 // The contiguous range of stable P0 from 0 outwards on one side (-1 if P0 = 0 itself grows).
-double stableRange(const std::vector<double>& p0, const std::vector<double>& growth, int sign) {
+double stableRange(const std::vector<double>& p0, const std::vector<double>& growth, int sign, double threshold) {
   double range = -1;
   const std::size_t zero = p0.size() / 2;  // the grid is symmetric about 0
   for (std::size_t s = 0; s <= zero; ++s) {
     const std::size_t i = sign > 0 ? zero + s : zero - s;
-    if (growth[i] > kSolidUnstableRate) break;
+    if (growth[i] > threshold) break;
     range = std::abs(p0[i]);
   }
   return range;
@@ -64,6 +65,7 @@ SolidTableRow computeSolidTableRow(const SolidTableOptions& o, int dimension, In
   const int steps = static_cast<int>(std::round(o.p0Max / o.p0Step));
   for (int s = -steps; s <= steps; ++s) row.p0.push_back(s * o.p0Step);
   row.growth.assign(row.p0.size(), -1e300);
+  row.growthLongitudinal.assign(row.p0.size(), 0.0);
   row.where.assign(row.p0.size(), "");
   SolidDispersionSpec spec;
   spec.dimension = dimension;
@@ -93,6 +95,8 @@ SolidTableRow computeSolidTableRow(const SolidTableOptions& o, int dimension, In
         const Eigen::MatrixXcd J = Jm + (row.p0[q] + 0.5) * (Jp - Jm);
         const std::vector<SolidMode> modes = solidModes(J, k, dimension);
         const SolidMode& top = modes.front();
+        for (const SolidMode& m : modes)
+          if (m.kind == "L") row.growthLongitudinal[q] = std::max(row.growthLongitudinal[q], m.growth);
         if (top.growth > row.growth[q]) {
           row.growth[q] = top.growth;
           row.where[q] = directionName(dir, dimension) + " k=" + fmt("%.3f", kn) + " " + top.kind;
@@ -110,14 +114,19 @@ SolidTableRow computeSolidTableRow(const SolidTableOptions& o, int dimension, In
     if (std::abs(row.p0[q] + 0.5) < 1e-12) row.growthAtMinusHalf = row.growth[q];
     if (std::abs(row.p0[q] - 0.5) < 1e-12) row.growthAtPlusHalf = row.growth[q];
   }
-  row.stableNegative = stableRange(row.p0, row.growth, -1);
-  row.stablePositive = stableRange(row.p0, row.growth, 1);
+  row.stableNegative = stableRange(row.p0, row.growth, -1, kSolidUnstableRate);
+  row.stablePositive = stableRange(row.p0, row.growth, 1, kSolidUnstableRate);
+  row.longitudinalNegative = stableRange(row.p0, row.growthLongitudinal, -1, kSolidUnstableRate);
+  row.longitudinalPositive = stableRange(row.p0, row.growthLongitudinal, 1, kSolidUnstableRate);
+  row.weakNegative = stableRange(row.p0, row.growth, -1, kWeakGrowthRate);
+  row.weakPositive = stableRange(row.p0, row.growth, 1, kWeakGrowthRate);
   row.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return row;
 }
 
 SolidStabilityTable computeSolidStabilityTable(const SolidTableOptions& o) {
   const auto t0 = std::chrono::steady_clock::now();
+  const std::clock_t c0 = std::clock();
   SolidStabilityTable t;
   t.options = o;
   for (int d : o.dimensions)
@@ -125,38 +134,57 @@ SolidStabilityTable computeSolidStabilityTable(const SolidTableOptions& o) {
       for (GradientCorrection g : o.corrections)
         for (InterpolationChoice i : o.interpolations) t.rows.push_back(computeSolidTableRow(o, d, i, g, mu));
   t.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  t.cpuSeconds = static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
   return t;
 }
 
 std::string solidStabilityTableText(const SolidStabilityTable& t) {
   std::ostringstream s;
   const SolidTableOptions& o = t.options;
-  s << "Solid stability table: h/dx = " << o.eta << ", kappa = " << o.kappa << ", " << o.nk
-    << " k per direction, P* = " << toString(o.interfacePressure) << ", continuity density; stable: growth <= "
-    << kSolidUnstableRate << " Cs/dx\n";
-  s << "| dim | interpolation | G | mu/K | alpha_s | stable P0 < 0 up to | stable P0 > 0 up to | growth at P0=-0.5 (where) "
-       "| omega^2 there | growth at P0=+0.5 (where) | s |\n|---|---|---|---|---|---|---|---|---|---|---|\n";
-  auto range = [](double r) { return r < 0 ? std::string("unstable at 0") : fmt("%.2f", r); };
+  s << "Solid stability table: h/dx = " << o.eta << ", kappa = " << o.kappa << ", " << o.nk << " k per direction ("
+    << (o.diagonals ? "axis and diagonals" : "axis only") << "), P* = " << toString(o.interfacePressure)
+    << ", continuity density. Stable |P0| from 0 to: all modes with growth <= " << kSolidUnstableRate
+    << " / longitudinal modes only / all modes with growth < " << kWeakGrowthRate << " Cs/dx (-: not at P0 = 0)\n";
+  s << "| dim | interpolation | G | mu/K | alpha_s | P0 < 0: all / L / weak | P0 > 0: all / L / weak "
+       "| growth at P0 = -0.5 (where) | omega^2 there | growth at P0 = +0.5 (where) | wall s |\n"
+       "|---|---|---|---|---|---|---|---|---|---|---|\n";
+  auto range = [](double r) { return r < 0 ? std::string("-") : fmt("%.2f", r); };
   for (const SolidTableRow& r : t.rows) {
     const std::size_t im = r.p0.size() / 2 - static_cast<std::size_t>(std::round(0.5 / o.p0Step));
     const std::size_t ip = r.p0.size() / 2 + static_cast<std::size_t>(std::round(0.5 / o.p0Step));
     s << "| " << r.dimension << " | " << r.interpolation << " | " << r.correction << " | " << fmt("%.3f", r.mu) << " | "
-      << r.shearDamping << " | " << range(r.stableNegative) << " | " << range(r.stablePositive) << " | "
-      << fmt("%.4f", r.growthAtMinusHalf) << " (" << r.where[im] << ") | " << fmt("%.4f", r.omega2AtMinusHalf) << " | "
-      << fmt("%.4f", r.growthAtPlusHalf) << " (" << r.where[ip] << ") | " << fmt("%.1f", r.seconds) << " |\n";
+      << r.shearDamping << " | " << range(r.stableNegative) << " / " << range(r.longitudinalNegative) << " / "
+      << range(r.weakNegative) << " | " << range(r.stablePositive) << " / " << range(r.longitudinalPositive) << " / "
+      << range(r.weakPositive) << " | " << fmt("%.4f", r.growthAtMinusHalf) << " (" << r.where[im] << ") | "
+      << fmt("%.4f", r.omega2AtMinusHalf) << " | " << fmt("%.4f", r.growthAtPlusHalf) << " (" << r.where[ip] << ") | "
+      << fmt("%.1f", r.seconds) << " |\n";
   }
-  s << "total " << fmt("%.1f", t.seconds) << " s\n";
+  // The rule `auto` resolves to at job start today (the fluid table's, stableSignRule), read off the rows.
+  s << "\nauto as resolved from the fluid table (P > 0 / P <= 0): stable |P0| from 0 to (all / L / weak)\n";
+  for (const SolidTableRow& r : t.rows) {
+    const SignRule rule = stableSignRule(r.dimension, o.eta, o.kappa).rule;
+    if (r.interpolation != toString(rule.nonPositive)) continue;
+    for (const SolidTableRow& q : t.rows) {
+      if (q.dimension != r.dimension || q.correction != r.correction || q.mu != r.mu || q.interpolation != toString(rule.positive))
+        continue;
+      s << "| " << r.dimension << "-D | " << q.interpolation << " / " << r.interpolation << " | G " << r.correction
+        << " | mu/K " << fmt("%.3f", r.mu) << " | P0 < 0: " << range(r.stableNegative) << " / " << range(r.longitudinalNegative)
+        << " / " << range(r.weakNegative) << " | P0 > 0: " << range(q.stablePositive) << " / " << range(q.longitudinalPositive)
+        << " / " << range(q.weakPositive) << " |\n";
+    }
+  }
+  s << "total " << fmt("%.1f", t.seconds) << " s wall, " << fmt("%.1f", t.cpuSeconds) << " s CPU\n";
   return s.str();
 }
 
 std::string solidStabilityTableCsv(const SolidStabilityTable& t) {
   std::ostringstream s;
-  s << "dimension,interpolation,correction,mu,shear_damping,pstar,p0,growth,where\n";
+  s << "dimension,interpolation,correction,mu,shear_damping,pstar,p0,growth,growth_longitudinal,where\n";
   for (const SolidTableRow& r : t.rows)
     for (std::size_t q = 0; q < r.p0.size(); ++q)
       s << r.dimension << "," << r.interpolation << "," << r.correction << "," << fmt("%.6g", r.mu) << ","
         << r.shearDamping << "," << toString(t.options.interfacePressure) << "," << fmt("%.4f", r.p0[q]) << ","
-        << fmt("%.6g", r.growth[q]) << "," << r.where[q] << "\n";
+        << fmt("%.6g", r.growth[q]) << "," << fmt("%.6g", r.growthLongitudinal[q]) << "," << r.where[q] << "\n";
   return s.str();
 }
 

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "gsph/analysis/solid_dispersion.hpp"
+#include "gsph/analysis/stability_table.hpp"
 
 namespace gsph {
 
@@ -38,10 +39,15 @@ struct SolidTableRow {
   std::string interpolation;
   int correction = 0;
   double mu = 0, shearDamping = 0;
-  std::vector<double> p0, growth;   // max growth rate over directions and k at each P0
+  std::vector<double> p0, growth;   // max growth rate over directions, k and modes at each P0
+  std::vector<double> growthLongitudinal;  // the same over the longitudinal (L) modes only
   std::vector<std::string> where;   // direction, k and mode kind of that maximum
-  double stableNegative = 0;        // every P0 in [-stableNegative, 0] is stable (-1: P0 = 0 is not)
-  double stablePositive = 0;        // every P0 in [0, stablePositive] is stable
+  // Every P0 in [-stableNegative, 0] has growth <= kSolidUnstableRate (-1: not even P0 = 0), every
+  // P0 in [0, stablePositive] too; the same for the longitudinal modes only, and for growth below
+  // kWeakGrowthRate (weak growth tolerated).
+  double stableNegative = 0, stablePositive = 0;
+  double longitudinalNegative = 0, longitudinalPositive = 0;
+  double weakNegative = 0, weakPositive = 0;
   double growthAtMinusHalf = 0, growthAtPlusHalf = 0;
   double omega2AtMinusHalf = 0, kAtMinusHalf = 0;  // omega^2 of the fastest-growing mode at P0 = -0.5, its |k|
   std::string kindAtMinusHalf;
@@ -52,7 +58,7 @@ struct SolidTableRow {
 struct SolidStabilityTable {
   SolidTableOptions options;
   std::vector<SolidTableRow> rows;
-  double seconds = 0;
+  double seconds = 0, cpuSeconds = 0;  // wall and process CPU time
 };
 
 SolidStabilityTable computeSolidStabilityTable(const SolidTableOptions& options);
