@@ -105,6 +105,8 @@ int main(int argc, char** argv) {
   table->add_option("--shear-damping", sopt.shearDamping, "solid table: alpha_s where G > 0 and mu > 0")->capture_default_str();
   table->add_option("--p0-max", sopt.p0Max, "solid table: largest |P0|")->capture_default_str();
   table->add_flag("!--axis-only", sopt.diagonals, "solid table: only k along x");
+  table->add_option("--max-diagonal", sopt.maxNonZero, "solid table: skip directions with more non-zero components (2: no [111])")
+      ->capture_default_str();
 
   // omega2
   DispersionSpec ds;
@@ -185,6 +187,7 @@ int main(int argc, char** argv) {
   sol->add_option("--eta", sd.eta, "h / dx")->capture_default_str();
   sol->add_option("--kappa", sd.kappa, "kernel truncation in h")->capture_default_str();
   sol->add_option("--direction", sDir, "lattice direction of k")->expected(1, 3)->capture_default_str();
+  sol->add_option("--amplitude", sd.amplitude, "central-difference amplitude")->capture_default_str();
   sol->add_option("--k", sks, "|k| values in 1/dx")->required();
 
   // solid-confirm
@@ -205,6 +208,7 @@ int main(int argc, char** argv) {
   sconf->add_option("--kappa", sg.scheme.kappa, "kernel truncation (4.05: no lattice shell on the cut-off)")->capture_default_str();
   sconf->add_option("--n", sg.n, "particles per axis")->capture_default_str();
   sconf->add_option("--tmax", sg.tMax, "run length, dx/Cs")->capture_default_str();
+  sconf->add_option("--cfl", sg.cfl, "C_cfl of the time step")->capture_default_str();
   sconf->add_flag("--cases", sgCases, "the documented set of cases (docs/stability.md) instead of one");
 
   CLI11_PARSE(app, argc, argv);
@@ -233,16 +237,16 @@ int main(int argc, char** argv) {
         runs = {sg};
       }
       int failures = 0;
-      std::printf("| dim | interp | P* | G | mu/K | alpha_s | P0 | n | predicted (box) | kind | measured | max ln growth | t_end | result | s |\n"
-                  "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+      std::printf("| dim | interp | P* | G | mu/K | alpha_s | P0 | n | predicted (box) | kind | measured | (k; predicted there) | max ln growth | late ln growth | t_end | result | s |\n"
+                  "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
       for (const SolidGrowthSpec& r : runs) {
         const SolidGrowthMeasurement m = measureSolidGrowth(r);
         failures += !m.pass;
-        std::printf("| %d | %s | %s | %d | %.3f | %g | %+.2f | %d | %.4f | %s | %.4f | %.3f | %.2f | %s | %.1f |\n",
+        std::printf("| %d | %s | %s | %d | %.3f | %g | %+.2f | %d | %.4f | %s | %.4f | (%.3f %.3f %.3f; %.4f) | %.3f | %.3f | %.2f | %s | %.1f |\n",
                     r.scheme.dimension, std::string(toString(r.scheme.interpolation)).c_str(),
                     std::string(toString(r.scheme.interfacePressure)).c_str(), static_cast<int>(r.scheme.gradientCorrection),
                     r.scheme.mu, r.scheme.shearDamping, r.scheme.p0, r.n, m.predictedRate, m.predictedKind.c_str(),
-                    m.measuredRate, m.lnGrowth, m.tEnd, m.pass ? "pass" : "FAIL", m.seconds);
+                    m.measuredRate, m.dominantK[0], m.dominantK[1], m.dominantK[2], m.predictedAtDominant, m.lnGrowth, m.lnLateGrowth, m.tEnd, m.pass ? "pass" : "FAIL", m.seconds);
         std::fflush(stdout);
       }
       std::printf("%d of %zu runs failed their criterion\n", failures, runs.size());

@@ -151,7 +151,12 @@ SolidGrowthMeasurement measureSolidGrowth(const SolidGrowthSpec& g) {
   }
   out.tEnd = t.back();
   // As the fluid confirmation (growth_rate.cpp): the dominant mode's slope over its last 5 e-folds,
-  // from no earlier than e^2.5 its initial amplitude.
+  // from no earlier than e^2.5 its initial amplitude. Dominant: the largest final amplitude, not the
+  // largest growth relative to its start as for fluids: with the Riemann P* (whose slope in the
+  // relative velocity differs at second order between compression and expansion) the second
+  // harmonic of the fastest mode, forced quadratically, grows at twice its rate from a smaller
+  // start and would be picked instead (1-D, quintic, G = 4, P0 = -0.5: m = 20 = -12 of n = 32, 0.070
+  // against the fundamental's 0.034 at m = 10).
   std::size_t kStar = 0;
   double bestFinal = -std::numeric_limits<double>::infinity();
   for (std::size_t q = 0; q < modes.front().size(); ++q) {
@@ -160,7 +165,7 @@ SolidGrowthMeasurement measureSolidGrowth(const SolidGrowthSpec& g) {
     double amax = a0;
     for (const auto& row : modes) amax = std::max(amax, row[q]);
     out.lnGrowth = std::max(out.lnGrowth, std::log(amax / a0));
-    const double fin = std::log(modes.back()[q] / a0);
+    const double fin = modes.back()[q];
     if (fin > bestFinal) bestFinal = fin, kStar = q;
   }
   const double la0 = std::log(modes.front()[kStar]), laEnd = std::log(modes.back()[kStar]);
@@ -176,13 +181,38 @@ SolidGrowthMeasurement measureSolidGrowth(const SolidGrowthSpec& g) {
     ++cnt;
   }
   out.growing = cnt >= 5 && out.fitEnd > out.fitStart;
+  {
+    std::size_t r = kStar + 1;  // flat index m of the mode (m = 0 is not stored)
+    for (int a = 0; a < d; ++a) {
+      const int ma = static_cast<int>(r % g.n);
+      out.dominantK[a] = 2.0 * std::numbers::pi * (ma <= half ? ma : ma - g.n) / g.n;
+      r /= g.n;
+    }
+    out.predictedAtDominant = rel.modes(out.dominantK).front().growth;
+  }
   if (out.growing) out.measuredRate = (cnt * sta - st * sa) / (cnt * stt - st * st);
+  // Late growth of the dominant mode: ln(max_{t >= t_end/2} |xi_k*| / max_{t <= t_end/2} |xi_k*|). The
+  // solid's state is (x, v, S, rho) and the run starts with x perturbed and rho, S unperturbed, so a
+  // stable mode need not stay below its initial displacement (it oscillates about the static
+  // displacement that the unperturbed rho and S balance), but it does not grow from the first half
+  // of the run to the second. (The quadratically forced harmonics of a weakly growing mode grow at
+  // twice its rate, which is why the dominant mode is the one judged.)
+  {
+    std::size_t mid = 0;
+    while (mid + 1 < t.size() && t[mid + 1] <= 0.5 * out.tEnd) ++mid;
+    double early = 0, late = 0;
+    for (std::size_t i = 0; i < t.size(); ++i) {
+      if (i <= mid) early = std::max(early, modes[i][kStar]);
+      else late = std::max(late, modes[i][kStar]);
+    }
+    out.lnLateGrowth = early > 0 && late > 0 ? std::log(late / early) : 0.0;
+  }
   if (out.predictedRate > kWeakGrowthRate) {
     out.pass = out.growing && std::abs(out.measuredRate / out.predictedRate - 1.0) <= 0.1;
     out.criterion = "measured rate within 10% of the predicted rate";
   } else {
-    out.pass = out.lnGrowth <= std::max(0.0, out.predictedRate) * out.tEnd + std::log(kAmplitudeAllowance);
-    out.criterion = "max over modes of ln(max_t |xi_k| / |xi_k(0)|) <= predicted rate * t + ln 1.5";
+    out.pass = out.lnLateGrowth <= std::max(0.0, out.predictedRate) * 0.5 * out.tEnd + std::log(kAmplitudeAllowance);
+    out.criterion = "dominant mode: ln(max late |xi_k| / max early |xi_k|) <= predicted rate * t_end / 2 + ln 1.5";
   }
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return out;

@@ -38,6 +38,12 @@ double stableRange(const std::vector<double>& p0, const std::vector<double>& gro
   return range;
 }
 
+int dimension3(const SolidTableOptions& o) {
+  for (int d : o.dimensions)
+    if (d == 3) return 3;
+  return 0;
+}
+
 }  // namespace
 
 std::vector<std::array<int, 3>> solidTableDirections(int dimension, bool diagonals) {
@@ -84,6 +90,7 @@ SolidTableRow computeSolidTableRow(const SolidTableOptions& o, int dimension, In
   for (const std::array<int, 3>& dir : solidTableDirections(dimension, o.diagonals)) {
     int nz = 0;
     for (int c : dir) nz += c != 0;
+    if (nz > o.maxNonZero) continue;
     const double zone = std::numbers::pi * std::sqrt(static_cast<double>(nz));
     for (int j = 1; j <= o.nk; ++j) {
       const double kn = zone * j / o.nk;
@@ -142,7 +149,7 @@ std::string solidStabilityTableText(const SolidStabilityTable& t) {
   std::ostringstream s;
   const SolidTableOptions& o = t.options;
   s << "Solid stability table: h/dx = " << o.eta << ", kappa = " << o.kappa << ", " << o.nk << " k per direction ("
-    << (o.diagonals ? "axis and diagonals" : "axis only") << "), P* = " << toString(o.interfacePressure)
+    << (!o.diagonals ? "axis only" : o.maxNonZero < dimension3(o) ? "[100] and [110]" : "axis and diagonals") << "), P* = " << toString(o.interfacePressure)
     << ", continuity density. Stable |P0| from 0 to: all modes with growth <= " << kSolidUnstableRate
     << " / longitudinal modes only / all modes with growth < " << kWeakGrowthRate << " Cs/dx (-: not at P0 = 0)\n";
   s << "| dim | interpolation | G | mu/K | alpha_s | P0 < 0: all / L / weak | P0 > 0: all / L / weak "

@@ -8,6 +8,7 @@
 
 #include "gsph/analysis/dispersion.hpp"
 #include "gsph/analysis/solid_dispersion.hpp"
+#include "gsph/analysis/solid_growth.hpp"
 #include "gsph/analysis/solid_stability_table.hpp"
 #include "gsph/errors.hpp"
 
@@ -149,6 +150,60 @@ TEST(SolidDispersion, RefusesBadInput) {
   s.p0 = 0;
   s.mu = -1;
   EXPECT_THROW(SolidDispersion{s}, InvalidArgument);
+}
+
+}  // namespace
+}  // namespace gsph
+
+namespace gsph {
+namespace {
+
+// The table's rows in the fluid limit (plain gradient, mu = 0, mean P*): the largest growth rate at
+// each P0, read off the Bloch matrix interpolated in P0 between -0.5 and 0.5, equals
+// max_k sqrt(-omega^2) of the fluid analyser on the same k grid, also at P0 = -0.3, which the
+// table does not compute directly.
+TEST(SolidStabilityTable, FluidLimitRowHasTheFluidAnalysersGrowthRates) {
+  SolidTableOptions o;
+  o.nk = 8;
+  o.p0Step = 0.1;
+  const SolidTableRow row = computeSolidTableRow(o, 1, InterpolationChoice::Linear, GradientCorrection::Plain, 0.0);
+  for (double p0 : {-0.5, -0.3, 0.4}) {
+    DispersionSpec f;
+    f.dimension = 1;
+    f.interpolation = InterpolationChoice::Linear;
+    f.p0 = p0;
+    const DispersionRelation fluid(f);
+    const Branch b = dispersionBranches(1, false).front();
+    double rate = 0;
+    for (double k : kGrid(b, o.nk)) rate = std::max(rate, std::sqrt(std::max(0.0, -fluid.omega2(b, k))));
+    std::size_t q = 0;
+    while (std::abs(row.p0[q] - p0) > 1e-9) ++q;
+    // Stable cells: the neutral modes' Re lambda is round-off (below 1e-6, header of the table).
+    EXPECT_NEAR(std::max(row.growth[q], 0.0), rate, rate > 0 ? 1e-6 * rate : 1e-6) << p0;
+  }
+  // Linear Godunov SPH: unstable at every P0 < 0, stable at P0 > 0 (docs/stability.md, 1-D).
+  EXPECT_LT(row.stableNegative, 0.1);
+  EXPECT_NEAR(row.stablePositive, 0.9, 1e-12);
+}
+
+// Theory against simulation (coarse CI version of `gsph-stability solid-confirm --cases`).
+TEST(SolidGrowthIntegration, PerturbedSolidLatticeGrowsAsPredicted) {
+  SolidGrowthSpec g;
+  g.scheme = solid(2, InterpolationChoice::Cubic, GradientCorrection::Bilinear, 0.0, -0.5);
+  g.scheme.kappa = 4.05;
+  g.n = 16;
+  g.tMax = 40;
+  const SolidGrowthMeasurement m = measureSolidGrowth(g);
+  EXPECT_GT(m.predictedRate, 0.3);
+  EXPECT_TRUE(m.pass) << "predicted " << m.predictedRate << " measured " << m.measuredRate;
+  // 1-D quintic at P0 = -0.2: predicted stable; bounded over 100 Delta x / Cs.
+  g.scheme = solid(1, InterpolationChoice::Quintic, GradientCorrection::Bilinear, 0.0, -0.2);
+  g.scheme.kappa = 4.05;
+  g.n = 32;
+  g.tMax = 100;
+  const SolidGrowthMeasurement s = measureSolidGrowth(g);
+  EXPECT_LT(s.predictedRate, kSolidUnstableRate);
+  EXPECT_TRUE(s.pass) << "late ln growth " << s.lnLateGrowth;
 }
 
 }  // namespace

@@ -29,14 +29,17 @@ struct SolidGrowthMeasurement {
   std::string predictedKind;
   double measuredRate = 0;  // slope of ln |xi_k| of the dominant mode over its last 5 e-folds (0 if none grew)
   double lnGrowth = 0;      // max over k of ln(max_t |xi_k(t)| / |xi_k(0)|)
+  std::array<double, 3> dominantK{};  // wave vector of the dominant measured mode
+  double predictedAtDominant = 0;      // max Re lambda of the Bloch matrix there
+  double lnLateGrowth = 0;  // ln(max over the second half of the run / max over the first half) of the dominant mode
   double tEnd = 0, fitStart = 0, fitEnd = 0;
   bool growing = false, pass = false;
   std::string criterion;
   double seconds = 0;
 };
 
-// The criteria of the fluid confirmation (analysis/growth_rate.hpp): where the predicted rate
-// exceeds 0.05 Cs/Delta x, |measured/predicted - 1| <= 0.1; otherwise lnGrowth <= predicted * t + ln 1.5.
+// Criteria: where the predicted rate exceeds 0.05 Cs/Delta x, |measured/predicted - 1| <= 0.1 (as the
+// fluid confirmation, analysis/growth_rate.hpp); otherwise lnLateGrowth <= predicted * t_end / 2 + ln 1.5.
 SolidGrowthMeasurement measureSolidGrowth(const SolidGrowthSpec& spec);
 
 }  // namespace gsph
