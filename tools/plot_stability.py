@@ -4,6 +4,8 @@
   plot_stability.py omega2  TABLE.json OUT.png   omega^2(k): a panel per dimension x sign, a curve per method
   plot_stability.py table   TABLE.json OUT.png   the stability table as a coloured grid
   plot_stability.py confirm CONFIRM.json OUT.png measured against predicted growth rates
+  plot_stability.py solid   SOLID.csv OUT.png    solid table: largest growth rate against P0, a panel per
+                                                 dimension x (G, mu), a curve per interpolation
 
 TABLE.json is written by `gsph-stability table --out DIR`, CONFIRM.json by `gsph-stability confirm --out DIR`.
 """
@@ -127,9 +129,47 @@ def plot_confirm(c, out):
     fig.savefig(out, dpi=120)
 
 
+def plot_solid(paths, out):
+    import csv
+
+    rows = []
+    for path in paths.split(","):
+        with open(path) as f:
+            rows += list(csv.DictReader(f))
+    dims = sorted({int(r["dimension"]) for r in rows})
+    combos = sorted({(int(r["correction"]), float(r["mu"])) for r in rows})
+    fig, axes = plt.subplots(len(dims), len(combos), figsize=(3.6 * len(combos), 2.8 * len(dims)), squeeze=False)
+    colour = {"linear": "tab:blue", "cubic": "tab:green", "quintic": "tab:purple"}
+    for i, d in enumerate(dims):
+        for j, (g, mu) in enumerate(combos):
+            ax = axes[i][j]
+            for interp, c in colour.items():
+                sel = [r for r in rows if int(r["dimension"]) == d and int(r["correction"]) == g
+                       and float(r["mu"]) == mu and r["interpolation"] == interp]
+                if not sel:
+                    continue
+                p0 = [float(r["p0"]) for r in sel]
+                ax.plot(p0, [max(0.0, float(r["growth"])) for r in sel], color=c, label=interp)
+                ax.plot(p0, [max(0.0, float(r["growth_longitudinal"])) for r in sel], color=c, ls=":", lw=1)
+            ax.axhline(0.05, color="gray", lw=0.5, ls="--")
+            ax.set_title(f"{d}-D, G = {g}, mu/K = {mu:.2f}" + (", alpha_s = 5" if g and mu else ""), fontsize=8)
+            ax.set_xlabel("P0 / (rho Cs^2)", fontsize=8)
+            ax.set_ylabel("max growth, Cs/dx", fontsize=8)
+            ax.tick_params(labelsize=7)
+            if i == 0 and j == 0:
+                ax.legend(fontsize=7)
+    fig.suptitle("solid scheme: largest growth rate (solid: all modes, dotted: longitudinal)", fontsize=9)
+    fig.tight_layout()
+    fig.savefig(out, dpi=110)
+
+
 def main():
-    if len(sys.argv) != 4 or sys.argv[1] not in ("omega2", "table", "confirm"):
+    if len(sys.argv) != 4 or sys.argv[1] not in ("omega2", "table", "confirm", "solid"):
         sys.exit(__doc__)
+    if sys.argv[1] == "solid":
+        plot_solid(sys.argv[2], sys.argv[3])
+        print("wrote", sys.argv[3])
+        return
     data = load(sys.argv[2])
     {"omega2": plot_omega2, "table": plot_table, "confirm": plot_confirm}[sys.argv[1]](data, sys.argv[3])
     print("wrote", sys.argv[3])
