@@ -20,6 +20,8 @@ Command addScenes(CLI::App& app, Context& ctx) {
               for (auto d : sc.dimensions()) *ctx.out << " " << d;
               *ctx.out << " (default " << (sc.dimensions_size() ? sc.dimensions(0) : 0) << "), default t_end "
                        << sc.default_t_end() << "\n";
+              for (int k = 0; k < sc.dimension_docs_size() && k < sc.dimensions_size(); ++k)
+                *ctx.out << "  " << sc.dimensions(k) << "-D: " << sc.dimension_docs(k) << "\n";
               for (const auto& p : sc.parameters()) {
                 *ctx.out << "  " << std::left << std::setw(22) << p.name() << " default " << std::setw(10)
                          << p.default_value() << " range [" << p.min() << ", " << p.max() << "]"

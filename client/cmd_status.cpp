@@ -17,6 +17,25 @@ void printJob(Context& ctx, const v1::Job& j) {
   *ctx.out << "\n";
 }
 
+void printVerdict(Context& ctx, const v1::StabilityVerdict& v) {
+  if (!v.covered()) {
+    *ctx.out << "  stability: not judged (" << v.note() << ")\n";
+    return;
+  }
+  for (const v1::SignVerdict& s : v.signs()) {
+    *ctx.out << "  stability " << (s.sign() > 0 ? "P* > 0 " : "P* <= 0") << ": " << s.interpolation()
+             << (s.chosen_by_auto() ? " (auto)" : "") << ", ";
+    if (s.stable()) *ctx.out << "stable";
+    else
+      *ctx.out << (s.tolerated() ? "weakly unstable (tolerated)" : "UNSTABLE") << ", growth rate " << s.growth_rate()
+               << " Cs/dx on " << s.branch() << ", e-folding time " << s.e_folding_time();
+    *ctx.out << (s.met() ? "" : " (not met by this run)") << "\n";
+  }
+  *ctx.out << "    (" << v.dimension() << "-D, h/dx = " << v.eta() << ", kappa = " << v.kappa() << ", |P0| = " << v.p0()
+           << " rho Cs^2, every branch)\n";
+  if (!v.note().empty()) *ctx.out << "    note: " << v.note() << "\n";
+}
+
 Command addStatus(CLI::App& app, Context& ctx) {
   auto job = std::make_shared<std::string>();
   CLI::App* s = app.add_subcommand("status", "show one job");
@@ -31,6 +50,7 @@ Command addStatus(CLI::App& app, Context& ctx) {
               *ctx.out << "  interpolation: " << r.positive() << " for P* > 0, " << r.non_positive() << " for P* <= 0"
                        << (r.safeguard() ? ", safeguard on" : "") << "\n";
             }
+            if (!ctx.json && j.has_stability_verdict()) printVerdict(ctx, j.stability_verdict());
             if (!ctx.json)
               for (const auto& f : j.result_files()) *ctx.out << "  " << f << "\n";
             return kOk;

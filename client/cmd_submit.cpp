@@ -16,7 +16,7 @@ struct SubmitArgs {
   std::vector<std::string> params;
   std::optional<unsigned> dimension;
   std::optional<double> kappa, cfl, tEnd, outputInterval, maxWallTime;
-  bool watch = false;
+  bool watch = false, strict = false, dryRun = false;
 };
 
 v1::JobSpec buildSpec(const SubmitArgs& a) {
@@ -89,16 +89,29 @@ Command addSubmit(CLI::App& app, Context& ctx) {
   s->add_option("--max-wall-time", a->maxWallTime, "wall seconds for this job");
   s->add_option("--request-id", a->requestId, "idempotency key: a retry with it returns the same job");
   s->add_flag("-w,--watch", a->watch, "watch the job to its end (exit code from its final state)");
+  s->add_flag("--strict", a->strict,
+              "refuse the job when its stability verdict warns (a pressure sign it may meet is predicted unstable)");
+  s->add_flag("--dry-run", a->dryRun,
+              "validate and print the particle count, estimated steps and CPU time, and the stability verdict; "
+              "nothing is queued")
+      ->excludes("--watch");
   addJsonFlag(s, ctx);
   return {s, [a, &ctx]() -> int {
             v1::SubmitJobRequest req;
             *req.mutable_spec() = buildSpec(*a);
             req.set_request_id(a->requestId);
+            req.set_strict(a->strict);
+            req.set_dry_run(a->dryRun);
             Connection conn(ctx.conn);
             if (!a->input.empty()) req.mutable_spec()->set_input_file(conn.upload(a->input).id());
             const v1::Job job = conn.submit(req);
+            if (job.has_stability_verdict() && !job.stability_verdict().warning().empty())
+              *ctx.err << "gsph submit: warning: " << job.stability_verdict().field() << ": "
+                       << job.stability_verdict().warning() << " (--strict refuses such a job)\n";
             if (ctx.json) *ctx.out << toJson(job) << "\n";
+            else if (a->dryRun) printEstimate(ctx, job);
             else *ctx.out << job.id() << "\n";
+            if (a->dryRun) return kOk;
             if (!a->watch) return kOk;
             return watchJob(ctx, job.id(), false, 1, 1.0);
           }};

@@ -48,5 +48,9 @@ inline void addJsonFlag(CLI::App* sub, Context& ctx) {
 
 // Prints one job (status line or JSON).
 void printJob(Context& ctx, const v1::Job& job);
+// The stability verdict of a job, one line per pressure sign (text output).
+void printVerdict(Context& ctx, const v1::StabilityVerdict& verdict);
+// A dry run's answer: particles, estimated steps and CPU time, verdict (text output).
+void printEstimate(Context& ctx, const v1::Job& job);
 
 }  // namespace gsph::client

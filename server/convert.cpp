@@ -99,6 +99,42 @@ void toProto(const JobRecord& j, v1::Job* out) {
     r->set_non_positive(std::string(toString(j.interpolation->nonPositive)));
     r->set_safeguard(j.interpolation->safeguard);
   }
+  if (j.verdict) {
+    const RunVerdict& v = *j.verdict;
+    v1::StabilityVerdict* o = out->mutable_stability_verdict();
+    o->set_covered(v.covered);
+    o->set_note(v.note);
+    o->set_dimension(static_cast<std::uint32_t>(v.dimension));
+    o->set_eta(v.eta);
+    o->set_kappa(v.kappa);
+    o->set_p0(v.p0);
+    o->set_field(v.field);
+    o->set_warning(v.warning());
+    for (const SignVerdict& s : v.signs) {
+      v1::SignVerdict* g = o->add_signs();
+      g->set_sign(s.sign);
+      g->set_met(s.met);
+      g->set_interpolation(s.interpolation);
+      g->set_chosen_by_auto(s.chosenByAuto);
+      g->set_stable(s.stable);
+      g->set_growth_rate(s.growthRate);
+      g->set_e_folding_time(s.eFoldingTime);
+      g->set_branch(s.branch);
+      g->set_k_at_min(s.kAtMin);
+      g->set_tolerated(s.tolerated);
+    }
+  }
+  if (j.estimate) {
+    const CostEstimate& c = *j.estimate;
+    v1::CostEstimate* o = out->mutable_estimate();
+    o->set_particle_count(c.particles);
+    o->set_steps(c.steps);
+    o->set_initial_dt(c.initialDt);
+    o->set_pair_evaluations_per_step(c.pairsPerStep);
+    o->set_seconds_per_pair(c.secondsPerPair);
+    o->set_cpu_seconds(c.cpuSeconds);
+    o->set_calibration(c.calibration);
+  }
 }
 
 void toProto(const ProgressInfo& p, v1::Progress* out) {
@@ -237,6 +273,7 @@ void listScenes(v1::ListScenesResponse* out) {
     for (int d : s.info.dimensions) sc->add_dimensions(static_cast<std::uint32_t>(d));
     for (const ParameterInfo& p : s.info.parameters) toProto(p, sc->add_parameters());
     sc->set_default_t_end(s.info.defaultTEnd);
+    for (std::string_view d : s.info.dimensionDocs) sc->add_dimension_docs(std::string(d));
   }
 }
 

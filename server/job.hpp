@@ -6,6 +6,7 @@
 #include <string>
 #include <string_view>
 
+#include "gsph/analysis/run_verdict.hpp"
 #include "gsph/run_spec.hpp"
 
 namespace gsph::server {
@@ -14,6 +15,13 @@ namespace gsph::server {
 enum class JobState { Queued = 1, Running = 2, Succeeded = 3, Failed = 4, Cancelled = 5 };
 inline bool isTerminal(JobState s) { return s == JobState::Succeeded || s == JobState::Failed || s == JobState::Cancelled; }
 const char* toString(JobState s);
+
+// A dry run's estimate of a job's cost (cost_model.hpp).
+struct CostEstimate {
+  std::uint64_t particles = 0, steps = 0, pairsPerStep = 0;
+  double initialDt = 0, secondsPerPair = 0, cpuSeconds = 0;
+  std::string calibration;  // what the cost per pair was measured on
+};
 
 struct JobRecord {
   std::int64_t num = 0;    // store order (1, 2, ...)
@@ -30,6 +38,10 @@ struct JobRecord {
   // The interpolation rule of the run's setup (auto resolved): set when the setup is built (at
   // submission or start) and stored with the job; unset for jobs of a store from before the rule was kept.
   std::optional<InterpolationRule> interpolation;
+  // The linear-stability verdict of the scheme as run (analysis/run_verdict.hpp): set at
+  // submission and stored; unset for jobs of a store from before verdicts were kept.
+  std::optional<RunVerdict> verdict;
+  std::optional<CostEstimate> estimate;  // answers to a dry run only; never stored
   std::string message;
   std::int64_t failureStep = 0;
   double failureTime = 0;

@@ -161,15 +161,8 @@ void JobManager::setState(Entry& e, JobState s, const std::string& message) {
   }
 }
 
-JobRecord JobManager::submit(const RunSpec& given, const std::string& specJson, const std::string& requestId,
-                             double maxWallTime) {
-  const RunSpec spec = resolveInput(given, cfg_.dataDir);
-  {
-    std::lock_guard lock(mu_);
-    if (!requestId.empty())
-      for (const auto& [id, e] : jobs_)
-        if (e->rec.requestId == requestId) return snapshotRecord(*e);
-  }
+std::pair<JobRecord, AnySetup> JobManager::prepare(const RunSpec& spec, const std::string& specJson,
+                                                   double maxWallTime, bool strict) const {
   // Validation: the scene fields and the particle limit first (cheap), then the whole spec.
   const std::size_t n = particleCount(spec);
   if (n > cfg_.maxParticles)
@@ -183,6 +176,40 @@ JobRecord JobManager::submit(const RunSpec& given, const std::string& specJson, 
   if (built > cfg_.maxParticles)
     throw ResourceExhausted("input_file", "the initial conditions hold " + std::to_string(built) +
                                               " particles; this server allows at most " + std::to_string(cfg_.maxParticles));
+  JobRecord r;
+  r.specJson = specJson;
+  r.spec = spec;
+  r.state = JobState::Queued;
+  r.tEnd = spec.tEnd;
+  r.particles = built;
+  r.dimension = dimensionOf(setup);
+  r.interpolation = std::visit([](const auto& st) { return st.scheme.interpolation; }, setup);
+  r.verdict = runVerdict(setup, spec.interpolation, initialPressureSigns(setup));  // analysis/run_verdict.hpp
+  if (strict && r.verdict->warns())
+    throw InvalidArgument(r.verdict->field, r.verdict->warning() + " (refused: strict)");
+  const double limit = cfg_.maxWallTime;
+  r.maxWallTime = maxWallTime > 0 && limit > 0 ? std::min(maxWallTime, limit) : std::max(maxWallTime, limit);
+  return {std::move(r), std::move(setup)};
+}
+
+JobRecord JobManager::dryRun(const RunSpec& given, const std::string& specJson, double maxWallTime, bool strict) {
+  const RunSpec spec = resolveInput(given, cfg_.dataDir);
+  auto [r, setup] = prepare(spec, specJson, maxWallTime, strict);
+  r.state = JobState::Queued;
+  r.estimate = costs_.estimate(setup, spec);
+  return r;
+}
+
+JobRecord JobManager::submit(const RunSpec& given, const std::string& specJson, const std::string& requestId,
+                             double maxWallTime, bool strict) {
+  const RunSpec spec = resolveInput(given, cfg_.dataDir);
+  {
+    std::lock_guard lock(mu_);
+    if (!requestId.empty())
+      for (const auto& [id, e] : jobs_)
+        if (e->rec.requestId == requestId) return snapshotRecord(*e);
+  }
+  auto [prepared, setup] = prepare(spec, specJson, maxWallTime, strict);
 
   std::lock_guard lock(mu_);
   if (!accepting_) throw Unavailable("the server is shutting down");
@@ -197,18 +224,10 @@ JobRecord JobManager::submit(const RunSpec& given, const std::string& specJson, 
   auto e = std::make_shared<Entry>();
   e->ch->capacity = cfg_.eventBuffer;
   JobRecord& r = e->rec;
+  r = std::move(prepared);
   r.requestId = requestId;
-  r.specJson = specJson;
-  r.spec = spec;
-  r.state = JobState::Queued;
   r.created = unixNow();
-  r.tEnd = spec.tEnd;
-  r.particles = built;
-  r.dimension = dimensionOf(setup);
-  r.interpolation = std::visit([](const auto& st) { return st.scheme.interpolation; }, setup);
   e->setup = std::move(setup);
-  const double limit = cfg_.maxWallTime;
-  r.maxWallTime = maxWallTime > 0 && limit > 0 ? std::min(maxWallTime, limit) : std::max(maxWallTime, limit);
   try {
     store_.insert(r);
   } catch (const std::exception& ex) {

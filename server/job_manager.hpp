@@ -16,6 +16,7 @@
 #include <thread>
 #include <vector>
 
+#include "cost_model.hpp"
 #include "job.hpp"
 #include "job_runner.hpp"
 #include "job_store.hpp"
@@ -70,8 +71,13 @@ class JobManager {
   ~JobManager();  // shutdown()
 
   // Validates, stores and queues a job; a known non-empty requestId returns the existing job.
+  // The job's stability verdict is recorded with it; strict refuses a job whose verdict warns
+  // (InvalidArgument naming the verdict's field).
   JobRecord submit(const RunSpec& spec, const std::string& specJson, const std::string& requestId,
-                   double maxWallTime);
+                   double maxWallTime, bool strict = false);
+  // Validates as submit does and returns what the job would be (no id, not stored), with its
+  // verdict and its cost estimate (cost_model.hpp).
+  JobRecord dryRun(const RunSpec& spec, const std::string& specJson, double maxWallTime, bool strict = false);
   JobRecord get(const std::string& id) const;
   ListResult list(std::size_t pageSize, const std::string& pageToken, const std::vector<JobState>& states) const;
   JobRecord cancel(const std::string& id);
@@ -119,12 +125,16 @@ class JobManager {
  private:
   void workerLoop(std::stop_token stop);
   void runOne(const std::shared_ptr<Entry>& e);
+  // Validation shared by submit and dryRun: the record of the job (no id) and its setup.
+  std::pair<JobRecord, AnySetup> prepare(const RunSpec& spec, const std::string& specJson, double maxWallTime,
+                                         bool strict) const;
   void setState(Entry& e, JobState s, const std::string& message = "");  // needs mu_
   JobRecord snapshotRecord(const Entry& e) const;                       // needs mu_
   std::shared_ptr<Entry> find(const std::string& id) const;             // needs mu_
 
   ManagerConfig cfg_;
   JobStore store_;
+  CostModel costs_;
   mutable std::mutex mu_;
   std::condition_variable_any queueCv_;
   std::map<std::string, std::shared_ptr<Entry>> jobs_;

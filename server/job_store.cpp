@@ -3,8 +3,10 @@
 
 #include <sqlite3.h>
 
+#include <cstdio>
 #include <optional>
 #include <random>
+#include <sstream>
 #include <stdexcept>
 
 namespace gsph::server {
@@ -55,6 +57,72 @@ class Stmt {
   sqlite3_stmt* s_ = nullptr;
 };
 
+// The verdict as one text value: a header line "covered;dimension;eta;kappa;p0;field;note" and
+// one line per sign "sign;met;interpolation;auto;stable;growth;e-folding;branch;k;tolerated" (doubles to
+// 17 digits; the texts are the engine's names and notes, which hold no ';' or newline).
+std::string num(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.17g", v);
+  return b;
+}
+
+std::string encodeVerdict(const RunVerdict& v) {
+  std::ostringstream out;
+  out << (v.covered ? 1 : 0) << ';' << v.dimension << ';' << num(v.eta) << ';' << num(v.kappa) << ';' << num(v.p0)
+      << ';' << v.field << ';' << v.note;
+  for (const SignVerdict& s : v.signs)
+    out << '\n' << s.sign << ';' << (s.met ? 1 : 0) << ';' << s.interpolation << ';' << (s.chosenByAuto ? 1 : 0) << ';'
+        << (s.stable ? 1 : 0) << ';' << num(s.growthRate) << ';' << num(s.eFoldingTime) << ';' << s.branch << ';'
+        << num(s.kAtMin) << ';' << (s.tolerated ? 1 : 0);
+  return out.str();
+}
+
+std::vector<std::string> splitOn(const std::string& text, char sep) {
+  std::vector<std::string> parts;
+  std::string part;
+  std::istringstream in(text);
+  while (std::getline(in, part, sep)) parts.push_back(part);
+  if (!text.empty() && text.back() == sep) parts.emplace_back();
+  return parts;
+}
+
+// nullopt for a value it cannot read (it is then left unset, as for an older row).
+std::optional<RunVerdict> decodeVerdict(const std::string& text) {
+  try {
+    const std::vector<std::string> lines = splitOn(text, '\n');
+    if (lines.empty()) return std::nullopt;
+    const std::vector<std::string> h = splitOn(lines[0], ';');
+    if (h.size() != 7) return std::nullopt;
+    RunVerdict v;
+    v.covered = h[0] == "1";
+    v.dimension = std::stoi(h[1]);
+    v.eta = std::stod(h[2]);
+    v.kappa = std::stod(h[3]);
+    v.p0 = std::stod(h[4]);
+    v.field = h[5];
+    v.note = h[6];
+    for (std::size_t i = 1; i < lines.size(); ++i) {
+      const std::vector<std::string> f = splitOn(lines[i], ';');
+      if (f.size() != 10) return std::nullopt;
+      SignVerdict s;
+      s.sign = std::stoi(f[0]);
+      s.met = f[1] == "1";
+      s.interpolation = f[2];
+      s.chosenByAuto = f[3] == "1";
+      s.stable = f[4] == "1";
+      s.growthRate = std::stod(f[5]);
+      s.eFoldingTime = std::stod(f[6]);
+      s.branch = f[7];
+      s.kAtMin = std::stod(f[8]);
+      s.tolerated = f[9] == "1";
+      v.signs.push_back(s);
+    }
+    return v;
+  } catch (const std::exception&) {
+    return std::nullopt;
+  }
+}
+
 // Binds the mutable columns in the order of kColumns below, starting at index first.
 int bindRow(Stmt& s, const JobRecord& j, int first) {
   int i = first;
@@ -81,6 +149,8 @@ int bindRow(Stmt& s, const JobRecord& j, int first) {
   } else {
     for (int k = 0; k < 3; ++k) s.bindNull(i++);
   }
+  if (j.verdict) s.bind(i++, encodeVerdict(*j.verdict));
+  else s.bindNull(i++);
   return i;
 }
 
@@ -97,7 +167,8 @@ struct AddedColumn {
   const char* type;
 };
 constexpr AddedColumn kAddedColumns[] = {
-    {"interp_positive", "TEXT"}, {"interp_non_positive", "TEXT"}, {"interp_safeguard", "INTEGER"}};
+    {"interp_positive", "TEXT"}, {"interp_non_positive", "TEXT"}, {"interp_safeguard", "INTEGER"},
+    {"verdict", "TEXT"}};
 }  // namespace
 
 JobStore::JobStore(const std::filesystem::path& file) {
@@ -165,8 +236,8 @@ void JobStore::insert(JobRecord& job) {
   Stmt s(db_,
          "INSERT INTO jobs (num, id, request_id, spec_json, state, created, started, finished, step, t, t_end,"
          " particles, dimension, message, failure_step, failure_time, resumes, max_wall_time,"
-         " interp_positive, interp_non_positive, interp_safeguard)"
-         " VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13, ?14, ?15, ?16, ?17, ?18, ?19, ?20, ?21)");
+         " interp_positive, interp_non_positive, interp_safeguard, verdict)"
+         " VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13, ?14, ?15, ?16, ?17, ?18, ?19, ?20, ?21, ?22)");
   s.bind(1, job.num).bind(2, job.id).bind(3, job.requestId).bind(4, job.specJson);
   bindRow(s, job, 5);
   s.step();
@@ -177,7 +248,7 @@ void JobStore::update(const JobRecord& job) {
   Stmt s(db_,
          "UPDATE jobs SET state=?1, created=?2, started=?3, finished=?4, step=?5, t=?6, t_end=?7, particles=?8,"
          " dimension=?9, message=?10, failure_step=?11, failure_time=?12, resumes=?13, max_wall_time=?14,"
-         " interp_positive=?15, interp_non_positive=?16, interp_safeguard=?17 WHERE num=?18");
+         " interp_positive=?15, interp_non_positive=?16, interp_safeguard=?17, verdict=?18 WHERE num=?19");
   const int i = bindRow(s, job, 1);
   s.bind(i, job.num);
   s.step();
@@ -188,7 +259,7 @@ std::vector<JobRecord> JobStore::loadAll() {
   Stmt s(db_,
          "SELECT num, id, request_id, spec_json, state, created, started, finished, step, t, t_end, particles,"
          " dimension, message, failure_step, failure_time, resumes, max_wall_time,"
-         " interp_positive, interp_non_positive, interp_safeguard FROM jobs ORDER BY num");
+         " interp_positive, interp_non_positive, interp_safeguard, verdict FROM jobs ORDER BY num");
   std::vector<JobRecord> out;
   while (s.step()) {
     JobRecord j;
@@ -214,6 +285,7 @@ std::vector<JobRecord> JobStore::loadAll() {
       const auto positive = interpolationNamed(s.text(18)), nonPositive = interpolationNamed(s.text(19));
       if (positive && nonPositive) j.interpolation = InterpolationRule{*positive, *nonPositive, s.i64(20) != 0};
     }
+    if (!s.isNull(21)) j.verdict = decodeVerdict(s.text(21));
     out.push_back(std::move(j));
   }
   return out;

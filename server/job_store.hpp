@@ -1,5 +1,6 @@
 // Persistent job table in SQLite (WAL journal) in the data directory. Databases of an older
-// schema are migrated on open: the columns added since (the interpolation rule) are NULL there.
+// schema are migrated on open: the columns added since (the interpolation rule, the
+// stability verdict) are NULL there.
 #pragma once
 #include <filesystem>
 #include <mutex>

@@ -37,7 +37,13 @@ class GsphService final : public v1::Gsph::Service {
   grpc::Status SubmitJob(grpc::ServerContext* ctx, const v1::SubmitJobRequest* req, v1::Job* out) override {
     return call(ctx, "SubmitJob", [&] {
       const RunSpec spec = toRunSpec(req->spec());
-      const JobRecord r = jobs_.submit(spec, specToJson(req->spec()), req->request_id(), req->spec().limits().max_wall_time_s());
+      if (req->dry_run()) {
+        toProto(jobs_.dryRun(spec, specToJson(req->spec()), req->spec().limits().max_wall_time_s(), req->strict()), out);
+        out->set_state(v1::JOB_STATE_UNSPECIFIED);
+        return grpc::Status::OK;
+      }
+      const JobRecord r = jobs_.submit(spec, specToJson(req->spec()), req->request_id(),
+                                       req->spec().limits().max_wall_time_s(), req->strict());
       spdlog::info("submitted {} (scene {}, {} particles)", r.id, r.spec.scene, r.particles);
       toProto(r, out);
       out->mutable_result_files()->Clear();

@@ -150,5 +150,81 @@ TEST(JobStore, OldSchemaDatabaseOpensWithoutRules) {
   EXPECT_EQ(*all[1].interpolation, rule);
 }
 
+// The stability verdict of a job is a column of its row: every field back as stored (doubles to
+// the bit), NULL for a job without one.
+TEST(JobStore, VerdictSurvivesReopening) {
+  testing::TempDir dir;
+  RunVerdict v;
+  v.dimension = 1;
+  v.eta = 1.0;
+  v.kappa = 5.0;
+  v.field = "scheme.interpolation";
+  v.note = "an elastic solid: the analysis judges the pressure term, the shear stress is not in it";
+  v.signs.push_back({1, false, "cubic", false, true, false, 0.0, 0.0, "L[1]", 0.19634954084936207});
+  v.signs.push_back({-1, true, "cubic", false, false, false, 0.29105612345678912, 0.034357612345678, "L[1]", 3.141592653589793});
+  JobRecord with, without;
+  with.specJson = without.specJson = std::string("{}");
+  with.verdict = v;
+  {
+    JobStore store(dir.path() / "jobs.db");
+    store.insert(with);
+    store.insert(without);
+  }
+  JobStore store(dir.path() / "jobs.db");
+  const auto all = store.loadAll();
+  ASSERT_EQ(all.size(), 2u);
+  ASSERT_TRUE(all[0].verdict);
+  EXPECT_FALSE(all[1].verdict);
+  const RunVerdict& got = *all[0].verdict;
+  EXPECT_EQ(got.covered, v.covered);
+  EXPECT_EQ(got.dimension, 1);
+  EXPECT_EQ(got.kappa, 5.0);
+  EXPECT_EQ(got.field, v.field);
+  EXPECT_EQ(got.note, v.note);
+  ASSERT_EQ(got.signs.size(), 2u);
+  for (std::size_t i = 0; i < 2; ++i) {
+    EXPECT_EQ(got.signs[i].sign, v.signs[i].sign);
+    EXPECT_EQ(got.signs[i].met, v.signs[i].met);
+    EXPECT_EQ(got.signs[i].interpolation, v.signs[i].interpolation);
+    EXPECT_EQ(got.signs[i].stable, v.signs[i].stable);
+    EXPECT_EQ(got.signs[i].growthRate, v.signs[i].growthRate);
+    EXPECT_EQ(got.signs[i].eFoldingTime, v.signs[i].eFoldingTime);
+    EXPECT_EQ(got.signs[i].branch, v.signs[i].branch);
+    EXPECT_EQ(got.signs[i].kAtMin, v.signs[i].kAtMin);
+  }
+  EXPECT_EQ(got.warning(), v.warning());
+}
+
+// A database of the schema before the verdict (with the interpolation-rule columns) gains the
+// column; its rows keep their rule and have no verdict.
+TEST(JobStore, DatabaseWithoutVerdictColumnIsMigrated) {
+  testing::TempDir dir;
+  const std::filesystem::path file = dir.path() / "jobs.db";
+  {
+    sqlite3* db = nullptr;
+    ASSERT_EQ(sqlite3_open(file.c_str(), &db), SQLITE_OK);
+    const char* sql =
+        "CREATE TABLE jobs ("
+        " num INTEGER PRIMARY KEY, id TEXT UNIQUE NOT NULL, request_id TEXT NOT NULL, spec_json TEXT NOT NULL,"
+        " state INTEGER NOT NULL, created REAL, started REAL, finished REAL, step INTEGER, t REAL, t_end REAL,"
+        " particles INTEGER, dimension INTEGER, message TEXT, failure_step INTEGER, failure_time REAL,"
+        " resumes INTEGER, max_wall_time REAL, interp_positive TEXT, interp_non_positive TEXT, interp_safeguard INTEGER);"
+        "INSERT INTO jobs VALUES (1, 'job-00000000000000000000000000000002', '', '{\"scene\":\"sound_wave\"}',"
+        " 3, 1.0, 2.0, 3.0, 40, 0.5, 0.5, 100, 1, '', 0, 0, 0, 0, 'linear', 'quintic', 1);";
+    char* err = nullptr;
+    ASSERT_EQ(sqlite3_exec(db, sql, nullptr, nullptr, &err), SQLITE_OK) << (err ? err : "");
+    sqlite3_close(db);
+  }
+  JobStore store(file);
+  auto all = store.loadAll();
+  ASSERT_EQ(all.size(), 1u);
+  ASSERT_TRUE(all[0].interpolation);
+  EXPECT_EQ(all[0].interpolation->nonPositive, Interpolation::Quintic);
+  EXPECT_FALSE(all[0].verdict);
+  all[0].verdict = RunVerdict{};
+  store.update(all[0]);
+  ASSERT_TRUE(store.loadAll()[0].verdict);
+}
+
 }  // namespace
 }  // namespace gsph::server

@@ -17,7 +17,7 @@ fi
 if [ "$WHAT" = plate ] || [ "$WHAT" = all ]; then
   # Plate, 3-D periodic strip at the default resolution (10 across H), two plane-strain periods.
   for i in auto linear; do
-    nice "$B" plate interpolation=$i t_end=0.6 out="$OUT" || true
+    nice "$B" plate dimension=3 interpolation=$i t_end=0.6 out="$OUT" || true
   done
   # Period convergence at small amplitude (V_f = 0.001), 2-D plane strain, 3 resolutions.
   for n in 4 6 10; do

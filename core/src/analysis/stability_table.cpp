@@ -266,12 +266,12 @@ struct Probe {
   std::string branch;
 };
 
-// Scans the branches from the zone boundary inwards; stops as soon as the growth rate exceeds
-// kRuleTolerableRate.
-Probe probe(int d, InterpolationChoice interp, int sign, double eta, double kappa) {
+// Scans the branches from the zone boundary inwards; with stopEarly, stops as soon as the growth
+// rate exceeds kRuleTolerableRate (the worst value is then a lower bound).
+Probe probe(int d, Method method, InterpolationChoice interp, int sign, double eta, double kappa, bool stopEarly) {
   DispersionSpec s;
   s.dimension = d;
-  s.method = Method::GodunovSPH;
+  s.method = method;
   s.interpolation = interp;
   s.eta = eta;
   s.kappa = kappa;
@@ -290,7 +290,7 @@ Probe probe(int d, InterpolationChoice interp, int sign, double eta, double kapp
       bool skip;
 #pragma omp atomic read
       skip = found;
-      if (skip) continue;
+      if (skip && stopEarly) continue;
       w[j] = omega2Of(rel, b, ks[j], true);  // closed form where it exists (agrees to 1e-6, tested)
       if (w[j] < limit) {
 #pragma omp atomic write
@@ -300,12 +300,14 @@ Probe probe(int d, InterpolationChoice interp, int sign, double eta, double kapp
     for (std::size_t j = 0; j < ks.size(); ++j)
       if (w[j] < worst.omega2) worst.omega2 = w[j], worst.k = ks[j], worst.branch = b.name;
     if (worst.omega2 < -kUnstableOmega2) worst.stable = false;
-    if (found) {
-      worst.acceptable = false;
-      return worst;
-    }
+    if (found) worst.acceptable = false;
+    if (found && stopEarly) return worst;
   }
   return worst;
+}
+
+Probe probe(int d, InterpolationChoice interp, int sign, double eta, double kappa) {
+  return probe(d, Method::GodunovSPH, interp, sign, eta, kappa, true);
 }
 
 AutoRuleResult computeRule(int d, double eta, double kappa) {
@@ -372,6 +374,34 @@ AutoRuleResult stableSignRule(int dimension, double eta, double kappa) {
     if (auto it = cache.find(key); it != cache.end()) return it->second;
   }
   AutoRuleResult r = computeRule(dimension, eta, kappa);
+  std::lock_guard<std::mutex> lock(mutex);
+  return cache.emplace(key, std::move(r)).first->second;
+}
+
+SignStability signStability(int dimension, Method method, InterpolationChoice interpolation, int sign, double eta,
+                            double kappa) {
+  if (dimension < 1 || dimension > 3) throw InvalidArgument("dimension", "must be 1, 2 or 3");
+  if (interpolation == InterpolationChoice::Auto) throw InvalidArgument("interpolation", "a fixed interpolation");
+  checkRange("eta", eta, DispersionLimits::etaMin, DispersionLimits::etaMax);
+  checkRange("kappa", kappa, DispersionLimits::kappaMin, DispersionLimits::kappaMax);
+  if (method != Method::GodunovSPH) interpolation = InterpolationChoice::Linear;  // not read by the others
+  // Memo of a pure function of its key, as stableSignRule's.
+  static std::mutex mutex;
+  static std::map<std::tuple<int, int, int, int, double, double>, SignStability> cache;
+  const auto key = std::make_tuple(dimension, static_cast<int>(method), static_cast<int>(interpolation), sign > 0 ? 1 : -1,
+                                   eta, kappa);
+  {
+    std::lock_guard<std::mutex> lock(mutex);
+    if (auto it = cache.find(key); it != cache.end()) return it->second;
+  }
+  const Probe p = probe(dimension, method, interpolation, sign > 0 ? 1 : -1, eta, kappa, false);
+  SignStability r;
+  r.stable = p.stable;
+  r.tolerable = p.acceptable;
+  r.minOmega2 = p.omega2;
+  r.growthRate = std::sqrt(std::max(0.0, -p.omega2));
+  r.kAtMin = p.k;
+  r.branch = p.branch;
   std::lock_guard<std::mutex> lock(mutex);
   return cache.emplace(key, std::move(r)).first->second;
 }

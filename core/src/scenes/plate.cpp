@@ -173,15 +173,22 @@ double platePeriodPlaneStrain(const ParameterValues& p) {
 SceneEntry plateScene() {
   SceneEntry e;
   e.info = {"plate",
-            "cantilever elastic plate started in its first bending mode (seed §4.2; 3-D periodic strip, "
-            "3-D free sides, or 2-D plane strain)",
-            {3, 2},
+            "cantilever elastic plate started in its first bending mode (seed §4.2)",
+            {2, 3},
             plateParameters(),
             0.6};
   // Stoermer-Verlet with the Riemann P* is stable on this plate up to C_cfl between 0.7 and 0.8
   // (2-D, 6 across H, G = 3: 0.7 runs a period with the period unchanged to 1e-5, 0.8 fails
   // within 30 steps); 0.5 keeps a margin of 1.4 and every method of the study runs a period at it.
   e.info.defaultCfl = 0.5;
+  // docs/speed_accuracy.md: the periodic strip's period errors equal the 2-D plate's at the same n,
+  // at 63-94 times the CPU time.
+  e.info.dimensionDocs = {
+      "plane strain along x (length) and z (thickness); the default: the 3-D strip's periods at 1/60 to "
+      "1/90 of its CPU time",
+      "adds the width direction y: a periodic strip (free_sides = 0; plane strain again, 9 particles wide at "
+      "kappa = 3) or a finite width with free sides (free_sides = 1, width), where the plate also contracts "
+      "sideways (Poisson) and can twist"};
   e.particleCount = [](const RunSpec& spec, const ParameterValues& p, int d) {
     const PlateGeometry g = plateGeometry(p, d, spec.kappa);
     return static_cast<std::size_t>(g.nClamp + g.nLength) * g.nThick * g.nWidth;

@@ -92,8 +92,14 @@ TEST(PlateScene, TimoshenkoPeriodHasTheThinPlateLimit) {
   EXPECT_NEAR(c2 / c1, 4.0, 0.3);
 }
 
-TEST(PlateScene, DefaultIsAPeriodicStripWithTheFirstModeVelocity) {
-  const RunSpec spec = plateSpec(0, {});
+TEST(PlateScene, DefaultDimensionIsPlaneStrain) {
+  const AnySetup s = buildSetup(plateSpec(0, {}));
+  EXPECT_EQ(dimensionOf(s), 2);
+  EXPECT_EQ(std::get<SimulationSetup<2>>(s).particles.size(), 125u * 10u);  // 25 clamp + 100 free columns, 10 across H
+}
+
+TEST(PlateScene, ThreeDIsAPeriodicStripWithTheFirstModeVelocity) {
+  const RunSpec spec = plateSpec(3, {});
   const auto s = std::get<SimulationSetup<3>>(buildSetup(spec));
   const double dx = 0.002;
   EXPECT_NEAR(s.dx, dx, 1e-15);

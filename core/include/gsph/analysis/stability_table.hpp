@@ -89,4 +89,18 @@ struct AutoRuleResult {
 };
 AutoRuleResult stableSignRule(int dimension, double eta, double kappa);
 
+// One scheme at one sign of P0, probed as the auto rule probes its candidates (|P0| = 0.5 rho Cs^2,
+// P* = mean, 16 k per branch, every branch of the dimension) but never stopped early, so the growth
+// rate is the largest found: the verdict of a run (analysis/run_verdict.hpp). interpolation is
+// read by Godunov SPH only and must not be Auto. Cached per key.
+struct SignStability {
+  bool stable = true;     // every branch stable
+  bool tolerable = true;  // growth below kRuleTolerableRate on every branch (what the auto rule accepts)
+  double growthRate = 0;  // sqrt(max(0, -min omega^2)), Cs/Delta x
+  double minOmega2 = 0, kAtMin = 0;
+  std::string branch;
+};
+SignStability signStability(int dimension, Method method, InterpolationChoice interpolation, int sign, double eta,
+                            double kappa);
+
 }  // namespace gsph

@@ -27,6 +27,9 @@ struct SceneInfo {
   double defaultKappa = 3.0;
   // C_cfl used when the spec leaves cfl at 0 (§8).
   double defaultCfl = 0.3;
+  // Per entry of dimensions (or empty): what the scene models in that dimension, where its
+  // dimensions differ in more than the number of axes.
+  std::vector<std::string_view> dimensionDocs{};
 };
 
 struct SceneEntry {
