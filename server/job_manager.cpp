@@ -380,9 +380,12 @@ void JobManager::runOne(const std::shared_ptr<Entry>& e) {
     std::optional<AnySetup> setup = std::exchange(e->setup, std::nullopt);
     if (!setup) {  // a job resumed after a restart, or run again: its setup is built here
       setup = buildSetup(spec);
+      std::optional<RunVerdict> verdict;  // a job of a store from before verdicts were kept gets one now
+      if (!e->rec.verdict) verdict = runVerdict(*setup, spec.interpolation, initialPressureSigns(*setup));
       std::lock_guard lock(mu_);
       e->rec.interpolation = std::visit([](const auto& st) { return st.scheme.interpolation; }, *setup);
-      persist(store_, e->rec);  // the rule is kept with the job
+      if (verdict) e->rec.verdict = std::move(verdict);
+      persist(store_, e->rec);  // the rule and the verdict are kept with the job
     }
     r = runSpec(spec, resultDir(id), /*resume=*/true, stop, hooks, std::move(setup));
   } catch (const std::exception& ex) {
