@@ -1,6 +1,7 @@
 // The stability verdict recorded at submission (kept in jobs.db across a restart, returned by
 // GetJob), --strict refusing a job whose verdict warns, and dry runs: validated, not stored, with
 // an estimate of the CPU time within a factor of 2 of the measured CPU time of the same run.
+#include <sqlite3.h>
 #include <sys/resource.h>
 
 #include "gsph/analysis/run_verdict.hpp"
@@ -123,6 +124,34 @@ TEST(VerdictIntegration, DryRunValidatesAndStoresNothing) {
   ASSERT_TRUE(s.stub->ListJobs(&ctx, v1::ListJobsRequest(), &list).ok());
   EXPECT_EQ(list.jobs_size(), 0);
   EXPECT_FALSE(fs::exists(tmp.path() / "jobs") && !fs::is_empty(tmp.path() / "jobs"));
+}
+
+// A job queued in a database from before verdicts were kept runs after the upgrade and gets its
+// verdict when its setup is built.
+TEST(VerdictIntegration, QueuedJobOfAnOlderStoreGetsItsVerdictWhenItRuns) {
+  TempDir tmp;
+  const fs::path data = tmp.path() / "data";
+  fs::create_directories(data);
+  sqlite3* db = nullptr;
+  ASSERT_EQ(sqlite3_open((data / "jobs.db").c_str(), &db), SQLITE_OK);
+  const char* sql =
+      "CREATE TABLE jobs ("
+      " num INTEGER PRIMARY KEY, id TEXT UNIQUE NOT NULL, request_id TEXT NOT NULL, spec_json TEXT NOT NULL,"
+      " state INTEGER NOT NULL, created REAL, started REAL, finished REAL, step INTEGER, t REAL, t_end REAL,"
+      " particles INTEGER, dimension INTEGER, message TEXT, failure_step INTEGER, failure_time REAL,"
+      " resumes INTEGER, max_wall_time REAL, interp_positive TEXT, interp_non_positive TEXT, interp_safeguard INTEGER);"
+      "INSERT INTO jobs VALUES (1, 'job-00000000000000000000000000000003', '',"
+      " '{\"scene\":\"sound_wave\",\"scene_parameters\":{\"n\":100},\"scheme\":{\"interpolation\":\"cubic\"},"
+      "\"t_end\":0.05}', 1, 1.0, 0, 0, 0, 0, 0.05, 100, 1, '', 0, 0, 0, 0, NULL, NULL, NULL);";
+  char* err = nullptr;
+  ASSERT_EQ(sqlite3_exec(db, sql, nullptr, nullptr, &err), SQLITE_OK) << (err ? err : "");
+  sqlite3_close(db);
+  Server s(options(data));
+  const v1::Job done = waitDone(*s.stub, "job-00000000000000000000000000000003");
+  EXPECT_EQ(done.state(), v1::JOB_STATE_SUCCEEDED) << done.message();
+  ASSERT_TRUE(done.has_stability_verdict());
+  EXPECT_FALSE(done.stability_verdict().signs(1).stable());
+  EXPECT_FALSE(done.stability_verdict().warning().empty());
 }
 
 double processCpuSeconds() {
