@@ -17,6 +17,7 @@
 #include "gsph/schemes/pair_forces.hpp"
 #include "gsph/schemes/scheme_kernels.hpp"
 #include "gsph/scenes/scenes.hpp"
+#include "gsph/simd/godunov_pair_lanes.hpp"
 
 namespace gsph {
 namespace {
@@ -175,6 +176,26 @@ TEST(EngineThreads, PlateIsBitIdenticalWithOneAndTwoThreads) {
   const StateDump one = stateAfter(spec, 1, 40), two = stateAfter(spec, 2, 40);
   EXPECT_GT(one.maxStress, 0.0);  // the plate is really bending
   expectSameBits(one, two, "plate");
+}
+
+// The portable path of any x86-64, forced through the dispatcher, gives the runs of the best
+// instruction set of this CPU bit for bit (simd/godunov_pair_lanes.hpp): the plate and fluid
+// lattices with the SIMD-covered pair states (Riemann and mean P*).
+TEST(EngineSimd, BaselinePathIsBitIdenticalToTheDispatchedOne) {
+  std::vector<std::pair<std::string, RunSpec>> cases = {{"plate", smallPlateSpec(0.1, 0.02)}};
+  for (int d = 1; d <= 3; ++d)
+    for (const char* label : {"godunov/auto/riemann", "godunov/auto/mean"})
+      cases.emplace_back(std::string(label) + " D=" + std::to_string(d),
+                         latticeSpec(d, schemeByLabel(label), -0.5, 0.05, smallestLattice() + 1));
+  for (const auto& [what, spec] : cases) {
+    restrictSimdToBaseline(false);
+    const std::string best = simdTargetName();
+    const StateDump dispatched = stateAfter(spec, 1, 20);
+    restrictSimdToBaseline(true);
+    const StateDump baseline = stateAfter(spec, 1, 20);
+    restrictSimdToBaseline(false);
+    expectSameBits(dispatched, baseline, what + ": " + best + " against the baseline path");
+  }
 }
 
 // Fourier coefficient of the first harmonic of rho/rho_bar - 1 (box length 1).
