@@ -28,12 +28,21 @@ import numpy as np  # noqa: E402
 
 ACCURACY = {"wave": ("l2_error", "L2 error of rho at t = 1 / amplitude"),
             "plate2d": ("period_error", "|T / T_thin - 1|"),
-            "plate3d": ("period_error", "|T / T_thin - 1|")}
+            "plate3d": ("period_error", "|T / T_thin - 1|"),
+            "tube": ("l1_rho", "L1 error of rho at t = 0.1"),
+            "collision": ("l1_rho", "L1 error of rho at t = 0.1"),
+            "pullapart": ("noise_growth", "largest grid-scale irregularity of the spacing / its initial level")}
 TITLES = {"wave": "1-D sound wave, P0 = -0.5 rho Cs^2",
           "plate2d": "plate, 2-D plane strain",
-          "plate3d": "plate, 3-D periodic strip"}
+          "plate3d": "plate, 3-D periodic strip",
+          "tube": "shock tube rho_L / rho_R = 2 at rest",
+          "collision": "collision u_L = -u_R = Cs",
+          "pullapart": "pull-apart u_L = -u_R = -0.5 Cs, P0 = 0 (tension), to t = 100 Delta x / Cs"}
+SCENES = ["wave", "plate2d", "plate3d", "tube", "collision", "pullapart"]
+RIEMANN = ("tube", "collision", "pullapart")
 # Thresholds for "fastest method to reach this accuracy".
-THRESHOLDS = {"wave": [0.1, 0.03, 0.01, 0.003], "plate2d": [0.5, 0.3, 0.1, 0.03], "plate3d": [0.5, 0.3, 0.1, 0.03]}
+THRESHOLDS = {"wave": [0.1, 0.03, 0.01, 0.003], "plate2d": [0.5, 0.3, 0.1, 0.03], "plate3d": [0.5, 0.3, 0.1, 0.03],
+              "tube": [0.02, 0.01, 0.005, 0.002], "collision": [0.05, 0.02, 0.01, 0.005], "pullapart": [10.0, 3.0]}
 
 
 def fnum(v):
@@ -80,8 +89,8 @@ def styles(keys):
 
 
 def signed_error(row):
-    """Plate: T / T_thin - 1 (its sign says stiffer or softer); wave: the L2 error (positive)."""
-    if row["scene"] == "wave":
+    """Plate: T / T_thin - 1 (its sign says stiffer or softer); wave, Riemann problems: the error (positive)."""
+    if row["scene"] == "wave" or row["scene"] in RIEMANN:
         return accuracy(row)
     return fnum(row["period"]) / fnum(row["period_analytic"]) - 1.0
 
@@ -207,7 +216,7 @@ def summary(rows, threads, orders, charts, growth_note, out):
     L.append("")
     if growth_note:
         L += [growth_note, ""]
-    for scene in ["wave", "plate2d", "plate3d"]:
+    for scene in SCENES:
         rs = [r for r in rows if r["scene"] == scene]
         if not rs:
             continue
@@ -248,11 +257,14 @@ def summary(rows, threads, orders, charts, growth_note, out):
             L.append("Fitted convergence order (slope of log error against log Delta x, over the asymptotic range: from the finest run towards coarser ones while the error keeps its sign and grows; at least 3 runs): " +
                      "; ".join(f"{label(k)} {p:.2f}" for k, p in sorted(ords)))
             L.append("")
+        riemann = scene in RIEMANN
         L.append("| method | kappa | res | particles | steps | pair evals | CPU s | wall s | outcome | fail t | accuracy |"
-                 + (" phase-speed err |" if scene == "wave" else " period | bond stretch |"))
-        L.append("|---|---|---|---|---|---|---|---|---|---|---|" + ("---|" if scene == "wave" else "---|---|"))
+                 + (" phase-speed err |" if scene == "wave"
+                    else " L1(u) | overshoot | undershoot |" if riemann else " period | bond stretch |"))
+        L.append("|---|---|---|---|---|---|---|---|---|---|---|" + ("---|" if scene == "wave" else "---|---|---|" if riemann else "---|---|"))
         for r in sorted(rs, key=lambda r: (r["method"], fnum(r["kappa"]), int(r["resolution"]))):
             extra = (f" {fmt(r['phase_speed_error'])} |" if scene == "wave"
+                     else f" {fmt(r.get('l1_u'))} | {fmt(r.get('overshoot'))} | {fmt(r.get('undershoot'))} |" if riemann
                      else f" {fmt(r['period'], '.4g')} | {fmt(r['bond_stretch'])} |")
             L.append(f"| {r['method']} | {fnum(r['kappa']):g} | {r['resolution']} | {r['particles']} | {r['steps']} | "
                      f"{int(float(r['pair_evaluations'])):.3e} | {fmt(r['cpu_s'])} | {fmt(r['wall_s'])} | {r['outcome']} | "
@@ -294,7 +306,7 @@ def main():
         tpath = os.path.join(os.path.dirname(c), "threads.csv")
         threads += load(tpath) if os.path.exists(tpath) else []
     charts, orders = [], {}
-    for scene in ["wave", "plate2d", "plate3d"]:
+    for scene in SCENES:
         rs = [r for r in rows if r["scene"] == scene]
         if not rs:
             continue

@@ -1,6 +1,6 @@
 // gsph_study: the speed-against-accuracy study (docs/speed_accuracy.md).
 //   gsph_study preset NAME --out DIR [--threads N] [--jobs J] [--scene S] [--resume] [--check]
-//       runs a preset (tiny | quick | full), one CSV row per run to DIR/runs.csv in the preset's
+//       runs a preset (tiny | quick | full | riemann), one CSV row per run to DIR/runs.csv in the preset's
 //       order; --jobs J > 1 runs J runs at once, each in its own `gsph_study run` process (so that
 //       each run's CPU seconds are its own); --resume keeps the rows of DIR/runs.csv that match a
 //       run of the preset (scene, method, kappa, resolution, threads, end time) and runs only the
@@ -70,6 +70,18 @@ Preset makePreset(const std::string& name) {
     p.blocks.push_back({SceneKind::Wave, all, {32}, {3.0}, 0.5, 0, 0});
     p.blocks.push_back({SceneKind::Plate2D, all, {3}, {3.0}, 0.004, 0, 0});
     p.blocks.push_back({SceneKind::Plate3D, {"standard", "godunov_auto_riemann"}, {2}, {3.0}, 0.002, 0, 0});
+    p.blocks.push_back({SceneKind::Tube, {"standard", "godunov_auto_riemann_second"}, {100}, {5.0}, 0.02, 0, 0});
+    return p;
+  }
+  if (name == "riemann") {
+    // The Riemann problems (docs/equations.md (9.5)) for every method, first- and second-order
+    // states side by side, kappa 5 (the scene's default): tube and collision at t = 0.1, the
+    // pull-apart to t = 100 Delta x / Cs.
+    std::vector<std::string> methods = all;
+    for (const Variant& v : secondOrderVariants()) methods.push_back(v.label);
+    p.blocks.push_back({SceneKind::Tube, methods, {100, 200, 400, 800, 1600, 3200}, {5.0}, 0, 0, 600});
+    p.blocks.push_back({SceneKind::Collision, methods, {100, 200, 400, 800, 1600, 3200}, {5.0}, 0, 0, 600});
+    p.blocks.push_back({SceneKind::PullApart, methods, {400, 800}, {5.0}, 0, 0, 600});
     return p;
   }
   if (name == "quick") {
@@ -101,7 +113,7 @@ Preset makePreset(const std::string& name) {
     p.hasScaling = true;
     return p;
   }
-  throw InvalidArgument("preset", "unknown preset '" + name + "'; allowed: tiny, quick, full");
+  throw InvalidArgument("preset", "unknown preset '" + name + "'; allowed: tiny, quick, full, riemann");
 }
 
 // Thin-plate period of the study's plate (the plate scene's defaults; vf does not enter it).
@@ -154,8 +166,14 @@ bool checkRow(const RunResult& r, std::string& why) {
   if (r.outcome == "completed") {
     if (r.request.scene == SceneKind::Wave && !(std::isfinite(r.l2Error) && r.l2Error >= 0 && r.phaseSpeedError >= 0))
       return why = "wave run without its error measures", false;
-    if (r.request.scene != SceneKind::Wave && !(r.bondStretch > 0 && r.periodAnalytic > 0))
+    if (isRiemannScene(r.request.scene)) {
+      if (!(r.l1Rho >= 0 && r.l1U >= 0 && r.overshoot >= 0))
+        return why = "Riemann run without its error measures", false;
+      if (r.request.scene == SceneKind::PullApart && !(r.noiseGrowth > 0))
+        return why = "pull-apart run without its noise growth", false;
+    } else if (r.request.scene != SceneKind::Wave && !(r.bondStretch > 0 && r.periodAnalytic > 0)) {
       return why = "plate run without its measures", false;
+    }
   } else if (!(r.failTime >= 0)) {
     return why = "failed run without its failure time", false;
   }
@@ -351,11 +369,11 @@ int runPreset(const std::string& name, const std::map<std::string, std::string>&
 
 int runSingle(const std::map<std::string, std::string>& f) {
   RunRequest r;
-  if (!f.count("scene")) throw InvalidArgument("scene", "required: wave, plate2d or plate3d");
+  if (!f.count("scene")) throw InvalidArgument("scene", "required: wave, plate2d, plate3d, tube, collision or pullapart");
   if (!f.count("method")) throw InvalidArgument("method", "required (see `gsph_study methods`)");
   r.scene = parseSceneKind(f.at("scene"));
   r.variant = findVariant(f.at("method"));
-  r.resolution = positiveInt(f, "n", r.scene == SceneKind::Wave ? 100 : 10, 100000000);
+  r.resolution = positiveInt(f, "n", r.scene == SceneKind::Wave ? 100 : isRiemannScene(r.scene) ? 400 : 10, 100000000);
   r.kappa = numberFlag(f, "kappa", 3.0);
   r.tEnd = numberFlag(f, "tend", 0.0);
   r.threads = positiveInt(f, "threads", 1, 256);
@@ -398,12 +416,13 @@ int main(int argc, char** argv) {
     const std::string cmd = argc > 1 ? argv[1] : "";
     if (cmd == "methods") {
       for (const Variant& v : allVariants()) std::cout << v.label << "\n";
+      for (const Variant& v : secondOrderVariants()) std::cout << v.label << "\n";
       return 0;
     }
     if (cmd == "preset" && argc > 2) return runPreset(argv[2], parseFlags(argc, argv, 3));
     if (cmd == "run") return runSingle(parseFlags(argc, argv, 2));
-    std::cerr << "usage: gsph_study preset tiny|quick|full --out DIR [--threads N] [--jobs J] [--scene S] [--resume] [--check]\n"
-                 "       gsph_study run --scene wave|plate2d|plate3d --method M [--n N] [--kappa K] [--tend T]\n"
+    std::cerr << "usage: gsph_study preset tiny|quick|full|riemann --out DIR [--threads N] [--jobs J] [--scene S] [--resume] [--check]\n"
+                 "       gsph_study run --scene wave|plate2d|plate3d|tube|collision|pullapart --method M [--n N] [--kappa K] [--tend T]\n"
                  "                      [--threads N] [--vf V] [--gradient-correction G] [--p0 P] [--amplitude A]\n"
                  "                      [--noise X] [--cfl C]\n"
                  "                      [--budget CPU_S] [--crack STRETCH (0: off)] [--tip FILE] [--check]\n"

@@ -50,11 +50,24 @@ std::vector<Variant> makeVariants() {
   return v;
 }
 
+std::vector<Variant> makeSecondOrderVariants() {
+  std::vector<Variant> v;
+  for (const Variant& x : allVariants())
+    if (x.method == Method::GodunovSPH && x.interfacePressure == InterfacePressure::Riemann) {
+      Variant s = x;
+      s.label += "_second";
+      s.reconstruction = Reconstruction::Second;
+      v.push_back(s);
+    }
+  return v;
+}
+
 RunSpec makeSpec(const RunRequest& r) {
   RunSpec s;
   s.method = r.variant.method;
   s.interpolation = r.variant.interpolation;
   s.interfacePressure = r.variant.interfacePressure;
+  s.reconstruction = r.variant.reconstruction;
   s.kappa = r.kappa;
   s.cfl = r.cfl;
   s.allowUnstable = true;  // unstable cases are part of the study
@@ -76,6 +89,10 @@ RunSpec makeSpec(const RunRequest& r) {
       // (docs/equations.md §7); Godunov SPH relies on the Riemann solver instead.
       s.artificialViscosity = r.variant.method != Method::GodunovSPH;
       break;
+    case SceneKind::Tube:
+    case SceneKind::Collision:
+    case SceneKind::PullApart:
+      return riemannSpec(r, s);
   }
   return s;
 }
@@ -238,12 +255,18 @@ const std::vector<Variant>& allVariants() {
   return v;
 }
 
+const std::vector<Variant>& secondOrderVariants() {
+  static const std::vector<Variant> v = makeSecondOrderVariants();
+  return v;
+}
+
 const Variant& findVariant(const std::string& label) {
   std::string allowed;
-  for (const Variant& v : allVariants()) {
-    if (v.label == label) return v;
-    allowed += (allowed.empty() ? "" : ", ") + v.label;
-  }
+  for (const auto* list : {&allVariants(), &secondOrderVariants()})
+    for (const Variant& v : *list) {
+      if (v.label == label) return v;
+      allowed += (allowed.empty() ? "" : ", ") + v.label;
+    }
   throw InvalidArgument("method", "unknown study method '" + label + "'; allowed: " + allowed);
 }
 
@@ -251,7 +274,15 @@ SceneKind parseSceneKind(const std::string& name) {
   if (name == "wave") return SceneKind::Wave;
   if (name == "plate2d") return SceneKind::Plate2D;
   if (name == "plate3d") return SceneKind::Plate3D;
-  throw InvalidArgument("scene", "unknown study scene '" + name + "'; allowed: wave, plate2d, plate3d");
+  if (name == "tube") return SceneKind::Tube;
+  if (name == "collision") return SceneKind::Collision;
+  if (name == "pullapart") return SceneKind::PullApart;
+  throw InvalidArgument("scene", "unknown study scene '" + name +
+                                     "'; allowed: wave, plate2d, plate3d, tube, collision, pullapart");
+}
+
+bool isRiemannScene(SceneKind s) {
+  return s == SceneKind::Tube || s == SceneKind::Collision || s == SceneKind::PullApart;
 }
 
 std::string sceneName(SceneKind s) {
@@ -259,6 +290,9 @@ std::string sceneName(SceneKind s) {
     case SceneKind::Wave: return "wave";
     case SceneKind::Plate2D: return "plate2d";
     case SceneKind::Plate3D: return "plate3d";
+    case SceneKind::Tube: return "tube";
+    case SceneKind::Collision: return "collision";
+    case SceneKind::PullApart: return "pullapart";
   }
   return "?";
 }
@@ -277,6 +311,9 @@ RunResult runOne(const RunRequest& r, bool keepTipHistory) {
     if (r.scene == SceneKind::Wave) {
       const double tEnd = r.tEnd > 0 ? r.tEnd : 5.0;
       runWave(out, spec, std::get<SimulationSetup<1>>(std::move(setup)), r, tEnd);
+    } else if (isRiemannScene(r.scene)) {
+      const double tEnd = r.tEnd > 0 ? r.tEnd : riemannDefaultEnd(r);
+      runRiemann(out, spec, std::get<SimulationSetup<1>>(std::move(setup)), r, tEnd);
     } else {
       const ParameterValues params =
           resolveParameters(findScene("plate").info.parameters, spec.sceneParameters, "scene_parameters");
@@ -296,20 +333,26 @@ std::string csvHeader() {
   return "scene,method,kappa,resolution,dx,particles,threads,t_end,t_reached,steps,pair_evaluations,cpu_s,wall_s,"
          "setup_cpu_s,diag_cpu_s,particle_steps_per_cpu_s,outcome,fail_time,accuracy_time,l2_error,l2_error_end,"
          "phase_speed_error,noise,period,"
-         "period_analytic,period_error,bond_stretch,tip_amplitude,message";
+         "period_analytic,period_error,bond_stretch,tip_amplitude,l1_rho,l1_u,clean_until,overshoot,undershoot,"
+         "noise_growth,message";
 }
 
 std::string csvRow(const RunResult& r) {
   const RunRequest& q = r.request;
   std::ostringstream o;
-  const double tEnd = q.tEnd > 0 ? q.tEnd : (q.scene == SceneKind::Wave ? 5.0 : (r.periodAnalytic > 0 ? 1.1 * r.periodAnalytic : 0));
+  const double tEnd = q.tEnd > 0                 ? q.tEnd
+                      : q.scene == SceneKind::Wave ? 5.0
+                      : isRiemannScene(q.scene)    ? riemannDefaultEnd(q)
+                      : (r.periodAnalytic > 0 ? 1.1 * r.periodAnalytic : 0);
   const double pps = r.cpuSeconds > 0 ? double(r.particles) * double(r.steps) / r.cpuSeconds : 0;
   o << sceneName(q.scene) << ',' << q.variant.label << ',' << num(q.kappa) << ',' << q.resolution << ',' << num(r.dx) << ','
     << r.particles << ',' << q.threads << ',' << num(tEnd) << ',' << num(r.tReached) << ',' << r.steps << ','
     << r.pairEvaluations << ',' << num(r.cpuSeconds) << ',' << num(r.wallSeconds) << ',' << num(r.setupCpuSeconds) << ',' << num(r.diagCpuSeconds) << ','
     << num(pps) << ',' << r.outcome << ',' << num(r.failTime) << ',' << num(r.accuracyTime) << ',' << num(r.l2Error) << ',' << num(r.l2ErrorEnd) << ',' << num(r.phaseSpeedError)
     << ',' << num(r.noise) << ',' << num(r.period) << ',' << num(r.periodAnalytic) << ',' << num(r.periodError) << ','
-    << num(r.bondStretch) << ',' << num(r.tipAmplitude) << ',' << quoted(r.message);
+    << num(r.bondStretch) << ',' << num(r.tipAmplitude) << ',' << num(r.l1Rho) << ',' << num(r.l1U) << ','
+    << num(r.cleanUntil) << ',' << num(r.overshoot) << ',' << num(r.undershoot) << ',' << num(r.noiseGrowth) << ','
+    << quoted(r.message);
   return o.str();
 }
 

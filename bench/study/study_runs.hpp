@@ -1,13 +1,16 @@
 // Speed-against-accuracy study: one run of a scene with one method at one resolution, with its
 // cost (CPU and wall seconds, steps, pair evaluations), its accuracy measure and its stability
 // outcome (docs/speed_accuracy.md). Scenes: the 1-D sound wave (docs/equations.md §9), the plate as a
-// 3-D periodic strip and the plate in 2-D plane strain (docs/equations.md §9, seed §4.2).
+// 3-D periodic strip and the plate in 2-D plane strain (docs/equations.md §9, seed §4.2), and three
+// Riemann problems of the riemann_problem scene (docs/equations.md (9.5)): a shock tube, a
+// collision and a pull-apart into tension.
 #pragma once
 #include <cstdint>
 #include <string>
 #include <vector>
 
 #include "gsph/run_spec.hpp"
+#include "gsph/simulation.hpp"
 
 namespace gsph::study {
 
@@ -17,14 +20,23 @@ struct Variant {
   Method method = Method::GodunovSPH;
   InterpolationChoice interpolation = InterpolationChoice::Auto;
   InterfacePressure interfacePressure = InterfacePressure::Riemann;
+  Reconstruction reconstruction = Reconstruction::First;  // docs/equations.md (4.10)
 };
 
 // Every variant the study knows: standard, artificial_stress, godunov_{linear,cubic,quintic,auto}_{mean,riemann}.
 const std::vector<Variant>& allVariants();
+// The second-order states of the Riemann P*: godunov_{linear,cubic,quintic,auto}_riemann_second
+// (not in allVariants, so that the presets that run "all" methods keep their rows).
+const std::vector<Variant>& secondOrderVariants();
 const Variant& findVariant(const std::string& label);  // throws InvalidArgument("method", ...)
 
-enum class SceneKind { Wave, Plate2D, Plate3D };
-SceneKind parseSceneKind(const std::string& name);  // "wave", "plate2d", "plate3d"
+enum class SceneKind { Wave, Plate2D, Plate3D, Tube, Collision, PullApart };
+// "wave", "plate2d", "plate3d", "tube", "collision", "pullapart"
+SceneKind parseSceneKind(const std::string& name);
+bool isRiemannScene(SceneKind s);
+// The pull-apart's position noise (riemann_problem `noise`, in the local spacing): a grid-scale
+// density perturbation of ~1e-3, far above round-off and far below the flow's own variation.
+inline constexpr double kPullApartNoise = 1e-3;
 std::string sceneName(SceneKind s);
 
 struct RunRequest {
@@ -69,11 +81,21 @@ struct RunResult {
   double l2Error = -1, l2ErrorEnd = -1, accuracyTime = -1, phaseSpeedError = -1, noise = -1;
   // Plate: measured period, the thin-plate value and |T/T_thin - 1|; largest bond stretch.
   double period = -1, periodAnalytic = -1, periodError = -1, bondStretch = -1, tipAmplitude = -1;
+  // Riemann problems at tReached: L1 errors of rho and u against the exact solution (cleanUntil:
+  // the time up to which it holds), the largest excursion of rho above the exact maximum and below
+  // the exact minimum as fractions of the exact range (the jump); pull-apart: the largest grid-scale
+  // irregularity of the central particles' spacing (spacingNoise) over its value at t = 0.
+  double l1Rho = -1, l1U = -1, cleanUntil = -1, overshoot = -1, undershoot = -1, noiseGrowth = -1;
   std::vector<double> tipTime, tipDisplacement;  // plate only, when requested
 };
 
 // Runs one case; never throws for failures of the run itself (outcome "crashed" with the message).
 RunResult runOne(const RunRequest& r, bool keepTipHistory = false);
+
+// The riemann_problem spec of a Riemann study scene (study_riemann.cpp) and its run.
+RunSpec riemannSpec(const RunRequest& r, RunSpec base);
+double riemannDefaultEnd(const RunRequest& r);  // tube, collision: 0.1; pull-apart: 100 Delta x / Cs
+void runRiemann(RunResult& out, const RunSpec& spec, SimulationSetup<1> setup, const RunRequest& r, double tEnd);
 
 // Instability criteria (docs/speed_accuracy.md): wave: high-band noise above this fraction of
 // the amplitude; plate: a bond stretched beyond RunRequest::crackStretch Delta x (a crack)

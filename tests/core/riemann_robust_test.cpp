@@ -3,6 +3,7 @@
 // iteration (4.4) wherever that converges.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <bit>
 #include <cmath>
 #include <cstdint>
@@ -104,6 +105,7 @@ RandomState randomState(std::mt19937_64& rng, double maxDu, double maxRatio) {
 }
 
 TEST(RiemannRobust, ExtremeStatesMatchBisectionOnTheWaveCurves) {
+  // ln rho*, rho* and u* of 1e5 random states, |u_L - u_R|/Cs up to 1e4, rho_R/rho_L up to 1e6^+-1.
   std::mt19937_64 rng(2026);
   const double eps = std::numeric_limits<double>::epsilon();
   int robust = 0, legacyWrong = 0;
@@ -122,6 +124,23 @@ TEST(RiemannRobust, ExtremeStatesMatchBisectionOnTheWaveCurves) {
     ASSERT_NE(it, kRiemannFailed) << t;
     ASSERT_NEAR(y, static_cast<double>(ref.y), tol)
         << "state " << t << ": rho " << s.rhoL << ", " << s.rhoR << " du " << du << " iterations " << it;
+    // The public solution: rho* relative to the reference, and u* = u_L - f_L(rho*) from the jump
+    // conditions. An error dy in ln rho* moves u* by Cs g'(y* - y_K) dy on each side (g' = 1 or
+    // cosh(z/2), (4.3)); u* = (u_L - Cs g_L + u_R + Cs g_R)/2 adds a few roundings of |u_L|, |u_R|
+    // and of the wave jumps Cs |g_K|.
+    const RiemannSolution sol = solveRiemann({s.rhoL, s.uL}, {s.rhoR, s.uR}, s.Cs);
+    ASSERT_TRUE(sol.converged) << t;
+    // rho* itself where it is a normal double (receding states reach e^-5000, beyond any double).
+    if (std::abs(ref.y) < 700) {
+      ASSERT_NEAR(sol.rho / static_cast<double>(std::exp(ref.y)), 1.0, tol + 2 * eps) << "state " << t;
+    }
+    const long double uStar = s.uL - waveVelocityChange(ref.y, s.rhoL, s.Cs);
+    const double gPrime = std::max(ref.y > yL ? std::cosh(0.5 * static_cast<double>(ref.y - yL)) : 1.0,
+                                   ref.y > yR ? std::cosh(0.5 * static_cast<double>(ref.y - yR)) : 1.0);
+    const double jumps = std::abs(static_cast<double>(waveVelocityChange(ref.y, s.rhoL, s.Cs))) +
+                         std::abs(static_cast<double>(waveVelocityChange(ref.y, s.rhoR, s.Cs)));
+    const double uTol = s.Cs * gPrime * tol + 8 * eps * (std::abs(s.uL) + std::abs(s.uR) + jumps);
+    ASSERT_NEAR(sol.u, static_cast<double>(uStar), uTol) << "state " << t << ": du " << du;
     if (it > kRiemannNewtonLimit) ++robust;
     const double old = legacyLogDensity(yL, s.uL, yR, s.uR, s.Cs);
     if (!(std::abs(old - static_cast<double>(ref.y)) <= tol)) ++legacyWrong;

@@ -1,4 +1,5 @@
 // Diagnostics of the riemann_problem scene (see diagnostics/scene_diagnostics.hpp; docs/equations.md (9.5)).
+#include <algorithm>
 #include <cmath>
 
 #include "gsph/diagnostics/scene_diagnostics.hpp"
@@ -17,7 +18,30 @@ RiemannMeasures measureRiemannProblem(const ParticleSet<1>& p, const ParameterVa
     r.l1Rho += volume * std::abs(p.rho[i] - exact.rho);
     r.l1U += volume * std::abs(p.v[i][0] - exact.u);
   }
+  const double levels[] = {exactSolution.centre.problem.left.rho, exactSolution.centre.problem.right.rho,
+                           exactSolution.centre.rhoStar, exactSolution.ends.rhoStar};
+  const double hi = *std::max_element(std::begin(levels), std::end(levels));
+  const double lo = *std::min_element(std::begin(levels), std::end(levels));
+  if (p.size() > 0 && hi > lo) {
+    const auto [rhoMin, rhoMax] = std::minmax_element(p.rho.begin(), p.rho.end());
+    r.overshoot = std::max(0.0, *rhoMax - hi) / (hi - lo);
+    r.undershoot = std::max(0.0, lo - *rhoMin) / (hi - lo);
+  }
   return r;
+}
+
+double spacingNoise(const ParticleSet<1>& p, const std::vector<std::size_t>& set) {
+  std::vector<double> x;
+  for (std::size_t i : set) x.push_back(p.x[i][0]);
+  std::sort(x.begin(), x.end());
+  double sum = 0;
+  std::size_t count = 0;
+  for (std::size_t q = 1; q + 1 < x.size(); ++q) {
+    const double r = (x[q + 1] - 2.0 * x[q] + x[q - 1]) / (x[q + 1] - x[q - 1]);
+    sum += r * r;
+    ++count;
+  }
+  return count ? std::sqrt(sum / double(count)) : 0.0;
 }
 
 }  // namespace gsph

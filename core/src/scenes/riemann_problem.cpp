@@ -4,6 +4,7 @@
 // exactly (riemann/exact_solution.hpp) until the waves of one reach those of the other.
 #include <algorithm>
 #include <cmath>
+#include <random>
 #include <string>
 
 #include "gsph/errors.hpp"
@@ -33,6 +34,8 @@ const std::vector<ParameterInfo>& riemannProblemParameters() {
        "smoothing length h over the largest spacing of the solution, m / rho_min (rho_min the lowest of the states and "
        "the middle states)"},
       {"cs", 1.0, 1e-6, 1e6, "length/time", "sound speed Cs"},
+      {"noise", 0.0, 0, 0.1, "Delta x", "random position noise, uniform in +-noise times the local spacing"},
+      {"seed", 1, 0, 4294967295.0, "", "random seed of the noise", true},
   };
   return p;
 }
@@ -124,10 +127,16 @@ SceneEntry riemannProblemScene() {
     s.eos = {p.at("cs"), 1.0 - p0};  // P = Cs^2 (rho - (1 - p0)): P(rho0 = 1) = p0 Cs^2
     // Masses from the SPH sum of a uniform lattice, so that each half's density is its state's
     // exactly away from the discontinuities.
+    // Position noise (0 by default: no draw, the lattice exactly) seeds short-wavelength modes,
+    // as in the sound wave (9.1).
+    const double noise = p.at("noise");
+    std::mt19937_64 rng(static_cast<std::uint64_t>(p.at("seed")));
+    std::uniform_real_distribution<double> unit(-1.0, 1.0);
     auto addHalf = [&](int count, double x0, double spacing, const RiemannState& state) {
       const double m = state.rho / latticeDensity(1, spacing, 1.0, s.kernel.h, s.kernel.kappa);
       for (int i = 0; i < count; ++i) {
-        s.particles.x.push_back(Vec<1>(x0 + (i + 0.5) * spacing));
+        const double jitter = noise > 0.0 ? noise * spacing * unit(rng) : 0.0;
+        s.particles.x.push_back(Vec<1>(x0 + (i + 0.5) * spacing + jitter));
         s.particles.v.push_back(Vec<1>(state.u));
         s.particles.m.push_back(m);
         s.particles.id.push_back(static_cast<std::int64_t>(s.particles.id.size()));

@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <random>
 
 #include "engine_test_support.hpp"
 #include "gsph/diagnostics/scene_diagnostics.hpp"
@@ -38,6 +39,39 @@ TEST(SecondOrderStates, OppositeSlopesAndStrongCompressionAreFirstOrder) {
   s = secondOrderStates(ic, jc, 1.0, 0.0, 1.0, 0.1);
   EXPECT_EQ(s.yR, ic.y);
   EXPECT_EQ(s.uL, jc.u);
+}
+
+TEST(SecondOrderStates, ParabolaKeepsItsSlopes) {
+  // Q(s) = a + b s + c s^2 with its exact slopes at s = +-ds/2: (Q'_i + Q'_j) ds/2 = b ds = Q_i - Q_j,
+  // so the limiter leaves both slopes whole.
+  const double a = 0.2, b = 0.4, c = 0.1, ds = 0.8, sStar = 0.05, Cs = 1.0;
+  auto Q = [&](double x) { return a + b * x + c * x * x; };
+  auto dQ = [&](double x) { return b + 2 * c * x; };
+  const AxisFlowState i{Q(0.5 * ds), 0.0, dQ(0.5 * ds), 0.0}, j{Q(-0.5 * ds), 0.0, dQ(-0.5 * ds), 0.0};
+  const RiemannStates s = secondOrderStates(i, j, ds, sStar, Cs, 0.0);
+  EXPECT_NEAR(s.yR, i.y + i.dy * (sStar - 0.5 * ds), 1e-15);
+  EXPECT_NEAR(s.yL, j.y + j.dy * (sStar + 0.5 * ds), 1e-15);
+}
+
+TEST(SecondOrderStates, StatesStayBetweenTheParticlesAndDoNotCross) {
+  // Random values and slopes, states at the midpoint (s* = 0, no time-centring): each state within
+  // [min, max] of the two particles' values and Q_R - Q_L of the sign of Q_i - Q_j (or zero).
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> U(-1.0, 1.0);
+  int limited = 0;
+  for (int t = 0; t < 100000; ++t) {
+    const double ds = 0.5 + U(rng) * 0.4;
+    const AxisFlowState i{U(rng), 0.0, 3 * U(rng), 0.0}, j{U(rng), 0.0, 3 * U(rng), 0.0};
+    const RiemannStates s = secondOrderStates(i, j, ds, 0.0, 1.0, 0.0);
+    const double lo = std::min(i.y, j.y), hi = std::max(i.y, j.y), tol = 1e-15;
+    ASSERT_GE(s.yR, lo - tol) << t;
+    ASSERT_LE(s.yR, hi + tol) << t;
+    ASSERT_GE(s.yL, lo - tol) << t;
+    ASSERT_LE(s.yL, hi + tol) << t;
+    ASSERT_GE((s.yR - s.yL) * (i.y - j.y), -tol) << t;
+    if (i.dy * j.dy > 0 && i.dy * (i.y - j.y) > 0 && std::abs(0.5 * (i.dy + j.dy) * ds) > std::abs(i.y - j.y)) ++limited;
+  }
+  EXPECT_GT(limited, 1000);  // the sample exercises the scaling
 }
 
 TEST(SecondOrderStates, InterfacePositionIsTheGaussianMomentRatio) {

@@ -30,11 +30,21 @@ struct RiemannMeasures {
   double l1U = 0;    // the same for u
   double cleanUntil = 0;  // riemannProblemCleanTime: the exact solution holds for t <= cleanUntil
   bool clean = true;      // t <= cleanUntil
+  // Excursions of rho above the exact solution's largest density and below its smallest (the two
+  // states and the two middle states; shocks and fans are monotone between them), as fractions of
+  // that range (the jump); 0 where rho stays within it. Meaningful while clean.
+  double overshoot = 0, undershoot = 0;
 };
 
 // params: the riemann_problem scene's resolved parameters (docs/equations.md (9.5)). After
 // cleanUntil the errors are still computed, against the two problems' solutions as if apart.
 RiemannMeasures measureRiemannProblem(const ParticleSet<1>& p, const ParameterValues& params, double t);
+
+// Grid-scale irregularity of the particle arrangement: RMS over the interior of the particles
+// `set`, taken in x order, of (x_{q+1} - 2 x_q + x_{q-1}) / (x_{q+1} - x_{q-1}) (0 on a uniformly
+// stretched lattice, 1 where particles pair up; unchanged by a homologous expansion, unlike the
+// density's response to the same displacements, which falls with h over the spacing).
+double spacingNoise(const ParticleSet<1>& p, const std::vector<std::size_t>& set);
 
 // Unwrapped phase history -> phase speed by a least-squares line through (t, phase) / k.
 double phaseSpeed(const std::vector<double>& t, const std::vector<double>& phase, double k);

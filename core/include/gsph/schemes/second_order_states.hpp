@@ -3,9 +3,11 @@
 // extended from each particle with its own slope to where its characteristic leaves for the
 // interface s* half a time step earlier,
 //   Q_R = Q_i + Q'_i (s* - ds/2 + Cs dt/2),   Q_L = Q_j + Q'_j (s* + ds/2 - Cs dt/2),
-// with both slopes of a quantity set to zero where the particles' slopes differ in sign, and
-// first-order states in strong compression, 3 (u_L - u_R) >= Cs. Pure functions.
+// with both slopes of a quantity set to zero where the particles' slopes differ in sign (or from
+// the pair difference), scaled down where the states would cross, and first-order states in strong
+// compression, 3 (u_L - u_R) >= Cs. Pure functions.
 #pragma once
+#include <cmath>
 
 namespace gsph {
 
@@ -24,19 +26,28 @@ inline double linearInterfacePosition(double Vi, double Vj, double ds, double h)
   return 2.0 * C * D * s2 / (C * C * s2 + D * D);
 }
 
+// Adds the reconstruction of one quantity with slopes si (particle i) and sj (particle j) to the
+// states R (i's) and L (j's): nothing where the slopes differ in sign or from the pair difference
+// dQ = Q_i - Q_j; otherwise both slopes scaled by one factor f <= 1 so that (si + sj) ds/2 <= |dQ|,
+// i.e. the states extended to the midpoint stay within [Q_j, Q_i] and do not cross, and their jump
+// keeps the sign of dQ (no anti-dissipation in (4.6)). A parabola is not clipped: its exact slopes
+// give (si + sj) ds/2 = dQ.
+inline void addLimitedSlopes(double si, double sj, double dQ, double ds, double right, double left, double& R,
+                             double& L) {
+  if (si * sj <= 0.0 || si * dQ <= 0.0) return;
+  const double reach = 0.5 * (si + sj) * ds;
+  const double f = std::abs(reach) > std::abs(dQ) ? dQ / reach : 1.0;
+  R += f * si * right;
+  L += f * sj * left;
+}
+
 inline RiemannStates secondOrderStates(const AxisFlowState& i, const AxisFlowState& j, double ds, double sStar,
                                        double Cs, double dt) {
   RiemannStates s{j.y, j.u, i.y, i.u};
   if (3.0 * (j.u - i.u) >= Cs) return s;  // strong compression: first order
   const double right = sStar - 0.5 * ds + 0.5 * Cs * dt, left = sStar + 0.5 * ds - 0.5 * Cs * dt;
-  if (i.dy * j.dy > 0.0) {
-    s.yR += i.dy * right;
-    s.yL += j.dy * left;
-  }
-  if (i.du * j.du > 0.0) {
-    s.uR += i.du * right;
-    s.uL += j.du * left;
-  }
+  addLimitedSlopes(i.dy, j.dy, i.y - j.y, ds, right, left, s.yR, s.yL);
+  addLimitedSlopes(i.du, j.du, i.u - j.u, ds, right, left, s.uR, s.uL);
   return s;
 }
 

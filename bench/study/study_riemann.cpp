@@ -1,0 +1,88 @@
+// The Riemann problems of the study (riemann_problem scene, docs/equations.md (9.5)): a shock tube
+// rho_L/rho_R = 2 at rest, a collision u_L = -u_R = Cs, and a pull-apart u_L = -u_R = -0.5 Cs with
+// P0 = 0, whose middle state rho* = e^-0.5 is at P* = -0.39 rho0 Cs^2 (tension). Standard SPH
+// runs with Monaghan viscosity (docs/equations.md §7), Godunov SPH with its Riemann P* alone.
+#include <algorithm>
+#include <cmath>
+#include <ctime>
+#include <stop_token>
+
+#include "gsph/diagnostics/scene_diagnostics.hpp"
+#include "gsph/scenes/scenes.hpp"
+#include "study_runs.hpp"
+
+namespace gsph::study {
+
+namespace {
+
+double cpuSeconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return double(ts.tv_sec) + 1e-9 * double(ts.tv_nsec);
+}
+
+// Particles whose initial position lies within this distance of the centre x = 1/2: for
+// t <= 100 Delta x / Cs at n >= 400 (t <= 0.25) they are in the middle state of the pull-apart or
+// its fans (tails at x = 1/2 -+ Cs t, u* = 0), and the shocks of the ends' collision (entering
+// at about 0.78 Cs) are still beyond x = 1/2 -+ 0.3.
+constexpr double kCentralHalfWidth = 0.1;
+
+}  // namespace
+
+RunSpec riemannSpec(const RunRequest& r, RunSpec s) {
+  s.scene = "riemann_problem";
+  s.dimension = 1;
+  s.sceneParameters = {{"n", r.resolution}};
+  if (r.scene == SceneKind::Collision) s.sceneParameters.insert({{"rho_l", 1.0}, {"u_l", 1.0}, {"u_r", -1.0}});
+  if (r.scene == SceneKind::PullApart)
+    s.sceneParameters.insert({{"rho_l", 1.0}, {"u_l", -0.5}, {"u_r", 0.5}, {"p0", 0.0}, {"noise", kPullApartNoise}});
+  s.artificialViscosity = r.variant.method != Method::GodunovSPH;  // the standard schemes' shock capturing
+  return s;
+}
+
+double riemannDefaultEnd(const RunRequest& r) {
+  return r.scene == SceneKind::PullApart ? 100.0 / r.resolution : 0.1;
+}
+
+void runRiemann(RunResult& out, const RunSpec& spec, SimulationSetup<1> setup, const RunRequest& r, double tEnd) {
+  const ParameterValues params =
+      resolveParameters(findScene("riemann_problem").info.parameters, spec.sceneParameters, "scene_parameters");
+  const double cpu0 = cpuSeconds();
+  std::vector<std::size_t> central;
+  for (std::size_t i = 0; i < setup.particles.size(); ++i)
+    if (std::abs(setup.particles.x[i][0] - 0.5) < kCentralHalfWidth) central.push_back(i);
+  Simulation<1> sim(std::move(setup));
+  double diagCpu = 0;
+  const double noise0 = spacingNoise(sim.particles(), central);
+  double noiseMax = noise0;
+  Observer<1> obs;
+  std::int64_t sample = 0;
+  obs.onStep = [&](const StepReport& rep) {
+    out.pairEvaluations += rep.diagnostics.pairEvaluations;
+    if (r.scene == SceneKind::PullApart && (++sample % 10 == 0 || rep.t >= tEnd - 1e-12)) {
+      const double c0 = cpuSeconds();
+      noiseMax = std::max(noiseMax, spacingNoise(sim.particles(), central));
+      diagCpu += cpuSeconds() - c0;
+    }
+  };
+  const RunOutcome o = sim.run(tEnd, 0.0, std::stop_token(), obs);
+  out.cpuSeconds = cpuSeconds() - cpu0 - diagCpu;
+  out.diagCpuSeconds = diagCpu;
+  out.tReached = sim.time();
+  out.steps = sim.step();
+  if (r.scene == SceneKind::PullApart) out.noiseGrowth = noise0 > 0 ? noiseMax / noise0 : -1;
+  if (o.status == RunStatus::Failed) {
+    out.outcome = "unstable";
+    out.message = o.message;
+    out.failTime = o.time;
+    return;
+  }
+  const RiemannMeasures m = measureRiemannProblem(sim.particles(), params, sim.time());
+  out.l1Rho = m.l1Rho;
+  out.l1U = m.l1U;
+  out.cleanUntil = m.cleanUntil;
+  out.overshoot = m.overshoot;
+  out.undershoot = m.undershoot;
+}
+
+}  // namespace gsph::study
