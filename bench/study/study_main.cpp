@@ -1,6 +1,6 @@
 // gsph_study: the speed-against-accuracy study (docs/speed_accuracy.md).
 //   gsph_study preset NAME --out DIR [--threads N] [--jobs J] [--scene S] [--resume] [--check]
-//       runs a preset (tiny | quick | full | riemann), one CSV row per run to DIR/runs.csv in the preset's
+//       runs a preset (tiny | quick | full | riemann_quick | riemann), one CSV row per run to DIR/runs.csv in the preset's
 //       order; --jobs J > 1 runs J runs at once, each in its own `gsph_study run` process (so that
 //       each run's CPU seconds are its own); --resume keeps the rows of DIR/runs.csv that match a
 //       run of the preset (scene, method, kappa, resolution, threads, end time) and runs only the
@@ -73,6 +73,14 @@ Preset makePreset(const std::string& name) {
     p.blocks.push_back({SceneKind::Tube, {"standard", "godunov_auto_riemann_second"}, {100}, {5.0}, 0.02, 0, 0});
     return p;
   }
+  if (name == "riemann_quick") {
+    // A minute: standard SPH with viscosity and Godunov auto with first- and second-order states.
+    const std::vector<std::string> methods = {"standard", "godunov_auto_riemann", "godunov_auto_riemann_second"};
+    p.blocks.push_back({SceneKind::Tube, methods, {100, 200, 400, 800}, {5.0}, 0, 0, 120});
+    p.blocks.push_back({SceneKind::Collision, methods, {100, 200, 400, 800}, {5.0}, 0, 0, 120});
+    p.blocks.push_back({SceneKind::PullApart, methods, {400}, {5.0}, 0, 0, 120});
+    return p;
+  }
   if (name == "riemann") {
     // The Riemann problems (docs/equations.md (9.5)) for every method, first- and second-order
     // states side by side, kappa 5 (the scene's default): tube and collision at t = 0.1, the
@@ -113,7 +121,7 @@ Preset makePreset(const std::string& name) {
     p.hasScaling = true;
     return p;
   }
-  throw InvalidArgument("preset", "unknown preset '" + name + "'; allowed: tiny, quick, full, riemann");
+  throw InvalidArgument("preset", "unknown preset '" + name + "'; allowed: tiny, quick, full, riemann_quick, riemann");
 }
 
 // Thin-plate period of the study's plate (the plate scene's defaults; vf does not enter it).
@@ -421,7 +429,7 @@ int main(int argc, char** argv) {
     }
     if (cmd == "preset" && argc > 2) return runPreset(argv[2], parseFlags(argc, argv, 3));
     if (cmd == "run") return runSingle(parseFlags(argc, argv, 2));
-    std::cerr << "usage: gsph_study preset tiny|quick|full|riemann --out DIR [--threads N] [--jobs J] [--scene S] [--resume] [--check]\n"
+    std::cerr << "usage: gsph_study preset tiny|quick|full|riemann_quick|riemann --out DIR [--threads N] [--jobs J] [--scene S] [--resume] [--check]\n"
                  "       gsph_study run --scene wave|plate2d|plate3d|tube|collision|pullapart --method M [--n N] [--kappa K] [--tend T]\n"
                  "                      [--threads N] [--vf V] [--gradient-correction G] [--p0 P] [--amplitude A]\n"
                  "                      [--noise X] [--cfl C]\n"

@@ -21,11 +21,11 @@ double cpuSeconds() {
   return double(ts.tv_sec) + 1e-9 * double(ts.tv_nsec);
 }
 
-// Particles whose initial position lies within this distance of the centre x = 1/2: for
-// t <= 100 Delta x / Cs at n >= 400 (t <= 0.25) they are in the middle state of the pull-apart or
-// its fans (tails at x = 1/2 -+ Cs t, u* = 0), and the shocks of the ends' collision (entering
-// at about 0.78 Cs) are still beyond x = 1/2 -+ 0.3.
-constexpr double kCentralHalfWidth = 0.1;
+// Particles initially within 0.02 ... 0.1 of the centre x = 1/2 on either side: away from the
+// initial jump (whose first particles separate at once), reached by the fans of the pull-apart
+// (tails at x = 1/2 -+ Cs t, u* = 0) and, for t <= 100 Delta x / Cs at n >= 400 (t <= 0.25), not
+// yet by the shocks of the ends' collision (entering at about 0.78 Cs).
+constexpr double kInnerHalfWidth = 0.02, kOuterHalfWidth = 0.1;
 
 }  // namespace
 
@@ -48,20 +48,23 @@ void runRiemann(RunResult& out, const RunSpec& spec, SimulationSetup<1> setup, c
   const ParameterValues params =
       resolveParameters(findScene("riemann_problem").info.parameters, spec.sceneParameters, "scene_parameters");
   const double cpu0 = cpuSeconds();
-  std::vector<std::size_t> central;
-  for (std::size_t i = 0; i < setup.particles.size(); ++i)
-    if (std::abs(setup.particles.x[i][0] - 0.5) < kCentralHalfWidth) central.push_back(i);
+  std::vector<std::size_t> left, right;
+  for (std::size_t i = 0; i < setup.particles.size(); ++i) {
+    const double d = setup.particles.x[i][0] - 0.5;
+    if (std::abs(d) > kInnerHalfWidth && std::abs(d) < kOuterHalfWidth) (d < 0 ? left : right).push_back(i);
+  }
   Simulation<1> sim(std::move(setup));
+  auto noise = [&] { return 0.5 * (spacingNoise(sim.particles(), left) + spacingNoise(sim.particles(), right)); };
   double diagCpu = 0;
-  const double noise0 = spacingNoise(sim.particles(), central);
+  const double noise0 = noise();
   double noiseMax = noise0;
   Observer<1> obs;
-  std::int64_t sample = 0;
   obs.onStep = [&](const StepReport& rep) {
     out.pairEvaluations += rep.diagnostics.pairEvaluations;
-    if (r.scene == SceneKind::PullApart && (++sample % 10 == 0 || rep.t >= tEnd - 1e-12)) {
+    if (r.scene == SceneKind::PullApart) {
       const double c0 = cpuSeconds();
-      noiseMax = std::max(noiseMax, spacingNoise(sim.particles(), central));
+      const double v = noise();
+      if (!(v <= noiseMax)) noiseMax = v;  // NaN counts as growth
       diagCpu += cpuSeconds() - c0;
     }
   };

@@ -125,13 +125,13 @@ SceneEntry riemannProblemScene() {
     s.box.periodic[0] = true;
     const double p0 = p.at("p0");
     s.eos = {p.at("cs"), 1.0 - p0};  // P = Cs^2 (rho - (1 - p0)): P(rho0 = 1) = p0 Cs^2
-    // Masses from the SPH sum of a uniform lattice, so that each half's density is its state's
-    // exactly away from the discontinuities.
     // Position noise (0 by default: no draw, the lattice exactly) seeds short-wavelength modes,
     // as in the sound wave (9.1).
     const double noise = p.at("noise");
     std::mt19937_64 rng(static_cast<std::uint64_t>(p.at("seed")));
     std::uniform_real_distribution<double> unit(-1.0, 1.0);
+    // Masses from the SPH sum of a uniform lattice, so that each half's density is its state's
+    // exactly away from the discontinuities.
     auto addHalf = [&](int count, double x0, double spacing, const RiemannState& state) {
       const double m = state.rho / latticeDensity(1, spacing, 1.0, s.kernel.h, s.kernel.kappa);
       for (int i = 0; i < count; ++i) {

@@ -54,9 +54,9 @@ ParameterValues convergenceWave(int n, double eta) {
 
 // eta = h/dx = 1.3 for the convergence: on the h = dx lattice the density sum aliases the lattice
 // period, exp(-(pi h/dx)^2) = 5e-5 per kernel mode, which shifts the sound speed by a constant
-// ~1e-3 for every N (measured: c/Cs = 0.99905 at P0 = 0 and 1.0015 at P0 = -0.5 for N = 200 ... 800,
-// first- and second-order states alike) and so floors the L2 error at ~0.005 A; at eta = 1.3 that
-// factor is 6e-8.
+// ~1e-3 for every N (measured: c/Cs = 1.0015 at P0 = -0.5 for N = 200 ... 800 with second-order
+// states, 0.9990 at P0 = 0 with first-order states) and so floors the L2 error at 0.0065 A; at
+// eta = 1.3 that factor is 6e-8.
 constexpr double kAliasFreeEta = 1.3;
 
 std::vector<WaveRun> convergenceRuns(const std::vector<int>& ns) {
