@@ -87,9 +87,11 @@ Preset makePreset(const std::string& name) {
     // pull-apart to t = 100 Delta x / Cs.
     std::vector<std::string> methods = all;
     for (const Variant& v : secondOrderVariants()) methods.push_back(v.label);
-    p.blocks.push_back({SceneKind::Tube, methods, {100, 200, 400, 800, 1600, 3200}, {5.0}, 0, 0, 600});
-    p.blocks.push_back({SceneKind::Collision, methods, {100, 200, 400, 800, 1600, 3200}, {5.0}, 0, 0, 600});
-    p.blocks.push_back({SceneKind::PullApart, methods, {400, 800}, {5.0}, 0, 0, 600});
+    // 60 CPU s per run: the second-order runs take ~10 s at N = 3200, while interpolations that are
+    // unstable at P > 0 (quintic with the mean P* on the tube) shrink their step without bound.
+    p.blocks.push_back({SceneKind::Tube, methods, {100, 200, 400, 800, 1600, 3200}, {5.0}, 0, 0, 60});
+    p.blocks.push_back({SceneKind::Collision, methods, {100, 200, 400, 800, 1600, 3200}, {5.0}, 0, 0, 60});
+    p.blocks.push_back({SceneKind::PullApart, methods, {400, 800}, {5.0}, 0, 0, 60});
     return p;
   }
   if (name == "quick") {
