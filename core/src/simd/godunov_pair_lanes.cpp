@@ -90,6 +90,34 @@ HWY_INLINE V64 v2Cubic(D64 d, V64 Va, V64 Vb, V64 dVa, V64 dVb, V64 ds, V64 h) {
   return hn::Add(hn::Add(hn::Add(t1, t2), t3), hn::Mul(Dc, Dc));
 }
 
+// V2Quintic of quinticInterpolant(a, b, ds).
+HWY_INLINE V64 v2Quintic(D64 d, V64 Va, V64 Vb, V64 dVa, V64 dVb, V64 d2Va, V64 d2Vb, V64 ds, V64 h) {
+  auto k = [&](double c) { return hn::Set(d, c); };
+  const V64 dV = hn::Sub(Va, Vb), sV = hn::Add(Va, Vb), ddV = hn::Sub(dVa, dVb), sdV = hn::Add(dVa, dVb);
+  const V64 dd2V = hn::Sub(d2Va, d2Vb), sd2V = hn::Add(d2Va, d2Vb);
+  const V64 ds2 = hn::Mul(ds, ds), ds3 = hn::Mul(ds2, ds), ds4 = hn::Mul(ds3, ds), ds5 = hn::Mul(ds4, ds);
+  const V64 A = hn::Add(hn::Sub(hn::Div(hn::Mul(k(6.0), dV), ds5), hn::Div(hn::Mul(k(3.0), sdV), ds4)),
+                        hn::Div(hn::Mul(k(0.5), dd2V), ds3));
+  const V64 B = hn::Add(hn::Div(hn::Mul(k(-0.5), ddV), ds3), hn::Div(hn::Mul(k(0.25), sd2V), ds2));
+  const V64 C = hn::Sub(hn::Add(hn::Div(hn::Mul(k(-5.0), dV), ds3), hn::Div(hn::Mul(k(2.5), sdV), ds2)),
+                        hn::Div(hn::Mul(k(0.25), dd2V), ds));
+  const V64 Dq = hn::Sub(hn::Div(hn::Mul(k(0.75), ddV), ds), hn::Mul(k(0.125), sd2V));
+  const V64 E = hn::Add(hn::Sub(hn::Div(hn::Mul(k(1.875), dV), ds), hn::Mul(k(0.4375), sdV)),
+                        hn::Div(hn::Mul(dd2V, ds), k(32.0)));
+  const V64 F = hn::Add(hn::Sub(hn::Mul(k(0.5), sV), hn::Div(hn::Mul(hn::Mul(k(5.0), ddV), ds), k(32.0))),
+                        hn::Div(hn::Mul(sd2V, ds2), k(64.0)));
+  const V64 h2 = hn::Mul(h, h), h4 = hn::Mul(h2, h2), h6 = hn::Mul(h4, h2), h8 = hn::Mul(h4, h4), h10 = hn::Mul(h8, h2);
+  const V64 two = k(2.0);
+  const V64 t1 = hn::Mul(hn::Mul(hn::Mul(k(945.0 / 1024.0), h10), A), A);
+  const V64 t2 = hn::Mul(hn::Mul(k(105.0 / 256.0), h8), hn::Add(hn::Mul(hn::Mul(two, A), C), hn::Mul(B, B)));
+  const V64 t3 = hn::Mul(hn::Mul(k(15.0 / 64.0), h6),
+                         hn::Add(hn::Add(hn::Mul(hn::Mul(two, A), E), hn::Mul(hn::Mul(two, B), Dq)), hn::Mul(C, C)));
+  const V64 t4 = hn::Mul(hn::Mul(k(3.0 / 16.0), h4),
+                         hn::Add(hn::Add(hn::Mul(hn::Mul(two, B), F), hn::Mul(hn::Mul(two, C), E)), hn::Mul(Dq, Dq)));
+  const V64 t5 = hn::Mul(hn::Mul(k(0.25), h2), hn::Add(hn::Mul(hn::Mul(two, Dq), F), hn::Mul(E, E)));
+  return hn::Add(hn::Add(hn::Add(hn::Add(hn::Add(t1, t2), t3), t4), t5), hn::Mul(F, F));
+}
+
 HWY_INLINE bool anyLane(D64 d, hn::Mask<D64> m) { return !hn::AllFalse(d, m); }
 
 // Lane k of a mask, through a stored vector (portable across targets).
@@ -101,7 +129,6 @@ void ComputeGodunovPairLanes(GodunovPairLanes& L, std::size_t n, const GodunovPa
   const int dim = c.dimension;
   const V64 h = hn::Set(d, c.h), invCs = hn::Set(d, 1.0 / c.Cs), Cs2 = hn::Set(d, c.Cs * c.Cs);
   const V64 rho0 = hn::Set(d, c.rho0), zero = hn::Zero(d);
-  const bool cubicPositive = c.positive == Interpolation::Cubic, cubicNonPositive = c.nonPositive == Interpolation::Cubic;
   alignas(64) double flag[kMaxLanes], yLane[kMaxLanes];
   for (std::size_t at = 0; at < n; at += N) {
     const V64 r2 = hn::Load(d, L.r2 + at);
@@ -169,17 +196,24 @@ void ComputeGodunovPairLanes(GodunovPairLanes& L, std::size_t n, const GodunovPa
     const V64 Va = hn::Load(d, L.Va + at), Vb = hn::Load(d, L.Vb + at);
     const V64 linear = v2Linear(d, Va, Vb, ds, h);
     V64 V2 = linear;
-    const auto positive = hn::Gt(Pstar, zero);
-    auto cubic = cubicPositive ? positive : hn::FirstN(d, 0);
-    if (cubicNonPositive) cubic = hn::Or(cubic, hn::Not(positive));
-    if (anyLane(d, cubic)) {
-      const V64 cub = v2Cubic(d, Va, Vb, dotAt(d, L.gradVa, e, dim, at), dotAt(d, L.gradVb, e, dim, at), ds, h);
-      auto use = cubic;
+    const auto positive = hn::Gt(Pstar, zero), none = hn::FirstN(d, 0);
+    const auto cubic = hn::Or(c.positive == Interpolation::Cubic ? positive : none,
+                              c.nonPositive == Interpolation::Cubic ? hn::Not(positive) : none);
+    const auto quintic = hn::Or(c.positive == Interpolation::Quintic ? positive : none,
+                                c.nonPositive == Interpolation::Quintic ? hn::Not(positive) : none);
+    if (anyLane(d, hn::Or(cubic, quintic))) {
+      const V64 dVa = dotAt(d, L.gradVa, e, dim, at), dVb = dotAt(d, L.gradVb, e, dim, at);
+      V64 spline = linear;
+      if (anyLane(d, cubic)) spline = hn::IfThenElse(cubic, v2Cubic(d, Va, Vb, dVa, dVb, ds, h), spline);
+      if (anyLane(d, quintic))
+        spline = hn::IfThenElse(quintic, v2Quintic(d, Va, Vb, dVa, dVb, hn::Load(d, L.d2Va + at),
+                                                   hn::Load(d, L.d2Vb + at), ds, h), spline);
+      auto use = hn::Or(cubic, quintic);
       if (c.safeguard) {
         const V64 rhoBar = hn::Mul(hn::Set(d, 0.5), hn::Add(rhoA, hn::Load(d, L.rhoB + at)));
-        use = hn::AndNot(hn::Gt(hn::Mul(cub, hn::Mul(rhoBar, rhoBar)), hn::Set(d, 10.0)), use);
+        use = hn::AndNot(hn::Gt(hn::Mul(spline, hn::Mul(rhoBar, rhoBar)), hn::Set(d, 10.0)), use);
       }
-      V2 = hn::IfThenElse(use, cub, linear);
+      V2 = hn::IfThenElse(use, spline, linear);
     }
     hn::Store(V2, d, L.V2 + at);
     // F = -2/(2h^2) W(r2, sqrt2 h), W = norm exp(-r2/(2h^2)) within the cut-off (§1).
@@ -203,10 +237,8 @@ HWY_EXPORT(ComputeGodunovPairLanes);
 HWY_EXPORT(CurrentSimdTarget);
 
 bool godunovPairLanesCover(const SchemeOptions& o) {
-  const auto covered = [](Interpolation i) { return i == Interpolation::Linear || i == Interpolation::Cubic; };
-  return o.method == Method::GodunovSPH && (o.interfacePressure == InterfacePressure::Mean ||
-                                            o.reconstruction == Reconstruction::First) &&
-         covered(o.interpolation.positive) && covered(o.interpolation.nonPositive);
+  return o.method == Method::GodunovSPH &&
+         (o.interfacePressure == InterfacePressure::Mean || o.reconstruction == Reconstruction::First);
 }
 
 void computeGodunovPairLanes(GodunovPairLanes& lanes, std::size_t n, const GodunovPairConstants& c) {
@@ -225,6 +257,7 @@ void computeGodunovPairLanes(GodunovPairLanes& lanes, std::size_t n, const Godun
     lanes.rhoA[q] = lanes.rhoA[0], lanes.rhoB[q] = lanes.rhoB[0], lanes.Pa[q] = lanes.Pa[0], lanes.Pb[q] = lanes.Pb[0];
     lanes.logRhoA[q] = lanes.logRhoA[0], lanes.logRhoB[q] = lanes.logRhoB[0];
     lanes.Va[q] = lanes.Va[0], lanes.Vb[q] = lanes.Vb[0];
+    lanes.d2Va[q] = lanes.d2Va[0], lanes.d2Vb[q] = lanes.d2Vb[0];
   }
   HWY_DYNAMIC_DISPATCH(ComputeGodunovPairLanes)(lanes, padded, c);
 }

@@ -1,6 +1,6 @@
 // The SIMD Godunov pair state equals the scalar pair functions bit for bit, on every instruction
 // set this CPU supports (each forced through the dispatcher, the portable baseline included),
-// for random pairs from weak to extreme states: Newton's budget exceeded, expm1 and the shock
+// for random pairs from weak to extreme states, every interpolation: Newton's budget exceeded, expm1 and the shock
 // curve beyond their Taylor ranges, the safeguard, both signs of P*.
 #include <gtest/gtest.h>
 
@@ -30,8 +30,10 @@ RandomPairs<D> randomPairs(std::size_t n, double spread, const LinearEos& eos, d
   RandomPairs<D> out;
   auto state = [&] {
     Vec<D> v, g;
-    Mat<D> hess = Mat<D>::Zero();
+    Mat<D> hess;
     for (int k = 0; k < D; ++k) v[k] = spread * eos.Cs * u(rng), g[k] = 0.5 * u(rng) / h;
+    for (int k = 0; k < D; ++k)
+      for (int l = 0; l <= k; ++l) hess(k, l) = hess(l, k) = 0.3 * u(rng) / (h * h);
     const double rho = std::exp(std::min(spread, 8.0) * 0.3 * u(rng));
     return makePairParticle<D>(v, rho, eos.pressure(rho), g, hess);
   };
@@ -84,6 +86,9 @@ void expectLanesEqualScalar(const SchemeOptions& o, double spread, std::uint64_t
         L.r2[q] = pairs.x[at + q].squaredNorm();
         L.rhoA[q] = a.rho, L.rhoB[q] = b.rho, L.Pa[q] = a.P, L.Pb[q] = b.P;
         L.logRhoA[q] = a.logRho, L.logRhoB[q] = b.logRho, L.Va[q] = a.V, L.Vb[q] = b.V;
+        const Vec<D> e = pairs.x[at + q] * (1.0 / std::sqrt(L.r2[q]));
+        L.d2Va[q] = e.dot(a.hessV * e);
+        L.d2Vb[q] = e.dot(b.hessV * e);
       }
       computeGodunovPairLanes(L, m, c);
       for (std::size_t q = 0; q < m; ++q) {
@@ -111,9 +116,9 @@ SchemeOptions godunov(InterfacePressure p, Interpolation positive, Interpolation
   return o;
 }
 
-TEST(GodunovPairLanes, CoversFirstOrderLinearAndCubicOnly) {
+TEST(GodunovPairLanes, CoversFirstOrderStatesOnly) {
   EXPECT_TRUE(godunovPairLanesCover(godunov(InterfacePressure::Riemann, Interpolation::Linear, Interpolation::Cubic, true)));
-  EXPECT_FALSE(godunovPairLanesCover(godunov(InterfacePressure::Riemann, Interpolation::Quintic, Interpolation::Cubic, true)));
+  EXPECT_TRUE(godunovPairLanesCover(godunov(InterfacePressure::Riemann, Interpolation::Linear, Interpolation::Quintic, true)));
   SchemeOptions second = godunov(InterfacePressure::Riemann, Interpolation::Linear, Interpolation::Cubic, true);
   second.reconstruction = Reconstruction::Second;
   EXPECT_FALSE(godunovPairLanesCover(second));
@@ -142,7 +147,9 @@ TEST_P(GodunovPairLanesBits, EqualScalarOnEveryTarget) {
       const SchemeOptions autoRule = godunov(p, Interpolation::Linear, Interpolation::Cubic, safeguard);
       const SchemeOptions cubic = godunov(p, Interpolation::Cubic, Interpolation::Cubic, safeguard);
       const SchemeOptions linear = godunov(p, Interpolation::Linear, Interpolation::Linear, safeguard);
-      for (const SchemeOptions& o : {autoRule, cubic, linear}) {
+      const SchemeOptions quintic1d = godunov(p, Interpolation::Linear, Interpolation::Quintic, safeguard);
+      const SchemeOptions mixed = godunov(p, Interpolation::Quintic, Interpolation::Cubic, safeguard);
+      for (const SchemeOptions& o : {autoRule, cubic, linear, quintic1d, mixed}) {
         expectLanesEqualScalar<1>(o, spread, seed);
         expectLanesEqualScalar<2>(o, spread, seed + 1);
         expectLanesEqualScalar<3>(o, spread, seed + 2);

@@ -41,6 +41,7 @@ void fillGodunovPairEntries(const PassContext<D>& ctx, const ParticleSet<D>& p, 
   const double rc2 = ctx.cutoff * ctx.cutoff;
   const GodunovPairConstants c = godunovPairConstants(ctx);
   const std::size_t N = p.size();
+  const bool withHessian = c.quintic();
   out.resize(nl.totalPairs());
 #pragma omp parallel
   {
@@ -85,6 +86,12 @@ void fillGodunovPairEntries(const PassContext<D>& ctx, const ParticleSet<D>& p, 
         lanes.r2[n] = r2;
         lanes.rhoA[n] = a.rho, lanes.rhoB[n] = b.rho, lanes.Pa[n] = a.P, lanes.Pb[n] = b.P;
         lanes.logRhoA[n] = a.logRho, lanes.logRhoB[n] = b.logRho, lanes.Va[n] = a.V, lanes.Vb[n] = b.V;
+        if (withHessian) {  // e.(grad grad V) e as godunovPairV2 forms it
+          const Vec<D> xab = lowerFirst ? xij : Vec<D>(-xij);
+          const Vec<D> e = xab * (1.0 / std::sqrt(r2));
+          lanes.d2Va[n] = e.dot(a.hessV * e);
+          lanes.d2Vb[n] = e.dot(b.hessV * e);
+        }
         entry[n] = base + k;
         mirror[n] = m;
         if (++n == kPairLanes) flush();

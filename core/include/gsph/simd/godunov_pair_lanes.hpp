@@ -4,8 +4,8 @@
 // scalar pair functions (schemes/pair_forces.hpp) in their order, IEEE add, mul, div and sqrt
 // without contraction into FMA, and takes exp and expm1 from the same libm calls, so each value
 // is bit for bit the scalar one on every instruction set: the batch changes speed, not results.
-// Covered: Riemann or mean P* with first-order states, linear or cubic V (per sign of P*, with
-// the safeguard); everything else (second-order states, quintic) stays on the scalar path.
+// Covered: Riemann or mean P* with first-order states, linear, cubic or quintic V (per sign of
+// P*, with the safeguard); second-order states stay on the scalar path.
 #pragma once
 #include <cstddef>
 #include <cstdint>
@@ -30,6 +30,8 @@ struct GodunovPairLanes {
   alignas(64) double r2[kPairLanes];        // |x_ab|^2 as the scalar pass computed it
   alignas(64) double rhoA[kPairLanes], rhoB[kPairLanes], Pa[kPairLanes], Pb[kPairLanes];
   alignas(64) double logRhoA[kPairLanes], logRhoB[kPairLanes], Va[kPairLanes], Vb[kPairLanes];
+  // e.(grad grad V) e of each side (quintic only; the gather forms them as the scalar code does).
+  alignas(64) double d2Va[kPairLanes], d2Vb[kPairLanes];
   // Outputs: P*, V2_ij(h) and F_ij of grad_a W(x_ab, sqrt2 h) = F_ij x_ab.
   alignas(64) double Pstar[kPairLanes], V2[kPairLanes], F[kPairLanes];
 };
@@ -45,6 +47,7 @@ struct GodunovPairConstants {
   bool riemann = true;         // Riemann P* (else the mean)
   Interpolation positive = Interpolation::Linear, nonPositive = Interpolation::Linear;
   bool safeguard = false;
+  bool quintic() const { return positive == Interpolation::Quintic || nonPositive == Interpolation::Quintic; }
 };
 
 // Whether the batch covers the scheme's pair state (else the caller keeps the scalar path).
