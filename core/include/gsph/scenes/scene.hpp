@@ -22,8 +22,9 @@ struct SceneInfo {
   // Kernel truncation used when the spec leaves kappa at 0. 3 (docs/equations.md §1) except where the
   // scene's accuracy needs more: on an h = dx lattice the cut-off 3h lies on a lattice shell, and
   // neighbours crossing it make the kernel sums of rho, grad rho and grad grad rho jump by
-  // m W(3h) times (1, 6/h, 36/h^2): for grad grad rho that is far above the signal of a 1e-3
-  // sound wave, which the quintic interpolation then follows (scene test SoundWaveKappa).
+  // m W(3h) times (1, 6/h, 34/h^2) (W' = -2r/h^2 W, W'' = (4r^2/h^4 - 2/h^2) W at r = 3h): for
+  // grad grad rho that is far above the signal of a 1e-3 sound wave, which the quintic
+  // interpolation then follows (scene test SoundWaveKappa).
   double defaultKappa = 3.0;
   // C_cfl used when the spec leaves cfl at 0 (§8).
   double defaultCfl = 0.3;
