@@ -35,12 +35,15 @@ Command addUpload(CLI::App& app, Context& ctx) {
 }
 
 Command addInputs(CLI::App& app, Context& ctx) {
-  CLI::App* s = app.add_subcommand("inputs", "list the input files stored on the server (id, dimension, particles, size, name)");
+  CLI::App* s = app.add_subcommand("inputs", "list your input files stored on the server (id, dimension, particles, size, name) and your quota");
   addJsonFlag(s, ctx);
   return {s, [&ctx] {
             Connection conn(ctx.conn);
             const v1::ListInputsResponse r = conn.inputs();
-            for (const v1::InputFile& f : r.inputs()) printInput(ctx, f);
+            for (const v1::InputFile& f : r.inputs()) printInput(ctx, f);  // --json: one InputFile per line
+            if (ctx.json) return kOk;
+            *ctx.out << r.inputs_size() << " inputs of '" << r.owner() << "': " << r.used_bytes() << " bytes stored, quota "
+                     << (r.quota_bytes() == 0 ? std::string("none") : std::to_string(r.quota_bytes()) + " bytes") << "\n";
             return kOk;
           }};
 }

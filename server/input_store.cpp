@@ -101,17 +101,21 @@ InputStore::InputStore(fs::path dataDir, std::uint64_t maxBytes)
   }
 }
 
-std::unique_ptr<InputStore::Upload> InputStore::begin(const std::string& displayName, std::uint64_t totalSize) {
+std::unique_ptr<InputStore::Upload> InputStore::begin(const InputOwner& owner, const std::string& displayName,
+                                                     std::uint64_t totalSize) {
   if (totalSize == 0) throw InvalidArgument("metadata.total_size", "must be > 0 (the size of the file in bytes)");
   if (totalSize > maxBytes_)
     throw ResourceExhausted("metadata.total_size", "the file has " + std::to_string(totalSize) +
                                                        " bytes; this server accepts at most " + std::to_string(maxBytes_) +
                                                        " (--max-input-bytes)");
-  return std::unique_ptr<Upload>(new Upload(*this, cleanDisplayName(displayName), totalSize));
+  if (owner.quotaBytes > 0 && totalSize > owner.quotaBytes)
+    throw ResourceExhausted("quota", "the file has " + std::to_string(totalSize) + " bytes; the quota of '" + owner.name +
+                                         "' is " + std::to_string(owner.quotaBytes) + " bytes of stored inputs");
+  return std::unique_ptr<Upload>(new Upload(*this, owner, cleanDisplayName(displayName), totalSize));
 }
 
-InputStore::Upload::Upload(InputStore& store, std::string displayName, std::uint64_t totalSize)
-    : store_(store), name_(std::move(displayName)), total_(totalSize), hash_(std::make_unique<Hash>()) {
+InputStore::Upload::Upload(InputStore& store, InputOwner owner, std::string displayName, std::uint64_t totalSize)
+    : store_(store), owner_(std::move(owner)), name_(std::move(displayName)), total_(totalSize), hash_(std::make_unique<Hash>()) {
   temp_ = store_.partial_ / (randomHex() + ".part");
   out_.open(temp_, std::ios::binary | std::ios::trunc);
   if (!out_) throw Unavailable("data directory: cannot create a file in " + store_.partial_.string());
@@ -148,26 +152,41 @@ StoredInput InputStore::Upload::finish() {
     replaceAll(why, temp_.string(), name_);
     throw InvalidArgument(e.field(), why);
   }
-  StoredInput s{"sha256:" + hex, name_, total_, summary.particles, summary.dimension, unixNow()};
+  StoredInput s{"sha256:" + hex, name_, total_, summary.particles, summary.dimension, unixNow(), {owner_.name}};
   std::lock_guard lock(store_.mu_);
   const fs::path final = store_.dir_ / (fileStem(hex) + ".h5");
-  if (fs::exists(final)) return store_.readMeta(hex);  // the same content, stored before
   const fs::path meta = store_.dir_ / (fileStem(hex) + ".meta"), metaTemp = temp_.string() + ".meta";
-  {
-    std::ofstream m(metaTemp, std::ios::trunc);
-    char created[64];
-    std::snprintf(created, sizeof created, "%.6f", s.created);
-    m << "display_name=" << s.displayName << "\nparticles=" << s.particles << "\ndimension=" << s.dimension
-      << "\ncreated=" << created << "\n";
-    if (!m.flush()) {
-      std::error_code ec;
-      fs::remove(metaTemp, ec);
-      throw Unavailable("data directory: cannot write the upload's metadata");
-    }
+  const bool stored = fs::exists(final);
+  if (stored) {  // the same content, stored before: by this owner, or by others (then it joins them)
+    StoredInput before = store_.readMeta(hex);
+    if (std::find(before.owners.begin(), before.owners.end(), owner_.name) != before.owners.end()) return before;
+    s = before;
+    s.owners.push_back(owner_.name);
   }
+  const std::uint64_t used = store_.usedBytesLocked(owner_.name);
+  if (owner_.quotaBytes > 0 && used + s.size > owner_.quotaBytes)
+    throw ResourceExhausted("quota", "'" + owner_.name + "' stores " + std::to_string(used) + " bytes of inputs; this file's " +
+                                         std::to_string(s.size) + " would pass its quota of " +
+                                         std::to_string(owner_.quotaBytes) + " (gsph inputs; gsph delete-input ID)");
+  store_.writeMeta(s, metaTemp);
   fs::rename(metaTemp, meta);
-  fs::rename(temp_, final);  // the file appears complete or not at all
+  if (!stored) fs::rename(temp_, final);  // the file appears complete or not at all
   return s;
+}
+
+// The sidecar: key=value lines, one owner= line per owner.
+void InputStore::writeMeta(const StoredInput& s, const fs::path& to) const {
+  std::ofstream m(to, std::ios::trunc);
+  char created[64];
+  std::snprintf(created, sizeof created, "%.6f", s.created);
+  m << "display_name=" << s.displayName << "\nparticles=" << s.particles << "\ndimension=" << s.dimension
+    << "\ncreated=" << created << "\n";
+  for (const std::string& o : s.owners) m << "owner=" << o << "\n";
+  if (!m.flush()) {
+    std::error_code ec;
+    fs::remove(to, ec);
+    throw Unavailable("data directory: cannot write the metadata of an input");
+  }
 }
 
 StoredInput InputStore::readMeta(const std::string& hex) const {
@@ -186,15 +205,16 @@ StoredInput InputStore::readMeta(const std::string& hex) const {
       else if (key == "particles") s.particles = std::stoull(value);
       else if (key == "dimension") s.dimension = std::stoi(value);
       else if (key == "created") s.created = std::stod(value);
+      else if (key == "owner") s.owners.push_back(value);
     } catch (const std::exception&) {
       // a damaged sidecar leaves the field at 0
     }
   }
+  if (s.owners.empty()) s.owners.push_back("default");  // stored before inputs had owners
   return s;
 }
 
-std::vector<StoredInput> InputStore::list() const {
-  std::lock_guard lock(mu_);
+std::vector<StoredInput> InputStore::listAll() const {
   std::vector<StoredInput> out;
   for (const auto& e : fs::directory_iterator(dir_)) {
     const std::string name = e.path().filename().string();
@@ -208,6 +228,31 @@ std::vector<StoredInput> InputStore::list() const {
   return out;
 }
 
+namespace {
+bool holds(const StoredInput& s, const std::string& owner) {
+  return std::find(s.owners.begin(), s.owners.end(), owner) != s.owners.end();
+}
+}  // namespace
+
+std::vector<StoredInput> InputStore::list(const std::string& owner) const {
+  std::lock_guard lock(mu_);
+  std::vector<StoredInput> out = listAll();
+  std::erase_if(out, [&](const StoredInput& s) { return !holds(s, owner); });
+  return out;
+}
+
+std::uint64_t InputStore::usedBytesLocked(const std::string& owner) const {
+  std::uint64_t used = 0;
+  for (const StoredInput& s : listAll())
+    if (holds(s, owner)) used += s.size;
+  return used;
+}
+
+std::uint64_t InputStore::usedBytes(const std::string& owner) const {
+  std::lock_guard lock(mu_);
+  return usedBytesLocked(owner);
+}
+
 StoredInput InputStore::get(const std::string& id) const {
   const fs::path file = inputPath(dataDir_, id, "input_id");
   std::lock_guard lock(mu_);
@@ -215,15 +260,29 @@ StoredInput InputStore::get(const std::string& id) const {
   return readMeta(id.substr(kIdPrefix.size()));
 }
 
-StoredInput InputStore::remove(const std::string& id) {
+StoredInput InputStore::remove(const std::string& owner, const std::string& id, const WhenUnused& whenUnused,
+                               bool& removedFiles) {
+  removedFiles = false;
   const fs::path file = inputPath(dataDir_, id, "input_id");
   std::lock_guard lock(mu_);
-  if (!fs::exists(file)) throw NotFound("input_id: no uploaded input '" + id + "'");
   const std::string hex = id.substr(kIdPrefix.size());
+  if (!fs::exists(file)) throw NotFound("input_id: no uploaded input '" + id + "'");
   StoredInput s = readMeta(hex);
-  fs::remove(file);
-  std::error_code ec;
-  fs::remove(dir_ / (fileStem(hex) + ".meta"), ec);
+  if (!holds(s, owner)) throw NotFound("input_id: no uploaded input '" + id + "' of '" + owner + "'");
+  const fs::path meta = dir_ / (fileStem(hex) + ".meta");
+  std::erase(s.owners, owner);
+  if (!s.owners.empty()) {  // others still hold it: only the owner goes
+    const fs::path temp = partial_ / (randomHex() + ".meta");
+    writeMeta(s, temp);
+    fs::rename(temp, meta);
+    return s;
+  }
+  whenUnused([&] {
+    fs::remove(file);
+    std::error_code ec;
+    fs::remove(meta, ec);
+    removedFiles = true;
+  });
   return s;
 }
 

@@ -70,6 +70,12 @@ int main(int argc, char** argv) {
   app.add_option("--progress-period", o.manager.progressPeriod, "wall seconds between progress events")
       ->capture_default_str()->check(CLI::NonNegativeNumber);
   app.add_option("--token", o.token, "require 'authorization: Bearer TOKEN' (default: $GSPH_TOKEN)")->envname("GSPH_TOKEN");
+  std::string tokensFile;
+  app.add_option("--tokens-file", tokensFile,
+                 "more tokens, one per line: NAME SECRET [QUOTA_BYTES] (each name sees only its own inputs)")
+      ->check(CLI::ExistingFile);
+  app.add_option("--input-quota-bytes", o.inputQuotaBytes, "stored input bytes per token name, 0: no limit")
+      ->capture_default_str();
   app.add_option("--tls-cert", o.tlsCert, "PEM certificate chain (TLS with --tls-key)")->check(CLI::ExistingFile);
   app.add_option("--tls-key", o.tlsKey, "PEM private key")->check(CLI::ExistingFile);
   app.add_flag("--insecure", o.insecure, "allow a non-loopback --address without a token (anyone who reaches the port may submit)");
@@ -120,6 +126,12 @@ int main(int argc, char** argv) {
   pthread_sigmask(SIG_BLOCK, &sigs, nullptr);
 
   o.manager.dataDir = dataDir;
+  try {
+    if (!tokensFile.empty()) o.tokens = readTokensFile(tokensFile);
+  } catch (const std::exception& e) {
+    std::cerr << "gsphd: " << e.what() << "\n";
+    return 2;
+  }
   spdlog::info("pair kernels: {} instructions", gsph::simdTargetName());
   try {
     ServerApp server(o);

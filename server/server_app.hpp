@@ -4,14 +4,18 @@
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "job_manager.hpp"
+#include "tokens.hpp"
 
 namespace gsph::server {
 
 struct ServerOptions {
   std::string address = "127.0.0.1:50051";  // port 0: pick a free one (see port())
-  std::string token;                        // non-empty: require "authorization: Bearer <token>"
+  std::string token;                        // non-empty: require "authorization: Bearer <token>" (named "default")
+  std::vector<TokenGrant> tokens;           // more tokens, each with its name and quota (--tokens-file)
+  std::uint64_t inputQuotaBytes = 4ull << 30;  // stored input bytes per token name unless its grant says; 0: no limit
   std::string tlsCert, tlsKey;              // PEM files; both set: TLS
   bool insecure = false;                    // allow a non-loopback address without a token
   int maxMessageBytes = 1 << 20;            // largest request message accepted

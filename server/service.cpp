@@ -14,6 +14,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <type_traits>
 #include <sstream>
 
 #include "convert.hpp"
@@ -31,8 +32,14 @@ constexpr std::size_t kChunkBytes = 1 << 20;  // FetchResult chunks: at most 1 M
 
 class GsphService final : public v1::Gsph::Service {
  public:
-  GsphService(JobManager& jobs, InputStore& inputs, std::string token, int maxStreamsPerClient)
-      : jobs_(jobs), inputs_(inputs), token_(std::move(token)), maxStreams_(maxStreamsPerClient) {}
+  GsphService(JobManager& jobs, InputStore& inputs, std::vector<TokenGrant> grants, std::uint64_t defaultQuota,
+              int maxStreamsPerClient)
+      : jobs_(jobs), inputs_(inputs), grants_(std::move(grants)), defaultQuota_(defaultQuota), maxStreams_(maxStreamsPerClient) {
+    for (TokenGrant& g : grants_) {
+      g.secret = "Bearer " + g.secret;
+      if (g.quotaBytes == 0) g.quotaBytes = defaultQuota_;
+    }
+  }
 
   grpc::Status SubmitJob(grpc::ServerContext* ctx, const v1::SubmitJobRequest* req, v1::Job* out) override {
     return call(ctx, "SubmitJob", [&] {
@@ -166,36 +173,42 @@ class GsphService final : public v1::Gsph::Service {
 
   grpc::Status UploadInput(grpc::ServerContext* ctx, grpc::ServerReader<v1::UploadInputChunk>* reader,
                            v1::InputFile* out) override {
-    return call(ctx, "UploadInput", [&] {
+    return call(ctx, "UploadInput", [&](const InputOwner& owner) {
       const StreamSlot slot(*this, ctx->peer());
       v1::UploadInputChunk chunk;
       if (!reader->Read(&chunk) || !chunk.has_metadata())
         throw InvalidArgument("metadata", "the first chunk of an upload must carry the metadata (display_name, total_size)");
-      auto upload = inputs_.begin(chunk.metadata().display_name(), chunk.metadata().total_size());
+      auto upload = inputs_.begin(owner, chunk.metadata().display_name(), chunk.metadata().total_size());
       while (reader->Read(&chunk)) {
         if (chunk.has_metadata()) throw InvalidArgument("metadata", "only the first chunk may carry metadata");
         upload->append(chunk.data().data(), chunk.data().size());
       }
       if (ctx->IsCancelled()) return grpc::Status(grpc::StatusCode::CANCELLED, "upload cancelled");
       inputToProto(upload->finish(), out);
-      spdlog::info("stored input {} ({} bytes, {} particles)", out->id(), out->size(), out->particle_count());
+      spdlog::info("stored input {} for {} ({} bytes, {} particles)", out->id(), owner.name, out->size(), out->particle_count());
       return grpc::Status::OK;
     });
   }
 
   grpc::Status ListInputs(grpc::ServerContext* ctx, const v1::ListInputsRequest*, v1::ListInputsResponse* out) override {
-    return call(ctx, "ListInputs", [&] {
-      for (const StoredInput& s : inputs_.list()) inputToProto(s, out->add_inputs());
+    return call(ctx, "ListInputs", [&](const InputOwner& owner) {
+      for (const StoredInput& s : inputs_.list(owner.name)) inputToProto(s, out->add_inputs());
+      out->set_owner(owner.name);
+      out->set_used_bytes(inputs_.usedBytes(owner.name));
+      out->set_quota_bytes(owner.quotaBytes);
       return grpc::Status::OK;
     });
   }
 
   grpc::Status DeleteInput(grpc::ServerContext* ctx, const v1::DeleteInputRequest* req, v1::InputFile* out) override {
-    return call(ctx, "DeleteInput", [&] {
+    return call(ctx, "DeleteInput", [&](const InputOwner& owner) {
       const std::string& id = req->input_id();
-      inputs_.get(id);  // NOT_FOUND / INVALID_ARGUMENT first
-      jobs_.withInputUnused(inputPath(inputs_.dataDir(), id, "input_id"), [&] { inputToProto(inputs_.remove(id), out); });
-      spdlog::info("deleted input {}", id);
+      const std::filesystem::path file = inputPath(inputs_.dataDir(), id, "input_id");
+      bool removedFiles = false;
+      inputToProto(inputs_.remove(owner.name, id, [&](const std::function<void()>& removal) { jobs_.withInputUnused(file, removal); },
+                                  removedFiles),
+                   out);
+      spdlog::info("{} deleted input {}{}", owner.name, id, removedFiles ? "" : " (still held by other tokens)");
       return grpc::Status::OK;
     });
   }
@@ -210,20 +223,28 @@ class GsphService final : public v1::Gsph::Service {
     out->set_created_unix_s(s.created);
   }
 
-  // Token check, error mapping and logging shared by every RPC.
+  // Token check, error mapping and logging shared by every RPC. f takes the caller's InputOwner
+  // (its token's name and quota; "default" on a server without tokens) where it asks for it.
   template <class F>
   grpc::Status call(grpc::ServerContext* ctx, const char* name, F&& f) {
-    if (!token_.empty()) {
+    InputOwner owner{"default", defaultQuota_};
+    if (!grants_.empty()) {
       const auto& md = ctx->client_metadata();
       auto it = md.find("authorization");
-      const std::string expected = "Bearer " + token_;
-      const bool ok = it != md.end() && constantTimeEqual(std::string_view(it->second.data(), it->second.size()), expected);
-      if (!ok) {
+      const TokenGrant* match = nullptr;
+      if (it != md.end())
+        for (const TokenGrant& g : grants_)  // every grant compared, in time independent of the match
+          if (constantTimeEqual(std::string_view(it->second.data(), it->second.size()), g.secret)) match = &g;
+      if (!match) {
         spdlog::warn("{}: rejected call from {} without a valid token", name, ctx->peer());
         return {grpc::StatusCode::UNAUTHENTICATED, "missing or wrong bearer token (metadata 'authorization')"};
       }
+      owner = {match->name, match->quotaBytes};
     }
-    grpc::Status st = guarded(f);
+    grpc::Status st = guarded([&] {
+      if constexpr (std::is_invocable_v<F, const InputOwner&>) return f(owner);
+      else return f();
+    });
     if (!st.ok() && st.error_code() != grpc::StatusCode::CANCELLED)
       spdlog::info("{}: {} {}", name, int(st.error_code()), st.error_message());
     return st;
@@ -266,7 +287,8 @@ class GsphService final : public v1::Gsph::Service {
 
   JobManager& jobs_;
   InputStore& inputs_;
-  std::string token_;
+  std::vector<TokenGrant> grants_;  // secrets held as "Bearer <secret>"
+  std::uint64_t defaultQuota_;
   int maxStreams_;
   std::mutex streamsMu_;
   std::map<std::string, int> streams_;
@@ -307,7 +329,17 @@ struct ServerApp::Impl {
       : opts(std::move(o)),
         manager(opts.manager),
         inputs(opts.manager.dataDir, opts.maxInputBytes),
-        service(manager, inputs, opts.token, opts.maxStreamsPerClient) {}
+        service(manager, inputs, allGrants(opts), opts.inputQuotaBytes, opts.maxStreamsPerClient) {}
+  static std::vector<TokenGrant> allGrants(const ServerOptions& o) {
+    std::vector<TokenGrant> g;
+    if (!o.token.empty()) g.push_back({"default", o.token, 0});
+    for (const TokenGrant& t : o.tokens) {
+      if (t.name == "default" && !o.token.empty())
+        throw std::runtime_error("--tokens-file: the name 'default' is taken by --token");
+      g.push_back(t);
+    }
+    return g;
+  }
   ServerOptions opts;
   JobManager manager;
   InputStore inputs;
@@ -334,11 +366,12 @@ bool isLoopbackAddress(const std::string& address) {
 
 ServerApp::ServerApp(ServerOptions options) {
   // A token travels in every call; without one, anyone who reaches the port may submit jobs.
-  if (!isLoopbackAddress(options.address) && options.token.empty() && !options.insecure)
+  const bool anyToken = !options.token.empty() || !options.tokens.empty();
+  if (!isLoopbackAddress(options.address) && !anyToken && !options.insecure)
     throw std::runtime_error("refusing to listen on the non-loopback address " + options.address +
                              " without a token: set --token (or GSPH_TOKEN), or pass --insecure to allow anyone "
                              "who can reach the port");
-  if (!isLoopbackAddress(options.address) && !options.token.empty() && options.tlsCert.empty())
+  if (!isLoopbackAddress(options.address) && anyToken && options.tlsCert.empty())
     spdlog::warn("the token travels in plain text on {}: add --tls-cert and --tls-key", options.address);
   if (options.maxMessageBytes < 1024 || options.maxStreamsPerClient < 1 || options.maxThreads < 4)
     throw std::runtime_error("limits: max message size >= 1024 bytes, streams per client >= 1, threads >= 4");
@@ -375,7 +408,7 @@ ServerApp::ServerApp(ServerOptions options) {
   impl_->server->GetHealthCheckService()->SetServingStatus("gsph.v1.Gsph", true);
   spdlog::info("gsphd listening on {} (port {}), data {}, {}{}", impl_->opts.address, impl_->port,
                impl_->opts.manager.dataDir.string(), creds ? (impl_->opts.tlsCert.empty() ? "plaintext" : "TLS") : "",
-               impl_->opts.token.empty() ? "" : ", token required");
+               impl_->opts.token.empty() && impl_->opts.tokens.empty() ? "" : ", token required");
 }
 
 ServerApp::~ServerApp() { shutdown(); }
