@@ -51,6 +51,9 @@ Command addStatus(CLI::App& app, Context& ctx) {
                        << (r.safeguard() ? ", safeguard on" : "") << "\n";
             }
             if (!ctx.json && j.has_stability_verdict()) printVerdict(ctx, j.stability_verdict());
+            if (!ctx.json && !j.final_verdict().empty()) *ctx.out << "  verdict: " << j.final_verdict() << "\n";
+            else if (!ctx.json)  // a job still running: what its health indicators crossed so far
+              for (const std::string& w : j.health_warnings()) *ctx.out << "  health warning: " << w << "\n";
             if (!ctx.json)
               for (const auto& f : j.result_files()) *ctx.out << "  " << f << "\n";
             return kOk;

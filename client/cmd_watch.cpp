@@ -50,6 +50,7 @@ int watchJob(Context& ctx, const std::string& jobId, bool fields, unsigned strid
       barOpen = false;
       *ctx.out << ev.job().id() << " " << stateName(ev.job().state())
                << (ev.job().message().empty() ? "" : ": " + ev.job().message()) << "\n";
+      if (!ev.job().final_verdict().empty()) *ctx.out << "  verdict: " << ev.job().final_verdict() << "\n";
     } else if (ev.has_progress()) {
       const auto& p = ev.progress();
       const auto& d = p.diagnostics();
@@ -58,7 +59,14 @@ int watchJob(Context& ctx, const std::string& jobId, bool fields, unsigned strid
            << (p.t_end() > 0 ? 100 * p.t() / p.t_end() : 0) << "%  step " << p.step() << "  t " << std::setprecision(4)
            << p.t() << "/" << p.t_end() << std::scientific << std::setprecision(2) << "  dt " << p.dt()
            << "  KE " << d.kinetic_energy() << "  rho [" << std::fixed << std::setprecision(4) << d.min_density()
-           << ", " << d.max_density() << "]  ETA " << duration(p.eta_s());
+           << ", " << d.max_density() << "]";
+      if (p.has_health()) {  // the run health indicators (docs/service.md, "Run health")
+        const auto& h = p.health();
+        line << std::setprecision(3) << std::defaultfloat << "  noise " << h.noise_growth() << "x";
+        if (h.has_bonds()) line << "  bonds " << h.max_bond_stretch() << "x";
+        line << "  min pair " << h.min_pair_distance_over_dx() << " dx";
+      }
+      line << "  ETA " << duration(p.eta_s());
       if (tty) {
         *ctx.out << "\r" << line.str() << "\x1b[K" << std::flush;
         barOpen = true;

@@ -3,7 +3,7 @@ find_package(SQLite3 REQUIRED)
 find_package(CLI11 CONFIG REQUIRED)
 find_package(OpenSSL REQUIRED)  # libcrypto: SHA-256 of uploaded inputs (gRPC links it already)
 
-add_library(gsph_server_lib STATIC job_store.cpp job_runner.cpp job_manager.cpp cost_model.cpp job_watch.cpp input_store.cpp convert.cpp status.cpp service.cpp)
+add_library(gsph_server_lib STATIC job_store.cpp job_runner.cpp final_verdict.cpp job_manager.cpp cost_model.cpp job_watch.cpp input_store.cpp convert.cpp status.cpp service.cpp)
 target_include_directories(gsph_server_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(gsph_server_lib PUBLIC gsph_core gsph_proto gRPC::grpc++ gRPC::grpc++_reflection SQLite::SQLite3
                                               OpenSSL::Crypto

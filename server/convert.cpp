@@ -14,6 +14,16 @@
 
 namespace gsph::server {
 
+namespace {
+HealthThresholds toHealthThresholds(const v1::HealthThresholds& h) {
+  HealthThresholds t;  // unset fields: the defaults
+  if (h.has_max_noise_growth()) t.maxNoiseGrowth = h.max_noise_growth();
+  if (h.has_max_bond_stretch()) t.maxBondStretch = h.max_bond_stretch();
+  if (h.has_min_pair_distance_over_dx()) t.minPairDistanceOverDx = h.min_pair_distance_over_dx();
+  return t;
+}
+}  // namespace
+
 RunSpec toRunSpec(const v1::JobSpec& in) {
   RunSpec s;
   if (in.scene().empty()) {
@@ -43,6 +53,8 @@ RunSpec toRunSpec(const v1::JobSpec& in) {
   s.tEnd = in.has_t_end() ? in.t_end() : scene.info.defaultTEnd;
   s.outputInterval = in.output_interval();
   s.inputFile = in.input_file();
+  s.stopOnInstability = in.stop_on_instability();
+  s.healthThresholds = toHealthThresholds(in.health_thresholds());
   return s;
 }
 
@@ -124,6 +136,11 @@ void toProto(const JobRecord& j, v1::Job* out) {
       g->set_tolerated(s.tolerated);
     }
   }
+  out->set_final_verdict(j.finalVerdict);
+  if (j.health) {  // the thresholds of the stored spec (a stored record's spec is decoded only to run it)
+    const HealthThresholds limits = toHealthThresholds(out->spec().health_thresholds());
+    for (const std::string& w : j.health->warnings(limits)) out->add_health_warnings(w);
+  }
   if (j.estimate) {
     const CostEstimate& c = *j.estimate;
     v1::CostEstimate* o = out->mutable_estimate();
@@ -154,6 +171,15 @@ void toProto(const ProgressInfo& p, v1::Progress* out) {
   d->set_max_density(g.maxDensity);
   d->set_min_pair_distance_over_dx(g.minPairDistanceOverDx);
   d->set_pair_evaluations(g.pairEvaluations);
+  v1::RunHealth* h = out->mutable_health();
+  h->set_step(p.health.step);
+  h->set_t(p.health.t);
+  h->set_density_noise(p.health.densityNoise);
+  h->set_initial_density_noise(p.health.initialDensityNoise);
+  h->set_noise_growth(p.health.noiseGrowth);
+  h->set_has_bonds(p.health.hasBonds);
+  h->set_max_bond_stretch(p.health.maxBondStretch);
+  h->set_min_pair_distance_over_dx(p.health.minPairDistanceOverDx);
 }
 
 void toProto(const FieldFrameData& f, v1::FieldFrame* out) {

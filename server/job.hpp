@@ -7,6 +7,7 @@
 #include <string_view>
 
 #include "gsph/analysis/run_verdict.hpp"
+#include "gsph/diagnostics/run_health.hpp"
 #include "gsph/run_spec.hpp"
 
 namespace gsph::server {
@@ -42,6 +43,12 @@ struct JobRecord {
   // submission and stored; unset for jobs of a store from before verdicts were kept.
   std::optional<RunVerdict> verdict;
   std::optional<CostEstimate> estimate;  // answers to a dry run only; never stored
+  // The run health so far (diagnostics/run_health.hpp), stored at each checkpoint and at the end;
+  // unset until the job first ran, and for jobs of a store from before it was kept.
+  std::optional<HealthSummary> health;
+  // Set when the job ends (final_verdict.hpp): the state and the reason or the health warnings,
+  // e.g. "SUCCEEDED — warning: ..."; empty while it runs and for jobs of an older store.
+  std::string finalVerdict;
   std::string message;
   std::int64_t failureStep = 0;
   double failureTime = 0;

@@ -10,6 +10,7 @@
 
 #include "gsph/errors.hpp"
 #include "gsph/setup/setup.hpp"
+#include "final_verdict.hpp"
 #include "input_store.hpp"
 #include "job_channel.hpp"
 
@@ -148,6 +149,7 @@ void JobManager::setState(Entry& e, JobState s, const std::string& message) {
   if (s == JobState::Running) e.rec.started = unixNow();
   if (isTerminal(s)) e.rec.finished = unixNow();
   if (!message.empty()) e.rec.message = message;
+  if (isTerminal(s)) e.rec.finalVerdict = finalVerdict(e.rec);
   persist(store_, e.rec);
   std::lock_guard l(e.ch->m);
   JobEvent ev;
@@ -193,6 +195,20 @@ std::pair<JobRecord, AnySetup> JobManager::prepare(const RunSpec& spec, const st
 }
 
 JobRecord JobManager::dryRun(const RunSpec& given, const std::string& specJson, double maxWallTime, bool strict) {
+  // Dry runs build the setup and time a few steps on the calling (RPC) thread: at most
+  // maxDryRuns at once, beyond that RESOURCE_EXHAUSTED at once rather than a queue of CPU work.
+  struct Slot {
+    std::atomic<int>& n;
+    ~Slot() { --n; }
+  };
+  const int limit = std::max(1, cfg_.maxDryRuns);
+  if (++dryRuns_ > limit) {
+    --dryRuns_;
+    throw ResourceExhausted("dry_run", std::to_string(limit) + " dry run" + (limit == 1 ? " is" : "s are") +
+                                           " in progress, the server's limit (--max-dry-runs); retry later");
+  }
+  const Slot slot{dryRuns_};
+  if (cfg_.dryRunHook) cfg_.dryRunHook();
   const RunSpec spec = resolveInput(given, cfg_.dataDir);
   auto [r, setup] = prepare(spec, specJson, maxWallTime, strict);
   r.state = JobState::Queued;
@@ -345,17 +361,11 @@ void JobManager::runOne(const std::shared_ptr<Entry>& e) {
   hooks.threads = cfg_.threadsPerJob;
   hooks.checkpointInterval = std::chrono::duration<double>(cfg_.checkpointInterval);
   hooks.maxWallTime = std::chrono::duration<double>(e->rec.maxWallTime);
-  double lastPublished = -std::numeric_limits<double>::infinity();
-  std::optional<ProgressInfo> pending;  // last step, if not published yet
+  hooks.progressPeriod = std::chrono::duration<double>(cfg_.progressPeriod);
+  if (e->rec.health) hooks.health = *e->rec.health;  // a resumed run goes on with its summary
   const std::stop_token stop = e->stop.get_token();
+  hooks.onProgress = [&](const ProgressInfo& p) { ch.pushProgress(p); };
   hooks.onStep = [&](const ProgressInfo& p) {
-    if (p.wallTime - lastPublished >= cfg_.progressPeriod) {
-      lastPublished = p.wallTime;
-      ch.pushProgress(p);
-      pending.reset();
-    } else {
-      pending = p;
-    }
     if (cfg_.stepHook) cfg_.stepHook(id, p.step, stop);
   };
   hooks.wantFields = [&]() -> std::uint32_t {
@@ -368,10 +378,11 @@ void JobManager::runOne(const std::shared_ptr<Entry>& e) {
     return ch.fieldStride;
   };
   hooks.onFields = [&](std::shared_ptr<const FieldFrameData> f) { ch.pushFields(std::move(f)); };
-  hooks.onCheckpoint = [&](const ProgressInfo& p) {
+  hooks.onCheckpoint = [&](const ProgressInfo& p, const HealthSummary& health) {
     std::lock_guard lock(mu_);
     e->rec.step = p.step;
     e->rec.t = p.t;
+    e->rec.health = health;
     persist(store_, e->rec);
   };
 
@@ -393,17 +404,17 @@ void JobManager::runOne(const std::shared_ptr<Entry>& e) {
     setState(*e, JobState::Failed, std::string(e->rec.resumes > 0 ? "cannot resume: " : "cannot start: ") + ex.what());
     return;
   }
-  if (pending) ch.pushProgress(*pending);
-
   std::lock_guard lock(mu_);
   e->rec.step = r.step;
   e->rec.t = r.time;
+  e->rec.health = r.health;
   switch (r.end) {
     case RunEnd::Completed:
       setState(*e, JobState::Succeeded);
       break;
     case RunEnd::Failed:
     case RunEnd::WallTimeExceeded:
+    case RunEnd::Unhealthy:
       e->rec.failureStep = r.step;
       e->rec.failureTime = r.time;
       setState(*e, JobState::Failed, r.message);

@@ -40,6 +40,9 @@ struct ManagerConfig {
   // job's stop token (cancel, shutdown). Tests hold a job at a chosen step with it (waiting here
   // until they release it or the token stops); gsphd leaves it empty. Keep it cheap.
   std::function<void(const std::string& jobId, std::int64_t step, std::stop_token stop)> stepHook;
+  int maxDryRuns = 2;  // dry runs at once (each takes an RPC thread and a core); beyond: RESOURCE_EXHAUSTED
+  // Called inside a dry run's slot before its work; tests hold a dry run there. gsphd leaves it empty.
+  std::function<void()> dryRunHook;
 };
 
 struct JobEvent {
@@ -76,7 +79,8 @@ class JobManager {
   JobRecord submit(const RunSpec& spec, const std::string& specJson, const std::string& requestId,
                    double maxWallTime, bool strict = false);
   // Validates as submit does and returns what the job would be (no id, not stored), with its
-  // verdict and its cost estimate (cost_model.hpp).
+  // verdict and its cost estimate (cost_model.hpp). ResourceExhausted (field dry_run) while
+  // ManagerConfig::maxDryRuns others are in progress.
   JobRecord dryRun(const RunSpec& spec, const std::string& specJson, double maxWallTime, bool strict = false);
   JobRecord get(const std::string& id) const;
   ListResult list(std::size_t pageSize, const std::string& pageToken, const std::vector<JobState>& states) const;
@@ -142,6 +146,7 @@ class JobManager {
   std::deque<std::shared_ptr<Entry>> queue_;
   bool accepting_ = true;
   bool held_ = false;  // holdStarts
+  std::atomic<int> dryRuns_{0};  // dry runs in progress (dryRun)
   std::vector<std::jthread> workers_;
 };
 

@@ -4,6 +4,7 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <limits>
 #include <cstdio>
 #include <optional>
 
@@ -103,10 +104,13 @@ RunResult runSpec(const RunSpec& spec, const fs::path& dir, bool resume, std::st
   const fs::path ckpt = dir / kCheckpointName;
   std::int64_t index = 0;
   std::optional<Engine> engine;
+  std::optional<Engine> initial;  // a resumed run's t = 0 state, the health baseline
   // Before the engine is built: its set-up (stability probe, first evaluation) would otherwise
   // start the default team, whose idle threads then spin beside a one-thread run (CPU time).
   if (hooks.threads > 0) omp_set_num_threads(hooks.threads);
-  if (resume && fs::exists(ckpt)) {
+  const bool resuming = resume && fs::exists(ckpt);
+  if (resuming) {
+    initial.emplace(setup ? Engine(AnySetup(*setup)) : Engine::fromSpec(spec));
     engine.emplace(setup ? io::loadCheckpoint(ckpt, std::move(*setup)) : io::loadCheckpoint(ckpt, spec));
     index = io::readHeader(ckpt).snapshotIndex;
   } else {
@@ -122,28 +126,57 @@ RunResult runSpec(const RunSpec& spec, const fs::path& dir, bool resume, std::st
   std::int64_t checkpointStep = -1;
   const double t0 = engine->time();
   bool wallExceeded = false;
+  std::string unhealthy;  // the reason a stop_on_instability run stopped
+  HealthSummary health = resuming ? hooks.health : HealthSummary{};
   std::stop_source internal;
   std::stop_callback forward(stop, [&] { internal.request_stop(); });
 
   const RunOutcome outcome = engine->visit([&](auto& sim) {
     constexpr int D = std::decay_t<decltype(sim.particles().x[0])>::RowsAtCompileTime;
+    std::optional<HealthMonitor<D>> monitor;
+    if (initial) initial->visit([&](const auto& s0) {
+        if constexpr (std::is_same_v<std::decay_t<decltype(s0)>, Simulation<D>>) monitor.emplace(s0);
+      });
+    else monitor.emplace(sim);
+    initial.reset();
+    std::optional<HealthSample> last;  // the newest sample
+    auto sampleHealth = [&](const Simulation<D>& s) -> const HealthSample& {
+      if (last && last->step == s.step()) return *last;
+      last = monitor->sample(s);
+      if (health.add(*last, spec.healthThresholds) && spec.stopOnInstability && unhealthy.empty()) {
+        unhealthy = crossingReason(*last, spec.healthThresholds);
+        internal.request_stop();
+      }
+      return *last;
+    };
+    if (!resuming) sampleHealth(sim);  // t = 0: growth 1, the first worst values
     auto writeCheckpoint = [&](const Simulation<D>& s) {
       io::writeSnapshot(ckpt, s, spec, io::SnapshotKind::Checkpoint, index);
       checkpointStep = s.step();
     };
+    double lastProgress = -std::numeric_limits<double>::infinity();
+    std::int64_t progressStep = -1, snapshotStep = resuming ? -1 : sim.step();
+    std::optional<ProgressInfo> latest;  // the newest step's progress
     Observer<D> obs;
     obs.onStep = [&](const StepReport& r) {
       const auto now = Clock::now();
       const double wall = std::chrono::duration<double>(now - start).count();
-      ProgressInfo p{r.step, r.t, r.tEnd, r.dt, wall, 0.0, r.diagnostics};
+      ProgressInfo p{r.step, r.t, r.tEnd, r.dt, wall, 0.0, r.diagnostics, {}};
       if (r.t > t0) p.eta = wall * (r.tEnd - r.t) / (r.t - t0);
+      latest = p;
       if (hooks.onStep) hooks.onStep(p);
+      if (wall - lastProgress >= hooks.progressPeriod.count()) {
+        lastProgress = wall;
+        progressStep = r.step;
+        p.health = sampleHealth(sim);
+        if (hooks.onProgress) hooks.onProgress(p);
+      }
       if (hooks.wantFields && hooks.onFields)
         if (const std::uint32_t stride = hooks.wantFields()) hooks.onFields(captureFields(sim, stride));
       if (hooks.checkpointInterval.count() > 0 && now - lastCheckpoint >= hooks.checkpointInterval) {
         writeCheckpoint(sim);
         lastCheckpoint = now;
-        if (hooks.onCheckpoint) hooks.onCheckpoint(p);
+        if (hooks.onCheckpoint) hooks.onCheckpoint(p, health);
       }
       if (hooks.maxWallTime.count() > 0 && wall > hooks.maxWallTime.count()) {
         wallExceeded = true;
@@ -151,17 +184,33 @@ RunResult runSpec(const RunSpec& spec, const fs::path& dir, bool resume, std::st
       }
     };
     obs.onOutput = [&](const Simulation<D>& s) {
+      sampleHealth(s);
       io::writeSnapshot(dir / snapshotName(index), s, spec, io::SnapshotKind::Snapshot, index);
+      snapshotStep = s.step();
       ++index;
       // A checkpoint of this very step was written before this output: give it the new index.
       if (checkpointStep == s.step()) writeCheckpoint(s);
     };
     RunOutcome o = sim.run(spec.tEnd, spec.outputInterval, internal.get_token(), obs);
-    if (o.status == RunStatus::Stopped) writeCheckpoint(sim);
+    if (o.status == RunStatus::Stopped && !unhealthy.empty()) {
+      // The state at the moment of stopping is kept as a last snapshot; the run never resumes.
+      if (snapshotStep != sim.step()) {
+        io::writeSnapshot(dir / snapshotName(index), sim, spec, io::SnapshotKind::Snapshot, index);
+        ++index;
+      }
+      fs::remove(ckpt);
+    } else if (o.status == RunStatus::Stopped) {
+      writeCheckpoint(sim);
+    }
+    if (latest && progressStep != latest->step) {  // the last step is always published, with its health
+      if (o.status != RunStatus::Failed) latest->health = sampleHealth(sim);  // (a failed state is not finite)
+      else if (last) latest->health = *last;
+      if (hooks.onProgress) hooks.onProgress(*latest);
+    }
     return o;
   });
 
-  RunResult res{RunEnd::Completed, outcome.message, outcome.step, outcome.time};
+  RunResult res{RunEnd::Completed, outcome.message, outcome.step, outcome.time, health};
   switch (outcome.status) {
     case RunStatus::Completed:
       fs::remove(ckpt);
@@ -173,9 +222,13 @@ RunResult runSpec(const RunSpec& spec, const fs::path& dir, bool resume, std::st
       break;
     case RunStatus::Stopped:
       res.end = wallExceeded ? RunEnd::WallTimeExceeded : RunEnd::Stopped;
-      if (wallExceeded)
+      if (!unhealthy.empty()) {
+        res.end = RunEnd::Unhealthy;
+        res.message = "stopped (stop_on_instability) at step " + std::to_string(outcome.step) + ": " + unhealthy;
+      } else if (wallExceeded) {
         res.message = "wall time limit of " + std::to_string(hooks.maxWallTime.count()) + " s exceeded at step " +
                       std::to_string(outcome.step);
+      }
       break;
   }
   return res;

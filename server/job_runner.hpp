@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "gsph/any_setup.hpp"
+#include "gsph/diagnostics/run_health.hpp"
 #include "gsph/run_spec.hpp"
 #include "gsph/simulation.hpp"
 
@@ -24,6 +25,7 @@ struct ProgressInfo {
   double wallTime = 0;  // seconds since this run (or resume) began
   double eta = 0;       // seconds to t_end, extrapolated from this run's rate
   Diagnostics diagnostics;
+  HealthSample health;  // the run health at this step (diagnostics/run_health.hpp); set on onProgress only
 };
 
 // Downsampled particle fields, vectors flattened particle-major.
@@ -37,23 +39,32 @@ struct FieldFrameData {
 };
 
 struct RunHooks {
-  std::function<void(const ProgressInfo&)> onStep;  // every step; keep it cheap
+  std::function<void(const ProgressInfo&)> onStep;  // every step, without health; keep it cheap
+  // Every progressPeriod wall seconds and at the last step of the run, with the run health
+  // sampled at that step (the health is sampled at this cadence and at every snapshot only).
+  std::function<void(const ProgressInfo&)> onProgress;
+  std::chrono::duration<double> progressPeriod{0.1};
   // Called each step: return a stride > 0 to capture a field frame (passed to onFields).
   std::function<std::uint32_t()> wantFields;
   std::function<void(std::shared_ptr<const FieldFrameData>)> onFields;
-  std::function<void(const ProgressInfo&)> onCheckpoint;  // after a checkpoint file was written
+  // After a checkpoint file was written, with the health summary so far (stored with the job).
+  std::function<void(const ProgressInfo&, const HealthSummary&)> onCheckpoint;
+  // The summary of the run before this resume (stored with the job); empty: a fresh one.
+  HealthSummary health;
   std::chrono::duration<double> checkpointInterval{0};  // 0: no periodic checkpoints
   std::chrono::duration<double> maxWallTime{0};         // 0: unlimited
   int threads = 0;                                       // OpenMP threads; 0: the default
 };
 
-enum class RunEnd { Completed, Failed, Stopped, WallTimeExceeded };
+// Unhealthy: spec.stopOnInstability and a health indicator crossed its threshold (message says which).
+enum class RunEnd { Completed, Failed, Stopped, WallTimeExceeded, Unhealthy };
 
 struct RunResult {
   RunEnd end = RunEnd::Completed;
   std::string message;
   std::int64_t step = 0;
   double time = 0;
+  HealthSummary health;  // over the whole run (resumes included)
 };
 
 // File names inside a result directory.
@@ -62,6 +73,8 @@ inline constexpr const char* kCheckpointName = "checkpoint.h5";
 
 // Runs spec into dir. With resume and a checkpoint in dir, continues from it; otherwise starts
 // fresh (removing old snapshots). On a stop request, writes a checkpoint and returns Stopped.
+// With spec.stopOnInstability, an indicator crossing its threshold ends the run Unhealthy with a
+// snapshot of that step (unless one was written at it) and no checkpoint.
 // Throws gsph::InvalidArgument for a bad spec and std::runtime_error for an unusable checkpoint.
 // setup: the setup already built from spec (buildSetup), run instead of building it again.
 RunResult runSpec(const RunSpec& spec, const std::filesystem::path& dir, bool resume, std::stop_token stop,

@@ -123,6 +123,38 @@ std::optional<RunVerdict> decodeVerdict(const std::string& text) {
   }
 }
 
+// The health summary as one text value: "sampled" then per indicator (noise, bonds, pairs)
+// ";crossed;firstT;firstStep;worst;worstT;underTension" (doubles to 17 digits).
+std::string encodeHealth(const HealthSummary& h) {
+  std::ostringstream out;
+  out << (h.sampled ? 1 : 0);
+  for (const IndicatorHistory* i : {&h.noise, &h.bonds, &h.pairs})
+    out << ';' << (i->crossed ? 1 : 0) << ';' << num(i->firstT) << ';' << i->firstStep << ';' << num(i->worst) << ';'
+        << num(i->worstT) << ';' << (i->underTension ? 1 : 0);
+  return out.str();
+}
+
+std::optional<HealthSummary> decodeHealth(const std::string& text) {
+  try {
+    const std::vector<std::string> f = splitOn(text, ';');
+    if (f.size() != 19) return std::nullopt;
+    HealthSummary h;
+    h.sampled = f[0] == "1";
+    std::size_t k = 1;
+    for (IndicatorHistory* i : {&h.noise, &h.bonds, &h.pairs}) {
+      i->crossed = f[k++] == "1";
+      i->firstT = std::stod(f[k++]);
+      i->firstStep = std::stoll(f[k++]);
+      i->worst = std::stod(f[k++]);
+      i->worstT = std::stod(f[k++]);
+      i->underTension = f[k++] == "1";
+    }
+    return h;
+  } catch (const std::exception&) {
+    return std::nullopt;
+  }
+}
+
 // Binds the mutable columns in the order of kColumns below, starting at index first.
 int bindRow(Stmt& s, const JobRecord& j, int first) {
   int i = first;
@@ -151,6 +183,9 @@ int bindRow(Stmt& s, const JobRecord& j, int first) {
   }
   if (j.verdict) s.bind(i++, encodeVerdict(*j.verdict));
   else s.bindNull(i++);
+  if (j.health) s.bind(i++, encodeHealth(*j.health));
+  else s.bindNull(i++);
+  s.bind(i++, j.finalVerdict);
   return i;
 }
 
@@ -168,7 +203,7 @@ struct AddedColumn {
 };
 constexpr AddedColumn kAddedColumns[] = {
     {"interp_positive", "TEXT"}, {"interp_non_positive", "TEXT"}, {"interp_safeguard", "INTEGER"},
-    {"verdict", "TEXT"}};
+    {"verdict", "TEXT"}, {"health", "TEXT"}, {"final_verdict", "TEXT"}};
 }  // namespace
 
 JobStore::JobStore(const std::filesystem::path& file) {
@@ -236,8 +271,9 @@ void JobStore::insert(JobRecord& job) {
   Stmt s(db_,
          "INSERT INTO jobs (num, id, request_id, spec_json, state, created, started, finished, step, t, t_end,"
          " particles, dimension, message, failure_step, failure_time, resumes, max_wall_time,"
-         " interp_positive, interp_non_positive, interp_safeguard, verdict)"
-         " VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13, ?14, ?15, ?16, ?17, ?18, ?19, ?20, ?21, ?22)");
+         " interp_positive, interp_non_positive, interp_safeguard, verdict, health, final_verdict)"
+         " VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13, ?14, ?15, ?16, ?17, ?18, ?19, ?20, ?21, ?22,"
+         " ?23, ?24)");
   s.bind(1, job.num).bind(2, job.id).bind(3, job.requestId).bind(4, job.specJson);
   bindRow(s, job, 5);
   s.step();
@@ -248,7 +284,8 @@ void JobStore::update(const JobRecord& job) {
   Stmt s(db_,
          "UPDATE jobs SET state=?1, created=?2, started=?3, finished=?4, step=?5, t=?6, t_end=?7, particles=?8,"
          " dimension=?9, message=?10, failure_step=?11, failure_time=?12, resumes=?13, max_wall_time=?14,"
-         " interp_positive=?15, interp_non_positive=?16, interp_safeguard=?17, verdict=?18 WHERE num=?19");
+         " interp_positive=?15, interp_non_positive=?16, interp_safeguard=?17, verdict=?18, health=?19,"
+         " final_verdict=?20 WHERE num=?21");
   const int i = bindRow(s, job, 1);
   s.bind(i, job.num);
   s.step();
@@ -259,7 +296,7 @@ std::vector<JobRecord> JobStore::loadAll() {
   Stmt s(db_,
          "SELECT num, id, request_id, spec_json, state, created, started, finished, step, t, t_end, particles,"
          " dimension, message, failure_step, failure_time, resumes, max_wall_time,"
-         " interp_positive, interp_non_positive, interp_safeguard, verdict FROM jobs ORDER BY num");
+         " interp_positive, interp_non_positive, interp_safeguard, verdict, health, final_verdict FROM jobs ORDER BY num");
   std::vector<JobRecord> out;
   while (s.step()) {
     JobRecord j;
@@ -286,6 +323,8 @@ std::vector<JobRecord> JobStore::loadAll() {
       if (positive && nonPositive) j.interpolation = InterpolationRule{*positive, *nonPositive, s.i64(20) != 0};
     }
     if (!s.isNull(21)) j.verdict = decodeVerdict(s.text(21));
+    if (!s.isNull(22)) j.health = decodeHealth(s.text(22));
+    j.finalVerdict = s.text(23);
     out.push_back(std::move(j));
   }
   return out;

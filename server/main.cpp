@@ -40,10 +40,12 @@ int runOffline(const std::string& specFile, const std::string& outDir, int threa
   hooks.threads = threads;
   const RunResult r = runSpec(spec, outDir, false, {}, hooks, std::move(setup));
   if (r.end != RunEnd::Completed) {
+    // stop_on_instability: the snapshots so far and one of the moment it stopped stay in outDir.
     std::cerr << "gsphd run: failed: " << r.message << "\n";
     return 4;
   }
   std::cout << "completed " << r.step << " steps to t = " << r.time << "; results in " << outDir << "\n";
+  for (const std::string& w : r.health.warnings(spec.healthThresholds)) std::cout << "warning: " << w << "\n";
   for (const auto& f : resultFiles(outDir)) std::cout << "  " << f << "\n";
   return 0;
 }
@@ -79,6 +81,8 @@ int main(int argc, char** argv) {
       ->capture_default_str()->check(CLI::Range(1, 100000));
   app.add_option("--max-threads", o.maxThreads, "RPC threads; calls beyond get RESOURCE_EXHAUSTED")
       ->capture_default_str()->check(CLI::Range(4, 100000));
+  app.add_option("--max-dry-runs", o.manager.maxDryRuns, "dry runs at once (SubmitJob dry_run); beyond: RESOURCE_EXHAUSTED")
+      ->capture_default_str()->check(CLI::Range(1, 1024));
   app.add_option("--max-input-bytes", o.maxInputBytes, "largest input file accepted by UploadInput")
       ->capture_default_str()->check(CLI::PositiveNumber);
   app.add_option("--log-level", logLevel, "trace, debug, info, warn, error")->capture_default_str();

@@ -3,6 +3,7 @@
 #pragma once
 #include <string>
 
+#include "gsph/diagnostics/health_thresholds.hpp"
 #include "gsph/parameters.hpp"
 #include "gsph/schemes/scheme_options.hpp"
 
@@ -25,6 +26,9 @@ struct RunSpec {
   double outputInterval = 0.0;   // 0: only the final state
   bool allowUnstable = false;    // run even if no interpolation is stable for these parameters
   std::string inputFile;         // HDF5 file of the initial_conditions scene (docs/elastic.md)
+  // Run health (diagnostics/run_health.hpp): end the run FAILED when an indicator crosses its threshold.
+  bool stopOnInstability = false;
+  HealthThresholds healthThresholds;
 };
 
 // Allowed ranges of the numerical fields (documented with the field names used in specs).

@@ -26,6 +26,7 @@ void checkNumerics(const RunSpec& spec) {
   checkRange("cfl", spec.cfl, NumericLimits::cflMin, NumericLimits::cflMax);
   checkRange("t_end", spec.tEnd, NumericLimits::tEndMin, NumericLimits::tEndMax);
   checkRange("output_interval", spec.outputInterval, 0.0, NumericLimits::tEndMax);
+  checkHealthThresholds(spec.healthThresholds);
 }
 
 // Periodic axes must hold at least twice the cut-off (minimum-image convention).

@@ -1,0 +1,141 @@
+// Run health indicators, their thresholds and the summary (see diagnostics/run_health.hpp;
+// docs/equations.md §10).
+#include "gsph/diagnostics/run_health.hpp"
+
+#include <algorithm>
+#include <cstdio>
+
+#include "gsph/diagnostics/density_noise.hpp"
+#include "gsph/errors.hpp"
+
+namespace gsph {
+
+namespace {
+std::string fmt(const char* format, double v) {
+  char b[48];
+  std::snprintf(b, sizeof b, format, v);
+  return b;
+}
+std::string g3(double v) { return fmt("%.3g", v); }
+
+void checkIn(const char* field, double v, double lo, double hi, const char* unit) {
+  if (!(v >= lo && v <= hi))
+    throw InvalidArgument(std::string("health_thresholds.") + field,
+                          "got " + g3(v) + ", allowed range [" + g3(lo) + ", " + g3(hi) + "] " + unit);
+}
+
+std::string noiseLine(double growth, double t, const IndicatorHistory* h, const HealthThresholds& limits,
+                      bool underTension) {
+  std::string s = "short-wavelength density noise grew " + g3(growth) + "\u00d7 by t = " + g3(t);
+  s += " (";
+  if (h && h->firstT < t) s += "above " + g3(limits.maxNoiseGrowth) + "\u00d7 from t = " + g3(h->firstT) + "; ";
+  return s + (underTension ? "tensile instability)" : "particle noise)");
+}
+std::string bondLine(double stretch, double t, const IndicatorHistory* h, const HealthThresholds& limits) {
+  std::string s = "bonds stretched to " + g3(stretch) + "\u00d7 their initial length at t = " + g3(t) + " (";
+  if (h && h->firstT < t) s += "above " + g3(limits.maxBondStretch) + "\u00d7 from t = " + g3(h->firstT) + "; ";
+  return s + "fracture)";
+}
+std::string pairLine(double d, double t, const IndicatorHistory* h, const HealthThresholds& limits) {
+  std::string s = "particles came within " + g3(d) + " \u0394x of each other at t = " + g3(t) + " (";
+  if (h && h->firstT < t) s += "below " + g3(limits.minPairDistanceOverDx) + " \u0394x from t = " + g3(h->firstT) + "; ";
+  return s + "particle clumping)";
+}
+
+bool noiseCrosses(const HealthSample& s, const HealthThresholds& l) { return s.noiseGrowth > l.maxNoiseGrowth; }
+bool bondsCross(const HealthSample& s, const HealthThresholds& l) {
+  return s.hasBonds && s.maxBondStretch > l.maxBondStretch;
+}
+bool pairsCross(const HealthSample& s, const HealthThresholds& l) {
+  return s.minPairDistanceOverDx < l.minPairDistanceOverDx;
+}
+}  // namespace
+
+void checkHealthThresholds(const HealthThresholds& t) {
+  using T = HealthThresholds;
+  checkIn("max_noise_growth", t.maxNoiseGrowth, T::noiseGrowthMin, T::noiseGrowthMax, "(times the initial noise)");
+  checkIn("max_bond_stretch", t.maxBondStretch, T::bondStretchMin, T::bondStretchMax, "(times the initial length)");
+  checkIn("min_pair_distance_over_dx", t.minPairDistanceOverDx, T::pairDistanceMin, T::pairDistanceMax,
+          "(Delta x; 0: never)");
+}
+
+bool HealthSummary::add(const HealthSample& s, const HealthThresholds& l) {
+  const bool first = !sampled;
+  sampled = true;
+  bool newly = false;
+  auto track = [&](IndicatorHistory& h, bool crosses, double value, bool worse) {
+    if (first || worse) {
+      h.worst = value;
+      h.worstT = s.t;
+    }
+    if (crosses && !h.crossed) {
+      h.crossed = true;
+      h.firstT = s.t;
+      h.firstStep = s.step;
+      h.underTension = s.minPressure < 0;
+      newly = true;
+    }
+  };
+  track(noise, noiseCrosses(s, l), s.noiseGrowth, s.noiseGrowth > noise.worst);
+  track(bonds, bondsCross(s, l), s.maxBondStretch, s.maxBondStretch > bonds.worst);
+  track(pairs, pairsCross(s, l), s.minPairDistanceOverDx, s.minPairDistanceOverDx < pairs.worst);
+  return newly;
+}
+
+std::vector<std::string> HealthSummary::warnings(const HealthThresholds& l) const {
+  std::vector<std::string> out;
+  if (noise.crossed) out.push_back(noiseLine(noise.worst, noise.worstT, &noise, l, noise.underTension));
+  if (bonds.crossed) out.push_back(bondLine(bonds.worst, bonds.worstT, &bonds, l));
+  if (pairs.crossed) out.push_back(pairLine(pairs.worst, pairs.worstT, &pairs, l));
+  return out;
+}
+
+std::string crossingReason(const HealthSample& s, const HealthThresholds& l) {
+  if (noiseCrosses(s, l))
+    return noiseLine(s.noiseGrowth, s.t, nullptr, l, s.minPressure < 0) + ", above health_thresholds.max_noise_growth " +
+           g3(l.maxNoiseGrowth);
+  if (bondsCross(s, l))
+    return bondLine(s.maxBondStretch, s.t, nullptr, l) + ", above health_thresholds.max_bond_stretch " +
+           g3(l.maxBondStretch);
+  if (pairsCross(s, l))
+    return pairLine(s.minPairDistanceOverDx, s.t, nullptr, l) + ", below health_thresholds.min_pair_distance_over_dx " +
+           g3(l.minPairDistanceOverDx);
+  return "";
+}
+
+template <int D>
+HealthMonitor<D>::HealthMonitor(const Simulation<D>& initial) {
+  initialNoise_ = noiseOf(initial);
+  const auto& p = initial.particles();
+  if (p.isSolid()) bonds_ = nearestNeighbourBonds<D>(p.x, initial.forces().box(), initial.forces().neighbors());
+}
+
+template <int D>
+double HealthMonitor<D>::noiseOf(const Simulation<D>& sim) const {
+  const auto& f = sim.forces();
+  const double radius = std::min(kNoiseRadiusInH * f.kernel().h, f.cutoff());
+  return densityNoise<D>(sim.particles().x, sim.particles().rho, f.box(), f.neighbors(), radius).rms;
+}
+
+template <int D>
+HealthSample HealthMonitor<D>::sample(const Simulation<D>& sim) const {
+  const auto& p = sim.particles();
+  const auto& f = sim.forces();
+  HealthSample s;
+  s.step = sim.step();
+  s.t = sim.time();
+  s.densityNoise = noiseOf(sim);
+  s.initialDensityNoise = initialNoise_;
+  s.noiseGrowth = s.densityNoise / std::max(initialNoise_, kNoiseFloor);
+  s.hasBonds = !bonds_.empty();
+  s.maxBondStretch = maxBondStretch<D>(p.x, f.box(), bonds_);
+  s.minPairDistanceOverDx = minPairDistance<D>(p.x, f.box(), f.neighbors()) / sim.setup().dx;
+  s.minPressure = p.P.empty() ? 0.0 : *std::min_element(p.P.begin(), p.P.end());
+  return s;
+}
+
+template class HealthMonitor<1>;
+template class HealthMonitor<2>;
+template class HealthMonitor<3>;
+
+}  // namespace gsph
