@@ -3,7 +3,9 @@
 #include <google/protobuf/util/json_util.h>
 
 #include <fstream>
+#include <ostream>
 #include <optional>
+#include <set>
 #include <sstream>
 
 #include "commands.hpp"
@@ -18,6 +20,16 @@ struct SubmitArgs {
   std::optional<double> kappa, cfl, tEnd, outputInterval, maxWallTime;
   bool watch = false, strict = false, dryRun = false;
 };
+
+// Deletes an input the dry run uploaded; a failure (a job started using the same content
+// meanwhile) leaves it stored and says so.
+void removeQuietly(Connection& conn, const std::string& id, std::ostream& err) {
+  try {
+    conn.deleteInput(id);
+  } catch (const std::exception& e) {
+    err << "gsph submit: the dry run's upload " << id << " stays stored: " << e.what() << "\n";
+  }
+}
 
 v1::JobSpec buildSpec(const SubmitArgs& a) {
   v1::JobSpec spec;
@@ -93,7 +105,7 @@ Command addSubmit(CLI::App& app, Context& ctx) {
               "refuse the job when its stability verdict warns (a pressure sign it may meet is predicted unstable)");
   s->add_flag("--dry-run", a->dryRun,
               "validate and print the particle count, estimated steps and CPU time, and the stability verdict; "
-              "nothing is queued")
+              "nothing is queued or stored (an --input file uploaded for it is deleted again unless it was stored before)")
       ->excludes("--watch");
   addJsonFlag(s, ctx);
   return {s, [a, &ctx]() -> int {
@@ -103,8 +115,27 @@ Command addSubmit(CLI::App& app, Context& ctx) {
             req.set_strict(a->strict);
             req.set_dry_run(a->dryRun);
             Connection conn(ctx.conn);
-            if (!a->input.empty()) req.mutable_spec()->set_input_file(conn.upload(a->input).id());
-            const v1::Job job = conn.submit(req);
+            // A dry run validates the input on the server, so the file is uploaded; when that
+            // stored a new copy, the dry run removes it again: a dry run leaves nothing stored.
+            std::string uploadedForDryRun;
+            if (!a->input.empty()) {
+              std::set<std::string> before;
+              if (a->dryRun) {
+                const v1::ListInputsResponse stored = conn.inputs();
+                for (const v1::InputFile& f : stored.inputs()) before.insert(f.id());
+              }
+              const std::string id = conn.upload(a->input).id();
+              req.mutable_spec()->set_input_file(id);
+              if (a->dryRun && !before.count(id)) uploadedForDryRun = id;
+            }
+            v1::Job job;
+            try {
+              job = conn.submit(req);
+            } catch (...) {
+              if (!uploadedForDryRun.empty()) removeQuietly(conn, uploadedForDryRun, *ctx.err);
+              throw;
+            }
+            if (!uploadedForDryRun.empty()) removeQuietly(conn, uploadedForDryRun, *ctx.err);
             if (job.has_stability_verdict() && !job.stability_verdict().warning().empty())
               *ctx.err << "gsph submit: warning: " << job.stability_verdict().field() << ": "
                        << job.stability_verdict().warning() << " (--strict refuses such a job)\n";

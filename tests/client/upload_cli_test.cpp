@@ -76,6 +76,25 @@ TEST_F(UploadCliIntegration, UploadListSubmitWithInputDelete) {
   EXPECT_EQ(run({"delete-input", "sha256:" + hex}).code, kRejected);
 }
 
+TEST_F(UploadCliIntegration, DryRunWithInputLeavesNothingStored) {
+  const fs::path body = tmp.path() / "body.h5";
+  gsph::testing::writeBody(body);
+  const std::string hex = gsph::testing::sha256sum(body);
+  // A new file: validated on the server, then removed again.
+  const Cli dry = run({"submit", "--input", body.string(), "--interpolation", "linear", "--t-end", "0.01", "--dry-run"});
+  ASSERT_EQ(dry.code, kOk) << dry.err << dry.out;
+  EXPECT_NE(dry.out.find("16 particles"), std::string::npos) << dry.out;
+  EXPECT_EQ(storedBodies(), 0u);
+  EXPECT_EQ(run({"inputs"}).out.find("sha256:" + hex), std::string::npos);
+  // A refused dry run removes its upload too.
+  EXPECT_EQ(run({"submit", "--input", body.string(), "--t-end", "-1", "--dry-run"}).code, kRejected);
+  EXPECT_EQ(storedBodies(), 0u);
+  // A file stored before the dry run stays stored.
+  ASSERT_EQ(run({"upload", body.string()}).code, kOk);
+  ASSERT_EQ(run({"submit", "--input", body.string(), "--interpolation", "linear", "--t-end", "0.01", "--dry-run"}).code, kOk);
+  EXPECT_EQ(storedBodies(), 1u);
+}
+
 TEST_F(UploadCliIntegration, InvalidBodyIsRejectedWithTheReason) {
   const fs::path body = tmp.path() / "nan.h5";
   gsph::testing::writeBody(body, gsph::testing::BodyFault::NanPosition);

@@ -221,9 +221,49 @@ TEST(JobStore, DatabaseWithoutVerdictColumnIsMigrated) {
   ASSERT_TRUE(all[0].interpolation);
   EXPECT_EQ(all[0].interpolation->nonPositive, Interpolation::Quintic);
   EXPECT_FALSE(all[0].verdict);
+  EXPECT_FALSE(all[0].health);  // and the health columns, NULL in its row
+  EXPECT_EQ(all[0].finalVerdict, "");
   all[0].verdict = RunVerdict{};
   store.update(all[0]);
   ASSERT_TRUE(store.loadAll()[0].verdict);
+}
+
+// The health summary and the final verdict are columns of the row (added by the migration to
+// older databases, as the verdict above): every field back as stored, doubles to the bit.
+TEST(JobStore, HealthSummaryAndFinalVerdictSurviveReopening) {
+  testing::TempDir dir;
+  const std::filesystem::path file = dir.path() / "jobs.db";
+  JobRecord with;
+  HealthSummary h;
+  h.sampled = true;
+  h.noise = {true, 1.1, 4.21e5, 8.337712345678901, 374, true};
+  h.pairs = {true, 2.0, 1.37e-8, 2.34, 700, false};
+  h.bonds.worst = 1.25;
+  with.health = h;
+  with.finalVerdict = "SUCCEEDED \u2014 warning: short-wavelength density noise grew 4.21e+05\u00d7 by t = 8.34";
+  JobRecord without;
+  {
+    JobStore store(file);
+    store.insert(with);
+    store.insert(without);
+  }
+  JobStore store(file);
+  const auto all = store.loadAll();
+  ASSERT_EQ(all.size(), 2u);
+  ASSERT_TRUE(all[0].health);
+  EXPECT_FALSE(all[1].health);
+  EXPECT_EQ(all[1].finalVerdict, "");
+  EXPECT_EQ(all[0].finalVerdict, with.finalVerdict);
+  const HealthSummary& got = *all[0].health;
+  EXPECT_TRUE(got.sampled);
+  for (auto [a, b] : {std::pair{&got.noise, &h.noise}, {&got.bonds, &h.bonds}, {&got.pairs, &h.pairs}}) {
+    EXPECT_EQ(a->crossed, b->crossed);
+    EXPECT_EQ(a->firstT, b->firstT);
+    EXPECT_EQ(a->firstStep, b->firstStep);
+    EXPECT_EQ(a->worst, b->worst);
+    EXPECT_EQ(a->worstT, b->worstT);
+    EXPECT_EQ(a->underTension, b->underTension);
+  }
 }
 
 }  // namespace
