@@ -16,3 +16,7 @@ endif()
 # Linear stability analyser: omega^2, auto rule and table timings (docs/stability.md).
 add_executable(gsph_stability_bench stability_bench.cpp)
 target_link_libraries(gsph_stability_bench PRIVATE gsph_core benchmark::benchmark)
+
+# Run health sample against one step (docs/service.md, "Run health").
+add_executable(gsph_health_bench health_bench.cpp)
+target_link_libraries(gsph_health_bench PRIVATE gsph_core benchmark::benchmark)

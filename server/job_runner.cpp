@@ -71,6 +71,9 @@ std::shared_ptr<const FieldFrameData> newestSnapshotFields(const fs::path& dir, 
 
 namespace {
 
+// Health samples on progress events take at most 1/20 of the run's wall time (5 %).
+constexpr double kHealthBudgetShare = 20;
+
 template <int D>
 std::shared_ptr<const FieldFrameData> captureFields(const Simulation<D>& sim, std::uint32_t stride) {
   auto f = std::make_shared<FieldFrameData>();
@@ -140,16 +143,20 @@ RunResult runSpec(const RunSpec& spec, const fs::path& dir, bool resume, std::st
     else monitor.emplace(sim);
     initial.reset();
     std::optional<HealthSample> last;  // the newest sample
+    double lastSampleWall = 0, lastSampleCost = 0;  // when it was taken and what it cost (wall seconds)
     auto sampleHealth = [&](const Simulation<D>& s) -> const HealthSample& {
       if (last && last->step == s.step()) return *last;
+      const auto before = Clock::now();
       last = monitor->sample(s);
+      lastSampleWall = std::chrono::duration<double>(Clock::now() - start).count();
+      lastSampleCost = std::chrono::duration<double>(Clock::now() - before).count();
       if (health.add(*last, spec.healthThresholds) && spec.stopOnInstability && unhealthy.empty()) {
         unhealthy = crossingReason(*last, spec.healthThresholds);
         internal.request_stop();
       }
       return *last;
     };
-    if (!resuming) sampleHealth(sim);  // t = 0: growth 1, the first worst values
+    sampleHealth(sim);  // t = 0 (growth 1), or where a resumed run goes on: `last` is never empty
     auto writeCheckpoint = [&](const Simulation<D>& s) {
       io::writeSnapshot(ckpt, s, spec, io::SnapshotKind::Checkpoint, index);
       checkpointStep = s.step();
@@ -168,7 +175,10 @@ RunResult runSpec(const RunSpec& spec, const fs::path& dir, bool resume, std::st
       if (wall - lastProgress >= hooks.progressPeriod.count()) {
         lastProgress = wall;
         progressStep = r.step;
-        p.health = sampleHealth(sim);
+        // A progress event samples the health unless that would take more than
+        // 1/kHealthBudgetShare of the time since the last sample (large runs whose every step is
+        // a progress step); it then carries the newest sample, whose step says how old it is.
+        p.health = wall - lastSampleWall >= kHealthBudgetShare * lastSampleCost ? sampleHealth(sim) : *last;
         if (hooks.onProgress) hooks.onProgress(p);
       }
       if (hooks.wantFields && hooks.onFields)

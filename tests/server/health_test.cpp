@@ -31,7 +31,7 @@ double maxNoiseGrowth(const std::vector<v1::JobEvent>& events) {
     if (!e.has_progress()) continue;
     ++progress;
     EXPECT_TRUE(e.progress().has_health());
-    EXPECT_EQ(e.progress().health().step(), e.progress().step());
+    EXPECT_LE(e.progress().health().step(), e.progress().step());  // the newest sample (job_runner.cpp)
     EXPECT_GT(e.progress().health().initial_density_noise(), 0.0);
     EXPECT_FALSE(e.progress().health().has_bonds());  // a fluid
     worst = std::max(worst, e.progress().health().noise_growth());

@@ -17,9 +17,11 @@
 namespace gsph {
 
 // Initial noise below this (relative density) counts as this: growth is measured against at
-// least 1e-6, ten orders above the round-off of a density sum (~1e-16), so round-off never
-// reads as growth, and a perturbation of 1e-4 of a noise-free start already reads as 100x.
-inline constexpr double kNoiseFloor = 1e-6;
+// least 1e-4, so that a start without noise (a lattice with a uniform density: the plate's
+// initial noise is exactly 0) reads growth only once its particle-scale noise exceeds 1e-2 at
+// the default 100x. A smooth deformation leaves a residual of its own on a coarse lattice (the
+// 2-D plate at n_thickness = 4 peaks at 1.4e-3, 14x this floor), well above round-off (1e-16).
+inline constexpr double kNoiseFloor = 1e-4;
 // Noise radius: R = min(kNoiseRadiusInH h, cut-off), wider than the kernel's 1-sigma scale so
 // that a lattice-scale zig-zag averages out and a long wave does not (10.1).
 inline constexpr double kNoiseRadiusInH = 3.0;
