@@ -18,7 +18,7 @@ struct SubmitArgs {
   std::vector<std::string> params;
   std::optional<unsigned> dimension;
   std::optional<double> kappa, cfl, tEnd, outputInterval, maxWallTime;
-  bool watch = false, strict = false, dryRun = false;
+  bool watch = false, strict = false, dryRun = false, stopOnInstability = false;
 };
 
 // Deletes an input the dry run uploaded; a failure (a job started using the same content
@@ -74,6 +74,7 @@ v1::JobSpec buildSpec(const SubmitArgs& a) {
   if (a.tEnd) spec.set_t_end(*a.tEnd);
   if (a.outputInterval) spec.set_output_interval(*a.outputInterval);
   if (a.maxWallTime) spec.mutable_limits()->set_max_wall_time_s(*a.maxWallTime);
+  if (a.stopOnInstability) spec.set_stop_on_instability(true);
   if (spec.scene().empty()) throw UsageError("give a spec file or --scene (see 'gsph scenes')");
   return spec;
 }
@@ -100,6 +101,8 @@ Command addSubmit(CLI::App& app, Context& ctx) {
   s->add_option("--output-interval", a->outputInterval, "time between snapshots");
   s->add_option("--max-wall-time", a->maxWallTime, "wall seconds for this job");
   s->add_option("--request-id", a->requestId, "idempotency key: a retry with it returns the same job");
+  s->add_flag("--stop-on-instability", a->stopOnInstability,
+              "end the job FAILED as soon as a run health indicator crosses its threshold (docs/service.md, \"Run health\")");
   s->add_flag("-w,--watch", a->watch, "watch the job to its end (exit code from its final state)");
   s->add_flag("--strict", a->strict,
               "refuse the job when its stability verdict warns (a pressure sign it may meet is predicted unstable)");
