@@ -74,6 +74,24 @@ TEST_F(VerdictCliIntegration, DryRunPrintsTheEstimateAndQueuesNothing) {
   EXPECT_EQ(run({"--server", addr, "submit", "--scene", "sound_wave", "--dry-run", "--watch"}).code, kUsage);
 }
 
+// gsph watch shows the run health on each progress line and the final verdict; gsph status the
+// verdict. The cubic wave at P0 = -0.5 grows its noise past 100x before t = 2 (docs/service.md).
+TEST_F(VerdictCliIntegration, WatchShowsRunHealthAndStatusTheFinalVerdict) {
+  const Cli stopped = run({"--server", addr, "submit", "--scene", "sound_wave", "--interpolation", "cubic", "--t-end",
+                           "10", "--output-interval", "0.5", "--stop-on-instability", "--watch"});
+  EXPECT_EQ(stopped.code, kJobFailed) << stopped.err << stopped.out;
+  EXPECT_NE(stopped.out.find("  noise "), std::string::npos) << stopped.out;
+  EXPECT_NE(stopped.out.find("x  min pair "), std::string::npos) << stopped.out;
+  EXPECT_NE(stopped.out.find("verdict: FAILED \u2014 stopped (stop_on_instability)"), std::string::npos) << stopped.out;
+  const std::string id = stopped.out.substr(0, stopped.out.find('\n'));
+  const Cli status = run({"--server", addr, "status", id});
+  EXPECT_NE(status.out.find("verdict: FAILED \u2014 stopped (stop_on_instability)"), std::string::npos) << status.out;
+
+  const Cli healthy = run({"--server", addr, "submit", "--scene", "sound_wave", "--t-end", "1", "--watch"});
+  EXPECT_EQ(healthy.code, kOk) << healthy.err;
+  EXPECT_NE(healthy.out.find("verdict: SUCCEEDED\n"), std::string::npos) << healthy.out;
+}
+
 TEST_F(VerdictCliIntegration, ScenesSayWhatThePlatesThreeDAdds) {
   const Cli sc = run({"--server", addr, "scenes"});
   ASSERT_EQ(sc.code, kOk) << sc.err;
