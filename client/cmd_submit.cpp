@@ -3,7 +3,9 @@
 #include <google/protobuf/util/json_util.h>
 
 #include <fstream>
+#include <ostream>
 #include <optional>
+#include <set>
 #include <sstream>
 
 #include "commands.hpp"
@@ -16,8 +18,18 @@ struct SubmitArgs {
   std::vector<std::string> params;
   std::optional<unsigned> dimension;
   std::optional<double> kappa, cfl, tEnd, outputInterval, maxWallTime;
-  bool watch = false, strict = false, dryRun = false;
+  bool watch = false, strict = false, dryRun = false, stopOnInstability = false;
 };
+
+// Deletes an input the dry run uploaded; a failure (a job started using the same content
+// meanwhile) leaves it stored and says so.
+void removeQuietly(Connection& conn, const std::string& id, std::ostream& err) {
+  try {
+    conn.deleteInput(id);
+  } catch (const std::exception& e) {
+    err << "gsph submit: the dry run's upload " << id << " stays stored: " << e.what() << "\n";
+  }
+}
 
 v1::JobSpec buildSpec(const SubmitArgs& a) {
   v1::JobSpec spec;
@@ -62,6 +74,7 @@ v1::JobSpec buildSpec(const SubmitArgs& a) {
   if (a.tEnd) spec.set_t_end(*a.tEnd);
   if (a.outputInterval) spec.set_output_interval(*a.outputInterval);
   if (a.maxWallTime) spec.mutable_limits()->set_max_wall_time_s(*a.maxWallTime);
+  if (a.stopOnInstability) spec.set_stop_on_instability(true);
   if (spec.scene().empty()) throw UsageError("give a spec file or --scene (see 'gsph scenes')");
   return spec;
 }
@@ -88,12 +101,14 @@ Command addSubmit(CLI::App& app, Context& ctx) {
   s->add_option("--output-interval", a->outputInterval, "time between snapshots");
   s->add_option("--max-wall-time", a->maxWallTime, "wall seconds for this job");
   s->add_option("--request-id", a->requestId, "idempotency key: a retry with it returns the same job");
+  s->add_flag("--stop-on-instability", a->stopOnInstability,
+              "end the job FAILED as soon as a run health indicator crosses its threshold (docs/service.md, \"Run health\")");
   s->add_flag("-w,--watch", a->watch, "watch the job to its end (exit code from its final state)");
   s->add_flag("--strict", a->strict,
               "refuse the job when its stability verdict warns (a pressure sign it may meet is predicted unstable)");
   s->add_flag("--dry-run", a->dryRun,
               "validate and print the particle count, estimated steps and CPU time, and the stability verdict; "
-              "nothing is queued")
+              "nothing is queued or stored (an --input file uploaded for it is deleted again unless it was stored before)")
       ->excludes("--watch");
   addJsonFlag(s, ctx);
   return {s, [a, &ctx]() -> int {
@@ -103,8 +118,27 @@ Command addSubmit(CLI::App& app, Context& ctx) {
             req.set_strict(a->strict);
             req.set_dry_run(a->dryRun);
             Connection conn(ctx.conn);
-            if (!a->input.empty()) req.mutable_spec()->set_input_file(conn.upload(a->input).id());
-            const v1::Job job = conn.submit(req);
+            // A dry run validates the input on the server, so the file is uploaded; when that
+            // stored a new copy, the dry run removes it again: a dry run leaves nothing stored.
+            std::string uploadedForDryRun;
+            if (!a->input.empty()) {
+              std::set<std::string> before;
+              if (a->dryRun) {
+                const v1::ListInputsResponse stored = conn.inputs();
+                for (const v1::InputFile& f : stored.inputs()) before.insert(f.id());
+              }
+              const std::string id = conn.upload(a->input).id();
+              req.mutable_spec()->set_input_file(id);
+              if (a->dryRun && !before.count(id)) uploadedForDryRun = id;
+            }
+            v1::Job job;
+            try {
+              job = conn.submit(req);
+            } catch (...) {
+              if (!uploadedForDryRun.empty()) removeQuietly(conn, uploadedForDryRun, *ctx.err);
+              throw;
+            }
+            if (!uploadedForDryRun.empty()) removeQuietly(conn, uploadedForDryRun, *ctx.err);
             if (job.has_stability_verdict() && !job.stability_verdict().warning().empty())
               *ctx.err << "gsph submit: warning: " << job.stability_verdict().field() << ": "
                        << job.stability_verdict().warning() << " (--strict refuses such a job)\n";
