@@ -18,71 +18,10 @@
 
 namespace gsph {
 
-namespace {
-
-// Godunov SPH, corrected gradient: the pair's two terms of a_i per unit m_j, from row i.
-template <int D>
-GSPH_ALWAYS_INLINE inline SolidPairForce<D> godunovCorrectedPairForce(
-    const ParticleSet<D>& p, const GodunovSolidScalars& s, const std::vector<Mat<D>>& sigmaHat,
-    const std::vector<typename CorrectedGradient<D>::Weights>& correctionQ, std::size_t i, std::size_t j,
-    const Vec<D>& xij, double invH, double shearModulus, double shearDamping) {
-  using CG = CorrectedGradient<D>;
-  SolidPairForce<D> f;
-  if (shearDamping > 0.0)
-    f.damping = shearDampingAcceleration<D>(p.v[i], p.v[j], p.gradVel[i], p.gradVel[j], xij, s.gradientFactor,
-                                            0.5 * (p.rho[i] + p.rho[j]), shearModulus, shearDamping);
-  // gamma_ij = -V2 F. The S parts of 2 sigma* and sigmaHat_i + sigmaHat_j cancel, so
-  // M'_ij = (P_i + P_j - 2 P*) I exactly.
-  const double gamma = -s.gradientFactor;
-  const typename CG::Basis phiIJ = CG::basis(Vec<D>(-xij), invH);
-  typename CG::Basis phiJI = phiIJ;
-  phiJI.template head<D>() = -phiJI.template head<D>();  // phi(x_i - x_j): the linear part flips
-  const Vec<D> uij = gamma * (correctionQ[i] * phiIJ);
-  const Vec<D> uji = gamma * (correctionQ[j] * phiJI);
-  f.stress = sigmaHat[i] * uij - sigmaHat[j] * uji + ((p.P[i] + p.P[j] - 2.0 * s.Pstar) * s.gradientFactor) * xij;
-  return f;
-}
-
-// The terms once per pair, from the row of the lower index, and minus them in the mirror entry:
-// every expression of godunovCorrectedPairForce is odd under i <-> j (x_ji = -x_ij exactly,
-// phi's linear part flips, the sums P_i + P_j, rho_i + rho_j and L_i + L_j are commutative), so
-// the mirror holds bit for bit what row j would compute. Pairs of two fixed particles are skipped.
-template <int D>
-void fillGodunovCorrectedPairForces(const ParticleSet<D>& p, const PassContext<D>& ctx,
-                                    const std::vector<SolidPairCache>& cache, const std::vector<Mat<D>>& sigmaHat,
-                                    const std::vector<typename CorrectedGradient<D>::Weights>& correctionQ,
-                                    double shearModulus, double shearDamping, std::vector<SolidPairForce<D>>& out) {
-  const NeighborList<D>& nl = ctx.neighbors;
-  const std::size_t N = p.size();
-  const double rc2 = ctx.cutoff * ctx.cutoff, invH = 1.0 / ctx.kernel.h;
-  out.resize(nl.totalPairs());
-#pragma omp parallel for schedule(static)
-  for (std::size_t i = 0; i < N; ++i) {
-    const auto nbrs = nl.of(i);
-    const std::size_t base = nl.offset(i);
-    const bool fixedRow = p.isFixed(i);
-    for (std::size_t k = 0; k < nbrs.size(); ++k) {
-      const std::uint32_t j = nbrs[k];
-      const std::uint64_t mirror = nl.mirror(base + k);
-      if (j < i && mirror != NeighborList<D>::kNoMirror) continue;  // written from j's row
-      if (fixedRow && p.isFixed(j)) continue;                         // moves nothing
-      const Vec<D> xij = ctx.box.minimumImage(p.x[i] - p.x[j]);
-      if (xij.squaredNorm() > rc2) continue;  // in the Verlet skin (the same test from both sides)
-      const SolidPairForce<D> f = godunovCorrectedPairForce<D>(p, cache[base + k].scalars, sigmaHat, correctionQ, i, j,
-                                                               xij, invH, shearModulus, shearDamping);
-      out[base + k] = f;
-      if (mirror != NeighborList<D>::kNoMirror) out[mirror] = {-f.damping, -f.stress};
-    }
-  }
-}
-
-}  // namespace
-
 template <int D>
 ForceStats computeSolidAccelerations(ParticleSet<D>& p, const PassContext<D>& ctx, const SolidPassInputs<D>& in,
                                      const std::vector<SolidPairCache>& cache,
-                                     const std::vector<typename CorrectedGradient<D>::Weights>& correctionQ,
-                                     std::vector<SolidPairForce<D>>& pairForces) {
+                                     const std::vector<typename CorrectedGradient<D>::Weights>& correctionQ) {
   using CG = CorrectedGradient<D>;
   const PairKernels<D> pairKernels(ctx.kernel.h, ctx.kernel.kappa);
   const bool godunov = ctx.godunov();
@@ -102,9 +41,6 @@ ForceStats computeSolidAccelerations(ParticleSet<D>& p, const PassContext<D>& ct
   const bool withGhosts = !ghosts.empty();
   std::vector<Vec<D>>& viewAcc = ghosts.viewAccelerations();
   viewAcc.assign(ghosts.size(), Vec<D>::Zero());
-  const bool oncePerPair = godunov && corrected;
-  if (oncePerPair)
-    fillGodunovCorrectedPairForces<D>(p, ctx, cache, sigmaHat, correctionQ, in.shearModulus, shearDamping, pairForces);
   double minDist2 = std::numeric_limits<double>::infinity();
   std::uint64_t pairs = 0;
 #pragma omp parallel for schedule(static) reduction(+ : pairs) reduction(min : minDist2)
@@ -117,18 +53,6 @@ ForceStats computeSolidAccelerations(ParticleSet<D>& p, const PassContext<D>& ct
       ++pairs;
       dmin2 = std::min(dmin2, r2);
       if (fixedRow && p.isFixed(j)) return;  // moves nothing
-      if (oncePerPair) {
-        const SolidPairForce<D>& f = pairForces[e];
-        if (shearDamping > 0.0) acc += p.m[j] * f.damping;
-        acc += p.m[j] * f.stress;
-        if (ghostRow >= 0) {
-          typename CG::Basis phiJI = CG::basis(Vec<D>(-xij), invH);
-          phiJI.template head<D>() = -phiJI.template head<D>();
-          const Vec<D> uji = -cache[e].scalars.gradientFactor * (correctionQ[j] * phiJI);
-          rowViewAcc -= p.m[j] * (sigmaHat[j] * uji);
-        }
-        return;
-      }
       if (godunov) {
         const GodunovSolidScalars& s = cache[e].scalars;
         if (shearDamping > 0.0)
@@ -178,8 +102,7 @@ ForceStats computeSolidAccelerations(ParticleSet<D>& p, const PassContext<D>& ct
 #define GSPH_INSTANTIATE(D)                                                                                      \
   template ForceStats computeSolidAccelerations<D>(ParticleSet<D>&, const PassContext<D>&,                      \
                                                    const SolidPassInputs<D>&, const std::vector<SolidPairCache>&, \
-                                                   const std::vector<typename CorrectedGradient<D>::Weights>&, \
-                                                   std::vector<SolidPairForce<D>>&);
+                                                   const std::vector<typename CorrectedGradient<D>::Weights>&);
 GSPH_INSTANTIATE(1)
 GSPH_INSTANTIATE(2)
 GSPH_INSTANTIATE(3)

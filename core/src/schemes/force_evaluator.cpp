@@ -122,7 +122,7 @@ ForceStats ForceEvaluator<D>::evaluateSolidForces(ParticleSet<D>& p) {
     p.P[i] = eos_.pressure(p.rhoEvolved[i]);
   }
   prepareSolidPairs(p);
-  return computeSolidAccelerations(p, context(), solidInputs(), solidPairCache_, correctionQ_, solidPairForces_);
+  return computeSolidAccelerations(p, context(), solidInputs(), solidPairCache_, correctionQ_);
 }
 
 template class ForceEvaluator<1>;

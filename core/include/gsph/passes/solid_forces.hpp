@@ -47,21 +47,10 @@ ForceStats computeSolidRates(ParticleSet<D>& p, const PassContext<D>& ctx, const
                              const std::vector<SolidPairCache>& cache,
                              std::vector<typename CorrectedGradient<D>::Weights>& correctionQ);
 
-// Godunov SPH with a corrected gradient: the two pair terms of a_i per unit m_j, the shear
-// damping and the stress part, per neighbour entry (odd in the pair: entry (j, i) holds minus
-// entry (i, j), bit for bit).
-template <int D>
-struct SolidPairForce {
-  Vec<D> damping;
-  Vec<D> stress;
-};
-
-// Accelerations for the current S and rho, the adjoint of the rates' gradient. pairForces is
-// the buffer of the once-per-pair terms (reused from step to step).
+// Accelerations for the current S and rho, the adjoint of the rates' gradient.
 template <int D>
 ForceStats computeSolidAccelerations(ParticleSet<D>& p, const PassContext<D>& ctx, const SolidPassInputs<D>& in,
                                      const std::vector<SolidPairCache>& cache,
-                                     const std::vector<typename CorrectedGradient<D>::Weights>& correctionQ,
-                                     std::vector<SolidPairForce<D>>& pairForces);
+                                     const std::vector<typename CorrectedGradient<D>::Weights>& correctionQ);
 
 }  // namespace gsph

@@ -95,7 +95,6 @@ class ForceEvaluator {
   std::vector<Mat<D>> velocityGradient_;         // per particle (fluids, second-order states)
   std::vector<double> fluidPairScalar_;          // per neighbour entry (fluids)
   std::vector<SolidPairCache> solidPairCache_;   // per neighbour entry (Godunov solids)
-  std::vector<SolidPairForce<D>> solidPairForces_;  // per neighbour entry (Godunov solids, corrected gradient)
   std::vector<typename CorrectedGradient<D>::Weights> correctionQ_;  // Q_i of the last rates pass
 };
 
