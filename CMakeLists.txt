@@ -14,6 +14,8 @@ option(GSPH_BUILD_SERVICE "Build the gRPC server and client" ON)
 option(GSPH_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(GSPH_BUILD_BENCH "Build the Google Benchmark programs" ON)
 option(GSPH_BUILD_FUZZ "Build the libFuzzer targets in fuzz/ (clang, ASan + UBSan)" OFF)
+find_package(MPI QUIET COMPONENTS CXX)
+option(GSPH_MPI "Build the distributed run (core/mpi, gsph-mpi-worker) over MPI; on when MPI is found" ${MPI_CXX_FOUND})
 option(GSPH_WERROR "Treat compiler warnings in gsph's own code as errors (scripts/test.sh turns it on)" OFF)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
@@ -21,6 +23,9 @@ find_package(OpenMP REQUIRED)
 find_package(HDF5 REQUIRED COMPONENTS C CXX)
 find_package(spdlog REQUIRED)
 find_package(hwy REQUIRED)  # run-time-dispatched SIMD (core/src/simd)
+if(GSPH_MPI)
+  find_package(MPI REQUIRED COMPONENTS CXX)  # only gsph_mpi and gsph-mpi-worker link it
+endif()
 
 # Warnings for every project target; Eigen, HDF5, gRPC and GoogleTest come in through imported
 # targets, whose include directories are SYSTEM (not warned about). gsph/eigen.hpp silences GCC's

@@ -12,3 +12,7 @@ set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/src/simd/godunov_pair_la
   PROPERTIES COMPILE_OPTIONS "-ffp-contract=off")
 target_compile_options(gsph_core PRIVATE $<$<CONFIG:Release>:-O3>)
 set_target_properties(gsph_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
+if(GSPH_MPI)
+  add_subdirectory(mpi)
+endif()

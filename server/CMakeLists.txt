@@ -11,3 +11,8 @@ target_link_libraries(gsph_server_lib PUBLIC gsph_core gsph_proto gRPC::grpc++ g
 
 add_executable(gsphd main.cpp)
 target_link_libraries(gsphd PRIVATE gsph_server_lib CLI11::CLI11)
+
+if(GSPH_MPI)
+  add_executable(gsph-mpi-worker mpi_worker.cpp)
+  target_link_libraries(gsph-mpi-worker PRIVATE gsph_server_lib gsph_mpi)
+endif()

@@ -220,7 +220,7 @@ void writeColumn(hid_t file, const std::string& name, const Column& c, const std
 
 // Every run parameter as an attribute of group /run ("<name>.unit" beside those with units).
 template <int D>
-void writeRunAttributes(hid_t file, const Simulation<D>& sim, const RunSpec& spec) {
+void writeRunAttributes(hid_t file, const SnapshotState<D>& sim, const RunSpec& spec) {
   Hid gcpl = noTimes(H5P_GROUP_CREATE);
   Hid run(H5Gcreate2(file, "run", H5P_DEFAULT, gcpl, H5P_DEFAULT), H5Gclose, "group run");
   writeStringAttr(run, "scene", spec.scene);
@@ -232,7 +232,7 @@ void writeRunAttributes(hid_t file, const Simulation<D>& sim, const RunSpec& spe
   }
   writeStringAttr(run, "method", std::string(toString(spec.method)));
   writeStringAttr(run, "interpolation", std::string(toString(spec.interpolation)));
-  const InterpolationRule& rule = sim.setup().scheme.interpolation;  // what the pairs use (auto resolved)
+  const InterpolationRule& rule = sim.setup.scheme.interpolation;  // what the pairs use (auto resolved)
   writeStringAttr(run, "interpolation_positive", std::string(toString(rule.positive)));
   writeStringAttr(run, "interpolation_non_positive", std::string(toString(rule.nonPositive)));
   writeAttr<std::int64_t>(run, "interpolation_safeguard", rule.safeguard ? 1 : 0);
@@ -243,13 +243,13 @@ void writeRunAttributes(hid_t file, const Simulation<D>& sim, const RunSpec& spe
     writeStringAttr(run, "reconstruction", std::string(toString(spec.reconstruction)));
   writeAttr<std::int64_t>(run, "artificial_viscosity", spec.artificialViscosity ? 1 : 0);
   writeAttr<std::int64_t>(run, "allow_unstable", spec.allowUnstable ? 1 : 0);
-  writeAttr(run, "kappa", sim.setup().kernel.kappa);  // effective (spec 0 = scene default)
-  writeAttr(run, "cfl", sim.setup().cfl);  // effective (spec 0 = scene default)
+  writeAttr(run, "kappa", sim.setup.kernel.kappa);  // effective (spec 0 = scene default)
+  writeAttr(run, "cfl", sim.setup.cfl);  // effective (spec 0 = scene default)
   writeAttr(run, "t_end", spec.tEnd);
   writeStringAttr(run, "t_end.unit", "time");
   writeAttr(run, "output_interval", spec.outputInterval);
   writeStringAttr(run, "output_interval.unit", "time");
-  const auto& s = sim.setup();
+  const auto& s = sim.setup;
   writeAttr(run, "h", s.kernel.h);
   writeStringAttr(run, "h.unit", "length");
   writeAttr(run, "cs", s.eos.Cs);
@@ -263,9 +263,9 @@ void writeRunAttributes(hid_t file, const Simulation<D>& sim, const RunSpec& spe
     writeAttr(run, "poisson_ratio", s.material->nu);
     writeAttr(run, "material_rho0", s.material->rho0);
   }
-  writeAttr<std::int64_t>(run, "continuity_density", sim.particles().evolvesDensity() ? 1 : 0);
-  writeAttr<std::int64_t>(run, "gradient_correction", static_cast<std::int64_t>(sim.setup().velocityGradientCorrection));
-  writeAttr(run, "shear_damping", sim.setup().scheme.shearDamping);
+  writeAttr<std::int64_t>(run, "continuity_density", sim.particles.evolvesDensity() ? 1 : 0);
+  writeAttr<std::int64_t>(run, "gradient_correction", static_cast<std::int64_t>(sim.setup.velocityGradientCorrection));
+  writeAttr(run, "shear_damping", sim.setup.scheme.shearDamping);
   writeAttr(run, "box_lower", s.box.lower.data(), D);
   writeAttr(run, "box_length", s.box.length.data(), D);
   std::int64_t periodic[D];
@@ -302,9 +302,9 @@ void writeXdmf(const std::filesystem::path& h5, int D, std::size_t n, double tim
 }  // namespace
 
 template <int D>
-void writeSnapshot(const std::filesystem::path& path, const Simulation<D>& sim, const RunSpec& spec,
+void writeSnapshot(const std::filesystem::path& path, const SnapshotState<D>& sim, const RunSpec& spec,
                    SnapshotKind kind, std::int64_t snapshotIndex) {
-  const ParticleSet<D>& p = sim.particles();
+  const ParticleSet<D>& p = sim.particles;
   const std::size_t n = p.size();
   const std::filesystem::path tmp = std::filesystem::path(path).concat(".tmp");
   bool hasStress = false, hasEvolved = false;
@@ -322,9 +322,9 @@ void writeSnapshot(const std::filesystem::path& path, const Simulation<D>& sim, 
     writeStringAttr(file, "kind", kind == SnapshotKind::Checkpoint ? "checkpoint" : "snapshot");
     writeAttr<std::int64_t>(file, "dimension", D);
     writeAttr<std::int64_t>(file, "particle_count", std::int64_t(n));
-    writeAttr(file, "time", sim.time());
+    writeAttr(file, "time", sim.time);
     writeStringAttr(file, "time.unit", "time");
-    writeAttr<std::int64_t>(file, "step", sim.step());
+    writeAttr<std::int64_t>(file, "step", sim.step);
     writeAttr<std::int64_t>(file, "snapshot_index", snapshotIndex);
     writeStringAttr(file, "units",
                     "a run's own length, time and mass units; scenes use box length 1, lattice density 1, Cs as given");
@@ -334,7 +334,7 @@ void writeSnapshot(const std::filesystem::path& path, const Simulation<D>& sim, 
       if (f.name == "stress_deviatoric") hasStress = true;
       if (f.name == "density_evolved") hasEvolved = true;
     }
-    writeColumn(file, "h", filled(n, sim.setup().kernel.h), "length", "smoothing length h");
+    writeColumn(file, "h", filled(n, sim.setup.kernel.h), "length", "smoothing length h");
     std::vector<std::uint8_t> fixed(n, 0);
     for (std::size_t i = 0; i < n; ++i) fixed[i] = p.isFixed(i) ? 1 : 0;
     writeColumn(file, "fixed", toColumn<D>(fixed), "", "1: clamped particle");
@@ -350,7 +350,7 @@ void writeSnapshot(const std::filesystem::path& path, const Simulation<D>& sim, 
       if (p.isSolid()) writeColumn(file, "stress_rate", toColumn<D>(p.dSdt), "stress/time", "last dS/dt (leapfrog state)");
       if (p.evolvesDensity())
         writeColumn(file, "density_rate", toColumn<D>(p.drhodt), "mass/(length^D time)", "last drho/dt (leapfrog state)");
-      writeAttr(file, "max_div_v", sim.maxDivV());
+      writeAttr(file, "max_div_v", sim.maxDivV);
     }
     writeRunAttributes(file, sim, spec);
     check(H5Fflush(file, H5F_SCOPE_GLOBAL), "flush");
@@ -372,15 +372,25 @@ void writeSnapshot(const std::filesystem::path& path, const Simulation<D>& sim, 
     }
   }
   std::filesystem::rename(tmp, path);
-  if (kind == SnapshotKind::Snapshot) writeXdmf(path, D, n, sim.time(), hasStress, hasEvolved);
+  if (kind == SnapshotKind::Snapshot) writeXdmf(path, D, n, sim.time, hasStress, hasEvolved);
 }
 
-template void writeSnapshot<1>(const std::filesystem::path&, const Simulation<1>&, const RunSpec&, SnapshotKind,
-                               std::int64_t);
-template void writeSnapshot<2>(const std::filesystem::path&, const Simulation<2>&, const RunSpec&, SnapshotKind,
-                               std::int64_t);
-template void writeSnapshot<3>(const std::filesystem::path&, const Simulation<3>&, const RunSpec&, SnapshotKind,
-                               std::int64_t);
+template <int D>
+void writeSnapshot(const std::filesystem::path& path, const Simulation<D>& sim, const RunSpec& spec,
+                   SnapshotKind kind, std::int64_t snapshotIndex) {
+  writeSnapshot(path, SnapshotState<D>{sim.particles(), sim.setup(), sim.time(), sim.step(), sim.maxDivV()}, spec,
+                kind, snapshotIndex);
+}
+
+#define GSPH_INSTANTIATE(D)                                                                                   \
+  template void writeSnapshot<D>(const std::filesystem::path&, const SnapshotState<D>&, const RunSpec&,      \
+                                 SnapshotKind, std::int64_t);                                                 \
+  template void writeSnapshot<D>(const std::filesystem::path&, const Simulation<D>&, const RunSpec&, SnapshotKind, \
+                                 std::int64_t);
+GSPH_INSTANTIATE(1)
+GSPH_INSTANTIATE(2)
+GSPH_INSTANTIATE(3)
+#undef GSPH_INSTANTIATE
 
 void writeSnapshot(const std::filesystem::path& path, const Engine& engine, const RunSpec& spec, SnapshotKind kind,
                    std::int64_t snapshotIndex) {

@@ -26,10 +26,24 @@ struct SnapshotHeader {
   std::int64_t snapshotIndex = 0;  // index of this output (snapshots) / of the next output (checkpoints)
 };
 
+// What a snapshot records of a run: its particles, its setup (the run attributes), clock and
+// leapfrog state; of a Simulation<D>, or of the particles a distributed run gathered.
+template <int D>
+struct SnapshotState {
+  const ParticleSet<D>& particles;
+  const SimulationSetup<D>& setup;
+  double time = 0;
+  std::int64_t step = 0;
+  double maxDivV = 0;
+};
+
 // Writes the state of sim to path (overwriting) and, for snapshots, path with extension .xmf.
 // The file is written to a temporary name and renamed, so a reader never sees half a file.
 template <int D>
 void writeSnapshot(const std::filesystem::path& path, const Simulation<D>& sim, const RunSpec& spec,
+                   SnapshotKind kind, std::int64_t snapshotIndex);
+template <int D>
+void writeSnapshot(const std::filesystem::path& path, const SnapshotState<D>& state, const RunSpec& spec,
                    SnapshotKind kind, std::int64_t snapshotIndex);
 void writeSnapshot(const std::filesystem::path& path, const Engine& engine, const RunSpec& spec, SnapshotKind kind,
                    std::int64_t snapshotIndex);

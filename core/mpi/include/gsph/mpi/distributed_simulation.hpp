@@ -1,0 +1,106 @@
+// One run across the ranks of an MPI communicator, bit-identical to Simulation<D> on one process
+// (docs/scaling.md). Each rank owns the particles in its cells of a recursive bisection of a
+// cell grid (mpi/cell_decomposition.hpp) and holds, besides them, a halo: every particle within
+// depth x cut-off (plus twice the rebuild displacement) of an owned one. Local particles are kept
+// in the order of their global index (their index in the single-process set), so the engine's
+// per-particle sums, which run over each neighbour list in index order with pair terms taken
+// lower index first, run over the same neighbours in the same order as on one process. The halo
+// is deep enough that the owned particles' rho, grad V, ... of every pass come out exact from a
+// plain ForceEvaluator on the local set; the halo state is refreshed from its owners after the
+// drift and after S and rhoEvolved advance. When a particle has moved more than the rebuild
+// displacement, the cells are re-balanced, particles migrate to their cells' owners and the halo
+// is rebuilt.
+#pragma once
+#include <mpi.h>
+
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <vector>
+
+#include "gsph/mpi/cell_decomposition.hpp"
+#include "gsph/mpi/exchange.hpp"
+#include "gsph/mpi/particle_records.hpp"
+#include "gsph/simulation.hpp"
+
+namespace gsph::mpi {
+
+struct DistributedOptions {
+  // Displacement (in units of the cut-off) after which particles migrate and the halo is rebuilt.
+  double rebuildDisplacement = 0.1;
+  // Cut-offs of halo around the owned particles; 0: what the scheme's passes need (docs/scaling.md).
+  // Less gives wrong owned results near the cuts, which the tests use to show they can fail.
+  int haloDepth = 0;
+};
+
+// What the exchanges cost, summed over the run on this rank.
+struct ExchangeCounters {
+  std::uint64_t rebuilds = 0;         // decompositions (the first included)
+  std::uint64_t migrated = 0;         // particles that changed owner at rebuilds (not the first)
+  std::uint64_t ownedAtRebuilds = 0;  // owned particles, summed over rebuilds
+  std::uint64_t haloAtRebuilds = 0;   // halo particles, summed over rebuilds
+  std::uint64_t refreshes = 0;        // halo refreshes
+  std::uint64_t bytesSent = 0;        // to other ranks, all exchanges but the output gather
+};
+
+template <int D>
+class DistributedSimulation {
+ public:
+  // Collective. Every rank passes the same setup (buildSetup of the same spec).
+  DistributedSimulation(SimulationSetup<D> setup, MPI_Comm comm, DistributedOptions options = {});
+  ~DistributedSimulation();
+
+  // One KDK step (collective), as Simulation<D>::advance; returns dt.
+  double advance(double maxDt);
+  // Run to tEnd landing on the output times, as Simulation<D>::run; onOutput is called on every rank.
+  RunOutcome run(double tEnd, double outputInterval, const std::function<void(const DistributedSimulation&)>& onOutput);
+
+  // Collective: the particles of all ranks by global index at rank 0 (an empty set elsewhere).
+  ParticleSet<D> gather() const;
+
+  double time() const { return time_; }
+  std::int64_t step() const { return step_; }
+  double maxDivV() const { return maxDivV_; }
+  double stableTimeStep() const;
+  const SimulationSetup<D>& setup() const { return setup_; }
+  int rank() const { return rank_; }
+  int ranks() const { return ranks_; }
+  std::size_t ownedCount() const { return ownedCount_; }
+  std::size_t haloCount() const { return p_.size() - ownedCount_; }
+  const ExchangeCounters& counters() const { return counters_; }
+  // Halo cells around the owned ones along each axis, and the cut-off depth they cover.
+  const std::array<int, D>& haloReach() const { return reach_; }
+  int haloDepth() const { return depth_; }
+
+ private:
+  void distribute(const ParticleSet<D>& held, const std::vector<std::uint64_t>& heldGid);
+  void assemble(const Received& owned, const Received& halo);
+  void refreshHalo(Fields which);
+  bool needsRebuild() const;
+  void rebuild();
+  void makeEvaluator();
+  double ownedMaxDivV() const;
+  std::uint64_t firstNonFiniteGid() const;  // over all ranks; UINT64_MAX if none
+
+  MPI_Comm comm_;
+  int rank_ = 0, ranks_ = 1;
+  DistributedOptions options_;
+  SimulationSetup<D> setup_;
+  ParticleSet<D> shape_;  // one particle: which fields the run uses
+  ParticleSet<D> p_;      // owned and halo particles, by global index
+  std::vector<std::uint64_t> gid_;
+  std::vector<std::uint8_t> owned_;
+  std::size_t ownedCount_ = 0;
+  std::vector<Vec<D>> xBuilt_;  // positions at the last rebuild (owned particles; others unused)
+  DecompositionGrid<D> grid_;
+  std::array<int, D> reach_{};
+  int depth_ = 2;
+  std::vector<std::vector<std::uint32_t>> sendIdx_, recvSlot_;  // halo refresh plan, per rank
+  std::unique_ptr<ForceEvaluator<D>> forces_;
+  double cutoff_ = 0, lastDt_ = 0;
+  double time_ = 0, maxDivV_ = 0;
+  std::int64_t step_ = 0;
+  ExchangeCounters counters_;
+};
+
+}  // namespace gsph::mpi

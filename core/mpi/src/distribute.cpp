@@ -1,0 +1,248 @@
+// Decomposition, migration and halo of the distributed run (see mpi/distributed_simulation.hpp).
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+#include "gsph/mpi/distributed_simulation.hpp"
+#include "gsph/schemes/scheme_registry.hpp"
+
+namespace gsph::mpi {
+
+namespace {
+
+// Chained neighbour dependencies of one step on the fields the halo refresh brings: for fluids,
+// a particle's force reads its neighbours' density-pass results (rho, grad V, grad grad V, the
+// velocity gradient of the second-order states), which read theirs' positions: two cut-offs.
+// Solids add the corrected gradient's weights Q_j to the force (three); clamp ghosts add the
+// mirrored view, interpolated from the free particles around the mirror point, whose force goes
+// back to those particles (four).
+template <int D>
+int requiredHaloDepth(const SimulationSetup<D>& s) {
+  if (s.particles.S.empty()) return 2;
+  return s.clampGhosts.empty() ? 3 : 4;
+}
+
+}  // namespace
+
+template <int D>
+DistributedSimulation<D>::DistributedSimulation(SimulationSetup<D> setup, MPI_Comm comm, DistributedOptions options)
+    : comm_(comm), options_(options), setup_(std::move(setup)), time_(setup_.time), step_(setup_.step) {
+  MPI_Comm_rank(comm_, &rank_);
+  MPI_Comm_size(comm_, &ranks_);
+  if (!(options_.rebuildDisplacement > 0) || options_.rebuildDisplacement > 1)
+    throw std::invalid_argument("rebuild displacement must be in (0, 1] cut-offs, got " +
+                                std::to_string(options_.rebuildDisplacement));
+  ParticleSet<D> all = setup_.particles;  // as Simulation<D>: derived arrays sized, positions wrapped
+  all.resizeDerived();
+  for (auto& x : all.x) setup_.box.wrap(x);
+  resizeLike(shape_, all, 1);
+  cutoff_ = cutoffRadius(setup_.scheme.method, setup_.kernel.h, setup_.kernel.kappa);
+  lastDt_ = setup_.scheme.reconstructionDt;
+  if (options_.haloDepth < 0 || options_.haloDepth > 16)
+    throw std::invalid_argument("halo depth must be in [0, 16] cut-offs, got " + std::to_string(options_.haloDepth));
+  depth_ = options_.haloDepth > 0 ? options_.haloDepth : requiredHaloDepth(setup_);
+  // Cells of half a cut-off over the box (open axes: the particles' extent and a margin of the
+  // halo reach; particles that leave it are clamped into the edge cells, which stays correct).
+  const double reach = depth_ * cutoff_ + 2.0 * options_.rebuildDisplacement * cutoff_;
+  Vec<D> lo = Vec<D>::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
+  for (const auto& x : all.x) lo = lo.cwiseMin(x), hi = hi.cwiseMax(x);
+  if (all.x.empty()) lo = hi = Vec<D>::Zero();
+  grid_ = makeGrid<D>(setup_.box, lo.array() - reach, hi.array() + reach, 0.5 * cutoff_,
+                      std::max<std::size_t>(64, 8 * all.size()));
+  for (int k = 0; k < D; ++k) reach_[k] = static_cast<int>(std::ceil(reach / grid_.cell[k]));
+  // Every rank starts with a contiguous block of global indices; distribute() sorts them out.
+  const std::size_t N = all.size(), first = N * rank_ / ranks_, last = N * (rank_ + 1) / ranks_;
+  ParticleSet<D> held;
+  resizeLike(held, shape_, last - first);
+  std::vector<std::uint64_t> heldGid(last - first);
+  std::vector<char> rec;
+  for (std::size_t i = first; i < last; ++i) {
+    rec.clear();
+    appendRecord(all, i, Fields::All, rec);
+    readRecord(held, i - first, Fields::All, rec.data());
+    heldGid[i - first] = i;
+  }
+  distribute(held, heldGid);
+  forces_->evaluate(p_);
+  maxDivV_ = maxOverRanks(comm_, ownedMaxDivV());
+  // Restart state (SimulationSetup): by global index, as Simulation<D> takes it.
+  const std::size_t n = p_.size();
+  if (setup_.restartAcceleration.size() == N)
+    for (std::size_t i = 0; i < n; ++i) p_.a[i] = setup_.restartAcceleration[gid_[i]];
+  if (setup_.restartMaxDivV >= 0) maxDivV_ = setup_.restartMaxDivV;
+  if (p_.isSolid() && setup_.restartStressRate.size() == N)
+    for (std::size_t i = 0; i < n; ++i) p_.dSdt[i] = setup_.restartStressRate[gid_[i]];
+  if (p_.evolvesDensity() && setup_.restartDensityRate.size() == N)
+    for (std::size_t i = 0; i < n; ++i) p_.drhodt[i] = setup_.restartDensityRate[gid_[i]];
+  setup_.restartAcceleration.clear();
+  setup_.restartStressRate.clear();
+  setup_.restartDensityRate.clear();
+}
+
+template <int D>
+DistributedSimulation<D>::~DistributedSimulation() = default;
+
+template <int D>
+void DistributedSimulation<D>::distribute(const ParticleSet<D>& held, const std::vector<std::uint64_t>& heldGid) {
+  // Cell weights over all ranks, then the same bisection everywhere.
+  std::vector<std::uint64_t> count(grid_.count(), 0);
+  for (const auto& x : held.x) ++count[grid_.cellOf(x)];
+  sumOverRanks(comm_, count);
+  const std::vector<int> owner = bisectCells(grid_, count, ranks_);
+  // Migration: each particle to the owner of its cell, as (global index, record).
+  std::vector<std::vector<char>> out(ranks_);
+  for (std::size_t i = 0; i < held.size(); ++i) {
+    auto& o = out[owner[grid_.cellOf(held.x[i])]];
+    const char* g = reinterpret_cast<const char*>(&heldGid[i]);
+    o.insert(o.end(), g, g + sizeof(std::uint64_t));
+    appendRecord(held, i, Fields::All, o);
+  }
+  for (int q = 0; q < ranks_; ++q)
+    if (q != rank_) counters_.bytesSent += out[q].size();
+  const Received owned = allToAll(comm_, out);
+  if (counters_.rebuilds > 0)
+    counters_.migrated += (owned.bytes.size() - (owned.offset[rank_ + 1] - owned.offset[rank_])) /
+                          (sizeof(std::uint64_t) + recordBytes(shape_, Fields::All));
+  // Halo: every owned particle in another rank's halo cells goes to that rank.
+  std::vector<std::vector<std::uint8_t>> halo(ranks_);
+  for (int q = 0; q < ranks_; ++q) halo[q] = haloCells<D>(grid_, owner, q, reach_);
+  const std::size_t stride = sizeof(std::uint64_t) + recordBytes(shape_, Fields::All);
+  for (auto& o : out) o.clear();
+  for (std::size_t at = 0; at < owned.bytes.size(); at += stride) {
+    Vec<D> x;
+    std::memcpy(x.data(), owned.bytes.data() + at + sizeof(std::uint64_t), sizeof(double) * D);  // x leads a record
+    const std::size_t c = grid_.cellOf(x);
+    for (int q = 0; q < ranks_; ++q)
+      if (q != rank_ && halo[q][c]) out[q].insert(out[q].end(), owned.bytes.begin() + at, owned.bytes.begin() + at + stride);
+  }
+  for (int q = 0; q < ranks_; ++q)
+    if (q != rank_) counters_.bytesSent += out[q].size();
+  const Received ghosts = allToAll(comm_, out);
+  assemble(owned, ghosts);
+  // The refresh plan: owned particles in each other rank's halo cells, by global index (the
+  // order in which that rank keeps them).
+  sendIdx_.assign(ranks_, {});
+  for (std::size_t i = 0; i < p_.size(); ++i)
+    if (owned_[i]) {
+      const std::size_t c = grid_.cellOf(p_.x[i]);
+      for (int q = 0; q < ranks_; ++q)
+        if (q != rank_ && halo[q][c]) sendIdx_[q].push_back(static_cast<std::uint32_t>(i));
+    }
+  xBuilt_ = p_.x;
+  ++counters_.rebuilds;
+  counters_.ownedAtRebuilds += ownedCount_;
+  counters_.haloAtRebuilds += p_.size() - ownedCount_;
+  makeEvaluator();
+}
+
+template <int D>
+void DistributedSimulation<D>::assemble(const Received& owned, const Received& halo) {
+  const std::size_t stride = sizeof(std::uint64_t) + recordBytes(shape_, Fields::All);
+  struct Entry {
+    std::uint64_t gid;
+    int source;  // rank that owns it (-1: this rank)
+    const char* record;
+  };
+  std::vector<Entry> entries;
+  entries.reserve((owned.bytes.size() + halo.bytes.size()) / stride);
+  auto collect = [&](const Received& r, bool mine) {
+    for (int q = 0; q < ranks_; ++q)
+      for (std::size_t at = r.offset[q]; at < r.offset[q + 1]; at += stride) {
+        Entry e{0, mine ? -1 : q, r.bytes.data() + at + sizeof(std::uint64_t)};
+        std::memcpy(&e.gid, r.bytes.data() + at, sizeof e.gid);
+        entries.push_back(e);
+      }
+  };
+  collect(owned, true);
+  collect(halo, false);
+  std::sort(entries.begin(), entries.end(), [](const Entry& a, const Entry& b) { return a.gid < b.gid; });
+  const std::size_t n = entries.size();
+  resizeLike(p_, shape_, n);
+  gid_.resize(n);
+  owned_.assign(n, 0);
+  recvSlot_.assign(ranks_, {});
+  ownedCount_ = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (i > 0 && entries[i].gid == entries[i - 1].gid)
+      throw std::logic_error("distributed run: particle " + std::to_string(entries[i].gid) + " held twice");
+    readRecord(p_, i, Fields::All, entries[i].record);
+    gid_[i] = entries[i].gid;
+    if (entries[i].source < 0) owned_[i] = 1, ++ownedCount_;
+    else recvSlot_[entries[i].source].push_back(static_cast<std::uint32_t>(i));
+  }
+}
+
+template <int D>
+void DistributedSimulation<D>::refreshHalo(Fields which) {
+  if (ranks_ == 1) return;
+  std::vector<std::vector<char>> out(ranks_);
+  for (int q = 0; q < ranks_; ++q)
+    for (std::uint32_t i : sendIdx_[q]) appendRecord(p_, i, which, out[q]);
+  for (int q = 0; q < ranks_; ++q) counters_.bytesSent += out[q].size();
+  const Received in = allToAll(comm_, out);
+  const std::size_t stride = recordBytes(shape_, which);
+  for (int q = 0; q < ranks_; ++q) {
+    if (in.offset[q + 1] - in.offset[q] != stride * recvSlot_[q].size())
+      throw std::logic_error("distributed run: halo refresh from rank " + std::to_string(q) + " has the wrong size");
+    const char* at = in.bytes.data() + in.offset[q];
+    for (std::uint32_t i : recvSlot_[q]) at = readRecord(p_, i, which, at);
+  }
+  ++counters_.refreshes;
+}
+
+template <int D>
+bool DistributedSimulation<D>::needsRebuild() const {
+  const double limit = options_.rebuildDisplacement * cutoff_, limit2 = limit * limit;
+  bool moved = false;
+  for (std::size_t i = 0; !moved && i < p_.size(); ++i)
+    moved = owned_[i] && setup_.box.minimumImage(p_.x[i] - xBuilt_[i]).squaredNorm() > limit2;
+  return anyRank(comm_, moved);
+}
+
+template <int D>
+void DistributedSimulation<D>::rebuild() {
+  ParticleSet<D> held;
+  resizeLike(held, shape_, ownedCount_);
+  std::vector<std::uint64_t> heldGid;
+  heldGid.reserve(ownedCount_);
+  std::vector<char> rec;
+  for (std::size_t i = 0; i < p_.size(); ++i)
+    if (owned_[i]) {
+      rec.clear();
+      appendRecord(p_, i, Fields::All, rec);
+      readRecord(held, heldGid.size(), Fields::All, rec.data());
+      heldGid.push_back(gid_[i]);
+    }
+  distribute(held, heldGid);
+}
+
+// A fresh evaluator for the new local set (its neighbour lists and caches are per local index),
+// with the clamp ghosts whose ghost and anchor are both here, in their global order.
+template <int D>
+void DistributedSimulation<D>::makeEvaluator() {
+  const SimulationSetup<D>& s = setup_;
+  forces_ = std::make_unique<ForceEvaluator<D>>(s.box, s.kernel, s.eos, s.scheme,
+                                                s.material ? s.material->shearModulus() : 0.0,
+                                                s.velocityGradientCorrection);
+  forces_->setTimeStep(lastDt_);
+  auto local = [&](std::uint64_t g) -> std::int64_t {
+    const auto it = std::lower_bound(gid_.begin(), gid_.end(), g);
+    return it != gid_.end() && *it == g ? it - gid_.begin() : -1;
+  };
+  ClampGhosts<D> ghosts;
+  for (std::size_t q = 0; q < s.clampGhosts.ghost.size(); ++q) {
+    const std::int64_t g = local(s.clampGhosts.ghost[q]), a = local(s.clampGhosts.anchor[q]);
+    if (g < 0 || a < 0) continue;
+    ghosts.ghost.push_back(static_cast<std::uint32_t>(g));
+    ghosts.anchor.push_back(static_cast<std::uint32_t>(a));
+    ghosts.mirrorPoint.push_back(s.clampGhosts.mirrorPoint[q]);
+  }
+  if (!s.clampGhosts.empty()) forces_->setClampGhosts(std::move(ghosts));
+}
+
+template class DistributedSimulation<1>;
+template class DistributedSimulation<2>;
+template class DistributedSimulation<3>;
+
+}  // namespace gsph::mpi

@@ -1,0 +1,139 @@
+// The distributed time loop (see mpi/distributed_simulation.hpp): Simulation<D>::advance and
+// ::run with the halo exchanges between the steps' parts (docs/equations.md §8).
+#include "gsph/mpi/distributed_simulation.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace gsph::mpi {
+
+template <int D>
+double DistributedSimulation<D>::stableTimeStep() const {
+  const double h = setup_.kernel.h;
+  const double c = setup_.signalSpeed > 0 ? setup_.signalSpeed : setup_.eos.Cs;
+  return setup_.cfl * h / (c + h * maxDivV_);  // §8, with max|div v| over all ranks
+}
+
+template <int D>
+double DistributedSimulation<D>::ownedMaxDivV() const {
+  double m = 0.0;
+  for (std::size_t i = 0; i < p_.size(); ++i)
+    if (owned_[i]) m = std::max(m, std::abs(p_.divV[i]));
+  return m;
+}
+
+// The step of Simulation<D>::advance on the owned particles; the halo follows its owners.
+template <int D>
+double DistributedSimulation<D>::advance(double maxDt) {
+  const double dt = std::min(stableTimeStep(), maxDt);
+  lastDt_ = dt;
+  for (std::size_t i = 0; i < p_.size(); ++i) {
+    if (!owned_[i] || p_.isFixed(i)) continue;
+    p_.v[i] += (0.5 * dt) * p_.a[i];  // kick
+    p_.x[i] += dt * p_.v[i];          // drift
+    setup_.box.wrap(p_.x[i]);
+  }
+  if (needsRebuild()) rebuild();
+  else refreshHalo(Fields::Motion);
+  forces_->setTimeStep(dt);  // (4.10)
+  auto advanceRates = [&] {  // S and rhoEvolved as coordinates (Simulation<D>::advance)
+    for (std::size_t i = 0; i < p_.S.size(); ++i) p_.S[i] += dt * p_.dSdt[i];
+    for (std::size_t i = 0; i < p_.rhoEvolved.size(); ++i) p_.rhoEvolved[i] += dt * p_.drhodt[i];
+  };
+  if (p_.isSolid()) {
+    forces_->evaluateSolidRates(p_);
+    maxDivV_ = maxOverRanks(comm_, ownedMaxDivV());
+    advanceRates();
+    refreshHalo(Fields::Evolved);
+    forces_->evaluateSolidForces(p_);
+  } else {
+    if (p_.evolvesDensity()) {
+      forces_->evaluate(p_);
+      advanceRates();
+      refreshHalo(Fields::Evolved);
+    }
+    forces_->evaluate(p_);
+    maxDivV_ = maxOverRanks(comm_, ownedMaxDivV());
+  }
+  for (std::size_t i = 0; i < p_.size(); ++i)
+    if (owned_[i] && !p_.isFixed(i)) p_.v[i] += (0.5 * dt) * p_.a[i];  // kick
+  time_ += dt;
+  ++step_;
+  return dt;
+}
+
+template <int D>
+std::uint64_t DistributedSimulation<D>::firstNonFiniteGid() const {
+  std::uint64_t bad = std::numeric_limits<std::uint64_t>::max();
+  for (std::size_t i = 0; i < p_.size(); ++i)
+    if (owned_[i] && (!p_.x[i].allFinite() || !p_.v[i].allFinite() || !std::isfinite(p_.rho[i]) || !p_.a[i].allFinite()))
+      bad = std::min(bad, gid_[i]);
+  return minOverRanks(comm_, bad);
+}
+
+template <int D>
+RunOutcome DistributedSimulation<D>::run(double tEnd, double outputInterval,
+                                         const std::function<void(const DistributedSimulation&)>& onOutput) {
+  auto nextOutput = [&](double t) {  // as Simulation<D>::run
+    if (!(outputInterval > 0)) return tEnd;
+    const double k = std::floor(t / outputInterval * (1 + 1e-12)) + 1;
+    return std::min(tEnd, k * outputInterval);
+  };
+  const double eps = 1e-12 * std::max(1.0, tEnd);
+  double target = nextOutput(time_);
+  while (time_ < tEnd - eps) {
+    advance(target - time_);
+    if (target - time_ <= eps) time_ = target;
+    if (const std::uint64_t bad = firstNonFiniteGid(); bad != std::numeric_limits<std::uint64_t>::max()) {
+      const auto& ids = setup_.particles.id;
+      return {RunStatus::Failed, "non-finite particle state", step_, time_,
+              ids.empty() ? std::int64_t(bad) : ids[bad]};
+    }
+    if (time_ >= target - eps) {
+      if (onOutput) onOutput(*this);
+      target = nextOutput(time_);
+    }
+  }
+  return {RunStatus::Completed, "", step_, time_, -1};
+}
+
+template <int D>
+ParticleSet<D> DistributedSimulation<D>::gather() const {
+  std::vector<char> mine;
+  for (std::size_t i = 0; i < p_.size(); ++i)
+    if (owned_[i]) {
+      const char* g = reinterpret_cast<const char*>(&gid_[i]);
+      mine.insert(mine.end(), g, g + sizeof(std::uint64_t));
+      appendRecord(p_, i, Fields::All, mine);
+    }
+  const Received r = gatherToRoot(comm_, mine);
+  ParticleSet<D> all;
+  if (rank_ != 0) return all;
+  const std::size_t N = setup_.particles.size(), stride = sizeof(std::uint64_t) + recordBytes(shape_, Fields::All);
+  if (r.bytes.size() != N * stride)
+    throw std::logic_error("distributed run: the gather holds " + std::to_string(r.bytes.size() / stride) +
+                           " particles, not " + std::to_string(N));
+  resizeLike(all, shape_, N);
+  for (std::size_t at = 0; at < r.bytes.size(); at += stride) {
+    std::uint64_t g = 0;
+    std::memcpy(&g, r.bytes.data() + at, sizeof g);
+    readRecord(all, g, Fields::All, r.bytes.data() + at + sizeof g);
+  }
+  return all;
+}
+
+#define GSPH_INSTANTIATE(D)                                                                        \
+  template double DistributedSimulation<D>::stableTimeStep() const;                                \
+  template double DistributedSimulation<D>::ownedMaxDivV() const;                                  \
+  template std::uint64_t DistributedSimulation<D>::firstNonFiniteGid() const;                      \
+  template double DistributedSimulation<D>::advance(double);                                       \
+  template RunOutcome DistributedSimulation<D>::run(double, double,                                \
+                                                    const std::function<void(const DistributedSimulation<D>&)>&); \
+  template ParticleSet<D> DistributedSimulation<D>::gather() const;
+GSPH_INSTANTIATE(1)
+GSPH_INSTANTIATE(2)
+GSPH_INSTANTIATE(3)
+#undef GSPH_INSTANTIATE
+
+}  // namespace gsph::mpi

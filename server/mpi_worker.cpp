@@ -1,0 +1,155 @@
+// gsph-mpi-worker: one job spec run across the ranks of MPI_COMM_WORLD (core/mpi), the same
+// snapshots as `gsphd run SPEC -o DIR` (docs/hdf5_schema.md), gathered to and written by rank 0.
+//
+//   mpirun -n R gsph-mpi-worker SPEC.json OUTDIR [--threads T] [--rebuild-displacement F]
+//                               [--halo-depth K] [--checkpoint FILE] [--stats FILE]
+//
+// Open MPI refuses to start as root unless asked (--allow-run-as-root, or the environment
+// OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1); the tests' launcher sets them.
+#include <mpi.h>
+#include <omp.h>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+#include <string>
+
+#include "convert.hpp"
+#include "gsph/io/snapshot.hpp"
+#include "gsph/mpi/distributed_simulation.hpp"
+#include "gsph/setup/setup.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using namespace gsph;
+
+struct WorkerOptions {
+  std::string spec, out, checkpoint, stats;
+  int threads = 1;
+  double rebuildDisplacement = 0.1;
+  int haloDepth = 0;
+};
+
+std::string snapshotName(std::int64_t index) {  // as the job runner names them
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "snapshot_%06lld.h5", static_cast<long long>(index));
+  return buf;
+}
+
+WorkerOptions parse(int argc, char** argv) {
+  WorkerOptions o;
+  int positional = 0;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    auto value = [&]() -> std::string {
+      if (i + 1 >= argc) throw std::invalid_argument(a + " needs a value");
+      return argv[++i];
+    };
+    if (a == "--threads") o.threads = std::stoi(value());
+    else if (a == "--rebuild-displacement") o.rebuildDisplacement = std::stod(value());
+    else if (a == "--halo-depth") o.haloDepth = std::stoi(value());
+    else if (a == "--checkpoint") o.checkpoint = value();
+    else if (a == "--stats") o.stats = value();
+    else if (!a.empty() && a[0] == '-') throw std::invalid_argument("unknown option " + a);
+    else if (positional == 0) o.spec = a, ++positional;
+    else if (positional == 1) o.out = a, ++positional;
+    else throw std::invalid_argument("extra argument " + a);
+  }
+  if (positional != 2)
+    throw std::invalid_argument("usage: gsph-mpi-worker SPEC.json OUTDIR [--threads T] [--rebuild-displacement F] "
+                                "[--halo-depth K] [--checkpoint FILE] [--stats FILE]");
+  if (o.threads < 1 || o.threads > 1024) throw std::invalid_argument("--threads must be in [1, 1024]");
+  return o;
+}
+
+template <int D>
+int runOn(SimulationSetup<D> setup, const RunSpec& spec, const WorkerOptions& o, std::int64_t firstIndex) {
+  const auto start = std::chrono::steady_clock::now();
+  mpi::DistributedSimulation<D> sim(std::move(setup), MPI_COMM_WORLD, {o.rebuildDisplacement, o.haloDepth});
+  const fs::path dir = o.out;
+  std::int64_t index = firstIndex;
+  auto write = [&](const mpi::DistributedSimulation<D>& s) {
+    const ParticleSet<D> all = s.gather();
+    if (s.rank() == 0)
+      io::writeSnapshot(dir / snapshotName(index), io::SnapshotState<D>{all, s.setup(), s.time(), s.step(), s.maxDivV()},
+                        spec, io::SnapshotKind::Snapshot, index);
+    ++index;
+  };
+  if (firstIndex == 0) write(sim);
+  const std::int64_t step0 = sim.step();
+  const RunOutcome r = sim.run(spec.tEnd, spec.outputInterval, write);
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  // Exchange figures over all ranks (docs/scaling.md).
+  const auto& c = sim.counters();
+  const std::uint64_t owned = mpi::sumOverRanks(MPI_COMM_WORLD, c.ownedAtRebuilds);
+  const std::uint64_t halo = mpi::sumOverRanks(MPI_COMM_WORLD, c.haloAtRebuilds);
+  const std::uint64_t bytes = mpi::sumOverRanks(MPI_COMM_WORLD, c.bytesSent);
+  const std::uint64_t migrated = mpi::sumOverRanks(MPI_COMM_WORLD, c.migrated);
+  if (sim.rank() != 0) return r.status == RunStatus::Completed ? 0 : 4;
+  const std::int64_t steps = sim.step() - step0;
+  const double haloFraction = owned ? double(halo) / double(owned) : 0.0;
+  std::ostringstream js;
+  js << "{\"ranks\": " << sim.ranks() << ", \"particles\": " << sim.setup().particles.size() << ", \"steps\": " << steps
+     << ", \"wall_seconds\": " << wall << ", \"rebuilds\": " << c.rebuilds << ", \"migrated\": " << migrated
+     << ", \"halo_per_owned\": " << haloFraction << ", \"halo_depth_cutoffs\": " << sim.haloDepth()
+     << ", \"bytes_sent\": " << bytes << ", \"bytes_per_step\": " << (steps ? double(bytes) / double(steps) : 0.0)
+     << "}";
+  if (!o.stats.empty()) std::ofstream(o.stats) << js.str() << "\n";
+  if (r.status != RunStatus::Completed) {
+    std::cerr << "gsph-mpi-worker: failed: step " << r.step << ", t = " << r.time << ": " << r.message
+              << (r.particle >= 0 ? " (particle " + std::to_string(r.particle) + ")" : "") << "\n";
+    return 4;
+  }
+  std::cout << "completed " << steps << " steps to t = " << r.time << " on " << sim.ranks() << " ranks; results in "
+            << o.out << "\n" << js.str() << "\n";
+  return 0;
+}
+
+int work(const WorkerOptions& o, int rank) {
+  std::ifstream in(o.spec);
+  if (!in) {
+    if (rank == 0) std::cerr << "gsph-mpi-worker: cannot read " << o.spec << "\n";
+    return 2;
+  }
+  std::stringstream ss;
+  ss << in.rdbuf();
+  omp_set_num_threads(o.threads);
+  RunSpec spec;
+  AnySetup setup;
+  std::int64_t firstIndex = 0;
+  try {
+    spec = server::toRunSpec(server::specFromJson(ss.str()));
+    if (o.checkpoint.empty()) {
+      setup = buildSetup(spec);
+    } else {  // a checkpoint of any rank count (or of gsphd): the run continues from it
+      setup = io::loadCheckpoint(o.checkpoint, spec);
+      firstIndex = io::readHeader(o.checkpoint).snapshotIndex;
+    }
+  } catch (const std::exception& e) {
+    if (rank == 0) std::cerr << "gsph-mpi-worker: invalid spec: " << e.what() << "\n";
+    return 3;
+  }
+  if (rank == 0) fs::create_directories(o.out);
+  return std::visit([&](auto& s) { return runOn(std::move(s), spec, o, firstIndex); }, setup);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  MPI_Init(&argc, &argv);
+  int rank = 0;
+  MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+  int rc = 0;
+  try {
+    rc = work(parse(argc, argv), rank);
+  } catch (const std::exception& e) {
+    std::cerr << "gsph-mpi-worker (rank " << rank << "): " << e.what() << "\n";
+    MPI_Abort(MPI_COMM_WORLD, 1);  // the other ranks would wait for this one forever
+  }
+  MPI_Finalize();
+  return rc;
+}

@@ -1,0 +1,27 @@
+# The distributed run (label mpi): the decomposition's unit tests, and runs of gsph-mpi-worker on
+# 2 and 3 ranks compared bit for bit with `gsphd run` (bit_identity.sh, mpirun.sh).
+add_executable(gsph_mpi_tests decomposition_test.cpp)
+target_link_libraries(gsph_mpi_tests PRIVATE gsph_mpi GTest::gtest_main)
+add_test(NAME gsph_mpi_tests.unit COMMAND gsph_mpi_tests)
+set_tests_properties(gsph_mpi_tests.unit PROPERTIES LABELS "unit;mpi")
+
+if(GSPH_BUILD_SERVICE)
+  find_program(GSPH_SYSTEM_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+  set(bit ${CMAKE_CURRENT_SOURCE_DIR}/bit_identity.sh)
+  set(plate "{\"scene\":\"plate\",\"dimension\":2,\"sceneParameters\":{\"n_thickness\":6},\"scheme\":{\"method\":\"godunov\",\"interpolation\":\"auto\"},\"tEnd\":0.0013}")
+  set(strip "{\"scene\":\"plate\",\"dimension\":3,\"sceneParameters\":{\"n_thickness\":4},\"scheme\":{\"method\":\"godunov\",\"interpolation\":\"auto\"},\"tEnd\":0.0019}")
+  # Standard SPH under tension clumps (tensile instability): particles move several spacings and
+  # cross the cuts; kappa = 2 keeps the halo short of covering the other rank's particles.
+  set(lattice "{\"scene\":\"perturbed_lattice\",\"dimension\":3,\"sceneParameters\":{\"n\":24,\"displacement\":0.1},\"scheme\":{\"method\":\"standard\",\"kappa\":2,\"allowUnstable\":true},\"tEnd\":5}")
+  function(gsph_mpi_run name spec ranks)
+    add_test(NAME mpi.${name}.${ranks}ranks
+             COMMAND bash ${bit} ${CMAKE_BINARY_DIR} ${MPIEXEC_EXECUTABLE} ${name}_${ranks} ${spec} ${ranks} ${ARGN})
+    set_tests_properties(mpi.${name}.${ranks}ranks PROPERTIES LABELS mpi TIMEOUT 300 RUN_SERIAL TRUE)
+  endfunction()
+  gsph_mpi_run(plate2d_n6 "${plate}" 2 --max-halo 0.95)
+  gsph_mpi_run(plate2d_n6 "${plate}" 3)
+  gsph_mpi_run(strip3d_n4 "${strip}" 2 --max-halo 0.95)
+  gsph_mpi_run(lattice3d_crossing "${lattice}" 2 --min-migrated 1 --max-halo 0.95)
+  # A halo of one cut-off is too shallow for the solid's chained passes: the comparison must fail.
+  gsph_mpi_run(plate2d_n6_shallow_halo "${plate}" 2 --expect-difference -- --halo-depth 1)
+endif()

@@ -1,0 +1,46 @@
+#!/usr/bin/env bash
+# A spec run by `gsphd run` (one process, one thread) and by gsph-mpi-worker on R ranks: every
+# snapshot must be the same bit for bit (tests/golden/compare_h5.py, every dataset and attribute).
+#   tests/mpi/bit_identity.sh BUILD MPIEXEC NAME SPEC_JSON RANKS [--min-migrated N] [--max-halo F]
+#                             [--expect-difference] [-- WORKER_ARGS...]
+# --min-migrated N: the run must move at least N particles between ranks (particles cross the cuts);
+# --max-halo F: the halo must hold at most F particles per owned one (it does not cover everything);
+# --expect-difference: the files must differ (a halo too shallow on purpose: the comparison can fail).
+set -uo pipefail
+here="$(cd "$(dirname "$0")" && pwd)"
+build="$1" mpiexec="$2" name="$3" spec="$4" ranks="$5"; shift 5
+minMigrated=-1 maxHalo="" expectDiff=0 worker=()
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --min-migrated) minMigrated="$2"; shift 2 ;;
+    --max-halo) maxHalo="$2"; shift 2 ;;
+    --expect-difference) expectDiff=1; shift ;;
+    --) shift; worker=("$@"); break ;;
+    *) echo "unknown option $1" >&2; exit 2 ;;
+  esac
+done
+out="$build/tests/mpi/$name"
+rm -rf "$out"; mkdir -p "$out"
+printf '%s\n' "$spec" > "$out/spec.json"
+"$build/server/gsphd" run "$out/spec.json" -o "$out/single" --threads 1 > "$out/single.log" 2>&1 ||
+  { echo "gsphd run failed"; cat "$out/single.log"; exit 1; }
+bash "$here/mpirun.sh" "$mpiexec" "$ranks" "$build/server/gsph-mpi-worker" "$out/spec.json" "$out/ranks" \
+  --stats "$out/stats.json" "${worker[@]}" > "$out/ranks.log" 2>&1 || { echo "worker failed"; cat "$out/ranks.log"; exit 1; }
+cat "$out/stats.json"
+/usr/bin/python3 "$here/../golden/compare_h5.py" "$out/single" "$out/ranks" > "$out/compare.txt" 2>&1
+same=$?
+cat "$out/compare.txt"
+if [ "$expectDiff" = 1 ]; then
+  [ $same != 0 ] || { echo "FAIL: expected a difference with a shallow halo"; exit 1; }
+else
+  [ $same = 0 ] || { echo "FAIL: $ranks ranks differ from one process"; exit 1; }
+fi
+/usr/bin/python3 - "$out/stats.json" "$minMigrated" "$maxHalo" <<'PY' || exit 1
+import json, sys
+s = json.load(open(sys.argv[1]))
+if int(sys.argv[2]) >= 0 and s["migrated"] < int(sys.argv[2]):
+    sys.exit(f"FAIL: {s['migrated']} particles migrated, expected at least {sys.argv[2]}")
+if sys.argv[3] and s["halo_per_owned"] > float(sys.argv[3]):
+    sys.exit(f"FAIL: halo {s['halo_per_owned']} per owned particle, expected at most {sys.argv[3]}")
+PY
+echo "ok: $name on $ranks ranks"
