@@ -15,10 +15,11 @@ RUN apt-get update \
  && rm -rf /var/lib/apt/lists/*
 WORKDIR /src
 COPY . .
+# No MPI in the image: gsphd runs its jobs itself; gsph-mpi-worker is not shipped (docs/scaling.md).
 # Only what the image ships (gsphd, gsph) and the unit tests of the engine, server and client
 # (those of the three test binaries that the tree defines).
 ARG JOBS=2
-RUN cmake -S . -B /build -DCMAKE_BUILD_TYPE=Release -DGSPH_BUILD_BENCH=OFF \
+RUN cmake -S . -B /build -DCMAKE_BUILD_TYPE=Release -DGSPH_BUILD_BENCH=OFF -DGSPH_MPI=OFF \
  && tests=$(cmake --build /build --target help | sed -n 's/^\.\.\. \(gsph_\(core\|server\|client\)_tests\)$/\1/p') \
  && echo "unit test binaries: ${tests}" \
  && nice -n 10 cmake --build /build -j"${JOBS}" --target gsphd gsph ${tests} \

@@ -2,7 +2,10 @@
 // snapshots as `gsphd run SPEC -o DIR` (docs/hdf5_schema.md), gathered to and written by rank 0.
 //
 //   mpirun -n R gsph-mpi-worker SPEC.json OUTDIR [--threads T] [--rebuild-displacement F]
-//                               [--halo-depth K] [--checkpoint FILE] [--stats FILE]
+//                               [--halo-depth K] [--checkpoint FILE] [--stop-after-output K] [--stats FILE]
+//
+// --checkpoint FILE continues a run from a checkpoint of any rank count (or of gsphd);
+// --stop-after-output K writes OUTDIR/checkpoint.h5 after snapshot K and stops (exit 5).
 //
 // Open MPI refuses to start as root unless asked (--allow-run-as-root, or the environment
 // OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1); the tests' launcher sets them.
@@ -32,6 +35,7 @@ struct WorkerOptions {
   int threads = 1;
   double rebuildDisplacement = 0.1;
   int haloDepth = 0;
+  std::int64_t stopAfterOutput = -1;
 };
 
 std::string snapshotName(std::int64_t index) {  // as the job runner names them
@@ -52,6 +56,7 @@ WorkerOptions parse(int argc, char** argv) {
     if (a == "--threads") o.threads = std::stoi(value());
     else if (a == "--rebuild-displacement") o.rebuildDisplacement = std::stod(value());
     else if (a == "--halo-depth") o.haloDepth = std::stoi(value());
+    else if (a == "--stop-after-output") o.stopAfterOutput = std::stoll(value());
     else if (a == "--checkpoint") o.checkpoint = value();
     else if (a == "--stats") o.stats = value();
     else if (!a.empty() && a[0] == '-') throw std::invalid_argument("unknown option " + a);
@@ -61,7 +66,7 @@ WorkerOptions parse(int argc, char** argv) {
   }
   if (positional != 2)
     throw std::invalid_argument("usage: gsph-mpi-worker SPEC.json OUTDIR [--threads T] [--rebuild-displacement F] "
-                                "[--halo-depth K] [--checkpoint FILE] [--stats FILE]");
+                                "[--halo-depth K] [--checkpoint FILE] [--stop-after-output K] [--stats FILE]");
   if (o.threads < 1 || o.threads > 1024) throw std::invalid_argument("--threads must be in [1, 1024]");
   return o;
 }
@@ -72,16 +77,20 @@ int runOn(SimulationSetup<D> setup, const RunSpec& spec, const WorkerOptions& o,
   mpi::DistributedSimulation<D> sim(std::move(setup), MPI_COMM_WORLD, {o.rebuildDisplacement, o.haloDepth});
   const fs::path dir = o.out;
   std::int64_t index = firstIndex;
+  const fs::path checkpoint = dir / "checkpoint.h5";  // the job runner's name (docs/hdf5_schema.md)
   auto write = [&](const mpi::DistributedSimulation<D>& s) {
     const ParticleSet<D> all = s.gather();
-    if (s.rank() == 0)
-      io::writeSnapshot(dir / snapshotName(index), io::SnapshotState<D>{all, s.setup(), s.time(), s.step(), s.maxDivV()},
-                        spec, io::SnapshotKind::Snapshot, index);
+    const io::SnapshotState<D> state{all, s.setup(), s.time(), s.step(), s.maxDivV()};
+    if (s.rank() == 0) io::writeSnapshot(dir / snapshotName(index), state, spec, io::SnapshotKind::Snapshot, index);
     ++index;
+    if (index - 1 != o.stopAfterOutput) return true;
+    if (s.rank() == 0) io::writeSnapshot(checkpoint, state, spec, io::SnapshotKind::Checkpoint, index);
+    return false;
   };
   if (firstIndex == 0) write(sim);
   const std::int64_t step0 = sim.step();
   const RunOutcome r = sim.run(spec.tEnd, spec.outputInterval, write);
+  if (sim.rank() == 0 && r.status == RunStatus::Completed) fs::remove(checkpoint);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   // Exchange figures over all ranks (docs/scaling.md).
   const auto& c = sim.counters();
@@ -89,7 +98,8 @@ int runOn(SimulationSetup<D> setup, const RunSpec& spec, const WorkerOptions& o,
   const std::uint64_t halo = mpi::sumOverRanks(MPI_COMM_WORLD, c.haloAtRebuilds);
   const std::uint64_t bytes = mpi::sumOverRanks(MPI_COMM_WORLD, c.bytesSent);
   const std::uint64_t migrated = mpi::sumOverRanks(MPI_COMM_WORLD, c.migrated);
-  if (sim.rank() != 0) return r.status == RunStatus::Completed ? 0 : 4;
+  const int rc = r.status == RunStatus::Completed ? 0 : (r.status == RunStatus::Stopped ? 5 : 4);
+  if (sim.rank() != 0) return rc;
   const std::int64_t steps = sim.step() - step0;
   const double haloFraction = owned ? double(halo) / double(owned) : 0.0;
   std::ostringstream js;
@@ -99,6 +109,10 @@ int runOn(SimulationSetup<D> setup, const RunSpec& spec, const WorkerOptions& o,
      << ", \"bytes_sent\": " << bytes << ", \"bytes_per_step\": " << (steps ? double(bytes) / double(steps) : 0.0)
      << "}";
   if (!o.stats.empty()) std::ofstream(o.stats) << js.str() << "\n";
+  if (r.status == RunStatus::Stopped) {
+    std::cout << "stopped at step " << r.step << ", t = " << r.time << "; checkpoint " << checkpoint.string() << "\n";
+    return rc;
+  }
   if (r.status != RunStatus::Completed) {
     std::cerr << "gsph-mpi-worker: failed: step " << r.step << ", t = " << r.time << ": " << r.message
               << (r.particle >= 0 ? " (particle " + std::to_string(r.particle) + ")" : "") << "\n";

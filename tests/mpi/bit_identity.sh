@@ -2,19 +2,21 @@
 # A spec run by `gsphd run` (one process, one thread) and by gsph-mpi-worker on R ranks: every
 # snapshot must be the same bit for bit (tests/golden/compare_h5.py, every dataset and attribute).
 #   tests/mpi/bit_identity.sh BUILD MPIEXEC NAME SPEC_JSON RANKS [--min-migrated N] [--max-halo F]
-#                             [--expect-difference] [-- WORKER_ARGS...]
+#                             [--expect-difference] [--resume-on R2 K] [-- WORKER_ARGS...]
 # --min-migrated N: the run must move at least N particles between ranks (particles cross the cuts);
 # --max-halo F: the halo must hold at most F particles per owned one (it does not cover everything);
 # --expect-difference: the files must differ (a halo too shallow on purpose: the comparison can fail).
+# --resume-on R2 K: the R-rank run stops with a checkpoint after snapshot K and R2 ranks finish it.
 set -uo pipefail
 here="$(cd "$(dirname "$0")" && pwd)"
 build="$1" mpiexec="$2" name="$3" spec="$4" ranks="$5"; shift 5
-minMigrated=-1 maxHalo="" expectDiff=0 worker=()
+minMigrated=-1 maxHalo="" expectDiff=0 resumeRanks="" stopAfter="" worker=()
 while [ $# -gt 0 ]; do
   case "$1" in
     --min-migrated) minMigrated="$2"; shift 2 ;;
     --max-halo) maxHalo="$2"; shift 2 ;;
     --expect-difference) expectDiff=1; shift ;;
+    --resume-on) resumeRanks="$2"; stopAfter="$3"; shift 3 ;;
     --) shift; worker=("$@"); break ;;
     *) echo "unknown option $1" >&2; exit 2 ;;
   esac
@@ -24,8 +26,21 @@ rm -rf "$out"; mkdir -p "$out"
 printf '%s\n' "$spec" > "$out/spec.json"
 "$build/server/gsphd" run "$out/spec.json" -o "$out/single" --threads 1 > "$out/single.log" 2>&1 ||
   { echo "gsphd run failed"; cat "$out/single.log"; exit 1; }
-bash "$here/mpirun.sh" "$mpiexec" "$ranks" "$build/server/gsph-mpi-worker" "$out/spec.json" "$out/ranks" \
-  --stats "$out/stats.json" "${worker[@]}" > "$out/ranks.log" 2>&1 || { echo "worker failed"; cat "$out/ranks.log"; exit 1; }
+worker() {  # ranks, log, arguments...
+  local r="$1" log="$2"; shift 2
+  bash "$here/mpirun.sh" "$mpiexec" "$r" "$build/server/gsph-mpi-worker" "$out/spec.json" "$out/ranks" \
+    --stats "$out/stats.json" "$@" "${worker[@]}" > "$log" 2>&1
+}
+if [ -n "$resumeRanks" ]; then
+  worker "$ranks" "$out/first.log" --stop-after-output "$stopAfter"
+  [ $? = 5 ] && [ -f "$out/ranks/checkpoint.h5" ] || { echo "no stop with a checkpoint"; cat "$out/first.log"; exit 1; }
+  cp "$out/ranks/checkpoint.h5" "$out/checkpoint.h5"
+  worker "$resumeRanks" "$out/ranks.log" --checkpoint "$out/checkpoint.h5" ||
+    { echo "resumed worker failed"; cat "$out/ranks.log"; exit 1; }
+  [ ! -e "$out/ranks/checkpoint.h5" ] || { echo "checkpoint left after completion"; exit 1; }
+else
+  worker "$ranks" "$out/ranks.log" || { echo "worker failed"; cat "$out/ranks.log"; exit 1; }
+fi
 cat "$out/stats.json"
 /usr/bin/python3 "$here/../golden/compare_h5.py" "$out/single" "$out/ranks" > "$out/compare.txt" 2>&1
 same=$?

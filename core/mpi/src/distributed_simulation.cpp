@@ -74,7 +74,7 @@ std::uint64_t DistributedSimulation<D>::firstNonFiniteGid() const {
 
 template <int D>
 RunOutcome DistributedSimulation<D>::run(double tEnd, double outputInterval,
-                                         const std::function<void(const DistributedSimulation&)>& onOutput) {
+                                         const std::function<bool(const DistributedSimulation&)>& onOutput) {
   auto nextOutput = [&](double t) {  // as Simulation<D>::run
     if (!(outputInterval > 0)) return tEnd;
     const double k = std::floor(t / outputInterval * (1 + 1e-12)) + 1;
@@ -91,7 +91,7 @@ RunOutcome DistributedSimulation<D>::run(double tEnd, double outputInterval,
               ids.empty() ? std::int64_t(bad) : ids[bad]};
     }
     if (time_ >= target - eps) {
-      if (onOutput) onOutput(*this);
+      if (onOutput && !onOutput(*this)) return {RunStatus::Stopped, "stopped after an output", step_, time_, -1};
       target = nextOutput(time_);
     }
   }
@@ -129,7 +129,7 @@ ParticleSet<D> DistributedSimulation<D>::gather() const {
   template std::uint64_t DistributedSimulation<D>::firstNonFiniteGid() const;                      \
   template double DistributedSimulation<D>::advance(double);                                       \
   template RunOutcome DistributedSimulation<D>::run(double, double,                                \
-                                                    const std::function<void(const DistributedSimulation<D>&)>&); \
+                                                    const std::function<bool(const DistributedSimulation<D>&)>&); \
   template ParticleSet<D> DistributedSimulation<D>::gather() const;
 GSPH_INSTANTIATE(1)
 GSPH_INSTANTIATE(2)

@@ -52,8 +52,9 @@ class DistributedSimulation {
 
   // One KDK step (collective), as Simulation<D>::advance; returns dt.
   double advance(double maxDt);
-  // Run to tEnd landing on the output times, as Simulation<D>::run; onOutput is called on every rank.
-  RunOutcome run(double tEnd, double outputInterval, const std::function<void(const DistributedSimulation&)>& onOutput);
+  // Run to tEnd landing on the output times, as Simulation<D>::run; onOutput is called on every
+  // rank at each output time and may stop the run (returns false: RunStatus::Stopped).
+  RunOutcome run(double tEnd, double outputInterval, const std::function<bool(const DistributedSimulation&)>& onOutput);
 
   // Collective: the particles of all ranks by global index at rank 0 (an empty set elsewhere).
   ParticleSet<D> gather() const;
