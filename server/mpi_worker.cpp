@@ -98,6 +98,9 @@ int runOn(SimulationSetup<D> setup, const RunSpec& spec, const WorkerOptions& o,
   const std::uint64_t halo = mpi::sumOverRanks(MPI_COMM_WORLD, c.haloAtRebuilds);
   const std::uint64_t bytes = mpi::sumOverRanks(MPI_COMM_WORLD, c.bytesSent);
   const std::uint64_t migrated = mpi::sumOverRanks(MPI_COMM_WORLD, c.migrated);
+  const double evalMax = mpi::maxOverRanks(MPI_COMM_WORLD, c.evaluationCpuSeconds);
+  double evalSum = 0;
+  MPI_Allreduce(&c.evaluationCpuSeconds, &evalSum, 1, MPI_DOUBLE, MPI_SUM, MPI_COMM_WORLD);
   const int rc = r.status == RunStatus::Completed ? 0 : (r.status == RunStatus::Stopped ? 5 : 4);
   if (sim.rank() != 0) return rc;
   const std::int64_t steps = sim.step() - step0;
@@ -106,6 +109,7 @@ int runOn(SimulationSetup<D> setup, const RunSpec& spec, const WorkerOptions& o,
   js << "{\"ranks\": " << sim.ranks() << ", \"particles\": " << sim.setup().particles.size() << ", \"steps\": " << steps
      << ", \"wall_seconds\": " << wall << ", \"rebuilds\": " << c.rebuilds << ", \"migrated\": " << migrated
      << ", \"halo_per_owned\": " << haloFraction << ", \"halo_depth_cutoffs\": " << sim.haloDepth()
+     << ", \"step_cpu_seconds_max_rank\": " << evalMax << ", \"step_cpu_seconds_all_ranks\": " << evalSum
      << ", \"bytes_sent\": " << bytes << ", \"bytes_per_step\": " << (steps ? double(bytes) / double(steps) : 0.0)
      << "}";
   if (!o.stats.empty()) std::ofstream(o.stats) << js.str() << "\n";

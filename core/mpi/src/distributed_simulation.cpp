@@ -4,9 +4,18 @@
 
 #include <algorithm>
 #include <cmath>
+#include <ctime>
 #include <limits>
 
 namespace gsph::mpi {
+
+namespace {
+double processCpuSeconds() {
+  timespec t{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return double(t.tv_sec) + 1e-9 * double(t.tv_nsec);
+}
+}  // namespace
 
 template <int D>
 double DistributedSimulation<D>::stableTimeStep() const {
@@ -37,23 +46,28 @@ double DistributedSimulation<D>::advance(double maxDt) {
   if (needsRebuild()) rebuild();
   else refreshHalo(Fields::Motion);
   forces_->setTimeStep(dt);  // (4.10)
+  auto timed = [&](auto&& evaluation) {  // CPU time of the passes alone, no waiting in MPI
+    const double cpu0 = processCpuSeconds();
+    evaluation();
+    counters_.evaluationCpuSeconds += processCpuSeconds() - cpu0;
+  };
   auto advanceRates = [&] {  // S and rhoEvolved as coordinates (Simulation<D>::advance)
     for (std::size_t i = 0; i < p_.S.size(); ++i) p_.S[i] += dt * p_.dSdt[i];
     for (std::size_t i = 0; i < p_.rhoEvolved.size(); ++i) p_.rhoEvolved[i] += dt * p_.drhodt[i];
   };
   if (p_.isSolid()) {
-    forces_->evaluateSolidRates(p_);
+    timed([&] { forces_->evaluateSolidRates(p_); });
     maxDivV_ = maxOverRanks(comm_, ownedMaxDivV());
     advanceRates();
     refreshHalo(Fields::Evolved);
-    forces_->evaluateSolidForces(p_);
+    timed([&] { forces_->evaluateSolidForces(p_); });
   } else {
     if (p_.evolvesDensity()) {
-      forces_->evaluate(p_);
+      timed([&] { forces_->evaluate(p_); });
       advanceRates();
       refreshHalo(Fields::Evolved);
     }
-    forces_->evaluate(p_);
+    timed([&] { forces_->evaluate(p_); });
     maxDivV_ = maxOverRanks(comm_, ownedMaxDivV());
   }
   for (std::size_t i = 0; i < p_.size(); ++i)

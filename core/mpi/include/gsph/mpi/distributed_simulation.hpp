@@ -41,6 +41,7 @@ struct ExchangeCounters {
   std::uint64_t haloAtRebuilds = 0;   // halo particles, summed over rebuilds
   std::uint64_t refreshes = 0;        // halo refreshes
   std::uint64_t bytesSent = 0;        // to other ranks, all exchanges but the output gather
+  double evaluationCpuSeconds = 0;    // CPU time of this process in the force evaluations
 };
 
 template <int D>
