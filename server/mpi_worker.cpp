@@ -12,6 +12,7 @@
 #include <mpi.h>
 #include <omp.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -53,10 +54,22 @@ WorkerOptions parse(int argc, char** argv) {
       if (i + 1 >= argc) throw std::invalid_argument(a + " needs a value");
       return argv[++i];
     };
-    if (a == "--threads") o.threads = std::stoi(value());
-    else if (a == "--rebuild-displacement") o.rebuildDisplacement = std::stod(value());
-    else if (a == "--halo-depth") o.haloDepth = std::stoi(value());
-    else if (a == "--stop-after-output") o.stopAfterOutput = std::stoll(value());
+    auto number = [&](auto parse) {
+      const std::string v = value();
+      std::size_t used = 0;
+      try {
+        const auto x = parse(v, &used);
+        if (used == v.size()) return x;
+      } catch (const std::exception&) {
+      }
+      throw std::invalid_argument(a + ": not a number: '" + v + "'");
+    };
+    auto integer = [](const std::string& v, std::size_t* used) { return std::stoll(v, used); };
+    auto real = [](const std::string& v, std::size_t* used) { return std::stod(v, used); };
+    if (a == "--threads") o.threads = static_cast<int>(std::clamp<long long>(number(integer), -1, 1 << 20));
+    else if (a == "--rebuild-displacement") o.rebuildDisplacement = number(real);
+    else if (a == "--halo-depth") o.haloDepth = static_cast<int>(std::clamp<long long>(number(integer), -1, 1 << 20));
+    else if (a == "--stop-after-output") o.stopAfterOutput = number(integer);
     else if (a == "--checkpoint") o.checkpoint = value();
     else if (a == "--stats") o.stats = value();
     else if (!a.empty() && a[0] == '-') throw std::invalid_argument("unknown option " + a);
@@ -68,6 +81,11 @@ WorkerOptions parse(int argc, char** argv) {
     throw std::invalid_argument("usage: gsph-mpi-worker SPEC.json OUTDIR [--threads T] [--rebuild-displacement F] "
                                 "[--halo-depth K] [--checkpoint FILE] [--stop-after-output K] [--stats FILE]");
   if (o.threads < 1 || o.threads > 1024) throw std::invalid_argument("--threads must be in [1, 1024]");
+  if (!(o.rebuildDisplacement > 0 && o.rebuildDisplacement <= 1))
+    throw std::invalid_argument("--rebuild-displacement must be in (0, 1] cut-offs");
+  if (o.haloDepth < 0 || o.haloDepth > 16) throw std::invalid_argument("--halo-depth must be in [0, 16] cut-offs");
+  if (o.stopAfterOutput == 0 || o.stopAfterOutput < -1)
+    throw std::invalid_argument("--stop-after-output must be a snapshot index >= 1");
   return o;
 }
 
@@ -165,7 +183,7 @@ int main(int argc, char** argv) {
   try {
     rc = work(parse(argc, argv), rank);
   } catch (const std::exception& e) {
-    std::cerr << "gsph-mpi-worker (rank " << rank << "): " << e.what() << "\n";
+    std::cerr << ("gsph-mpi-worker (rank " + std::to_string(rank) + "): " + e.what() + "\n") << std::flush;
     MPI_Abort(MPI_COMM_WORLD, 1);  // the other ranks would wait for this one forever
   }
   MPI_Finalize();
