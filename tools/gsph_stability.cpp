@@ -121,6 +121,9 @@ int main(int argc, char** argv) {
   om->add_option("--interpolation", interp, "linear, cubic, quintic or auto")->capture_default_str();
   om->add_option("--rule", ruleName, "sign rule of auto: table or paper")->capture_default_str();
   om->add_option("--pstar", pstar, "interface pressure: mean or riemann")->capture_default_str();
+  std::string recon = "first";
+  om->add_option("--reconstruction", recon, "Riemann P* states: first, second or second_centred (docs/equations.md (4.10))")
+      ->capture_default_str();
   om->add_option("--p0", ds.p0, "P0 in rho_bar Cs^2 (sets rho0_eos)")->capture_default_str();
   om->add_option("--rho0-eos", rho0eos, "rho0_eos in m/dx^d instead of --p0");
   om->add_option("--eta", ds.eta, "h / dx")->capture_default_str();
@@ -309,6 +312,7 @@ int main(int argc, char** argv) {
       ds.method = parseMethod(method, "method");
       ds.interpolation = lookup<InterpolationChoice>(interpolationTable(), interp, "interpolation");
       ds.interfacePressure = lookup<InterfacePressure>(interfacePressureTable(), pstar, "pstar");
+      ds.reconstruction = parseReconstruction(recon, "reconstruction");
       if (ruleName == "paper") ds.autoRule = paperSignRule(ds.dimension);
       else if (ruleName == "table") {
         if (ds.interpolation == InterpolationChoice::Auto) ds.autoRule = stableSignRule(ds.dimension, ds.eta, ds.kappa).rule;
@@ -323,7 +327,7 @@ int main(int argc, char** argv) {
       if (ks.empty()) ks = kGrid(b, nk);
       std::ostringstream o;
       o << "{\"dimension\": " << ds.dimension << ", \"method\": \"" << method << "\", \"interpolation\": \"" << interp
-        << "\", \"pstar\": \"" << pstar << "\", \"eta\": " << num(ds.eta) << ", \"kappa\": " << num(ds.kappa)
+        << "\", \"pstar\": \"" << pstar << "\", \"reconstruction\": \"" << recon << "\", \"eta\": " << num(ds.eta) << ", \"kappa\": " << num(ds.kappa)
         << ", \"p0\": " << num(ds.p0) << ", \"rho_bar\": " << num(rel.rhoBar()) << ", \"rho0_eos\": " << num(rel.rho0Eos())
         << ", \"branch\": \"" << b.name << "\", \"zone_boundary\": " << num(zoneBoundary(b)) << ",\n \"k\": [";
       for (std::size_t j = 0; j < ks.size(); ++j) o << (j ? ", " : "") << num(ks[j]);

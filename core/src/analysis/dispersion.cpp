@@ -263,6 +263,7 @@ SchemeOptions dispersionScheme(const DispersionSpec& s) {
   o.artificialViscosity = false;  // velocity terms do not enter omega^2 of a static displacement
   o.artificialStressEpsilon = s.artificialStressEpsilon;
   o.initialSpacing = 1.0;
+  o.reconstruction = s.reconstruction;
   return o;
 }
 

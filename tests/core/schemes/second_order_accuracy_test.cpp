@@ -11,6 +11,8 @@
 #include <vector>
 
 #include "engine_test_support.hpp"
+#include "gsph/analysis/dispersion.hpp"
+#include "gsph/analysis/stability_table.hpp"
 #include "gsph/diagnostics/scene_diagnostics.hpp"
 #include "gsph/scenes/scenes.hpp"
 
@@ -87,6 +89,43 @@ TEST(SecondOrderAccuracyIntegration, WavePhaseSpeedWithinAPermilleOfCs) {
               w.speed - 1, kAliasFreeEta, d.speed - 1);
   EXPECT_LE(std::abs(w.speed - 1), 1e-3);
   EXPECT_GE(w.amplitude, 0.99);
+}
+
+// c/Cs - 1 of the default wave's scheme (auto, Riemann P*, second-order states, kappa 5, P0 = -0.5)
+// from the linearised forces of the stability analyser (docs/equations.md §6), at k dx = 2 pi / n.
+double linearisedSpeedError(int n, double eta) {
+  DispersionSpec s;
+  s.dimension = 1;
+  s.method = Method::GodunovSPH;
+  s.interpolation = InterpolationChoice::Auto;
+  s.interfacePressure = InterfacePressure::Riemann;
+  s.reconstruction = Reconstruction::Second;
+  s.eta = eta;
+  s.kappa = 5.0;
+  s.p0 = -0.5;
+  s.autoRule = stableSignRule(1, eta, s.kappa).rule;
+  const DispersionRelation rel(s);
+  const double k = 2.0 * M_PI / n;
+  return std::sqrt(rel.omega2(dispersionBranches(1, false).front(), k)) / k - 1.0;
+}
+
+// Where the default wave's +1.35e-3 comes from, by a second route: the analyser linearises the same
+// forces on a static lattice (no time stepping, no phase fit). At h = dx its c/Cs - 1 does not
+// depend on k (N = 100 and 800 alike; the O(k^2 h^2) dispersion of first-order states, 3/8 k^2 h^2
+// = 1.5e-3 at N = 100, would fall 64x): it is the lattice term of the kernel sums, which decay as
+// exp(-(pi h/dx)^2) and are gone at h = 1.3 dx (6e-8 per mode). The run agrees with the analyser to
+// within 2.5e-4, the part the static linearisation leaves out (the velocity terms of P*, the time
+// step), which is what the run at h = 1.3 dx shows against an analyser value of ~0.
+TEST(SecondOrderAccuracyIntegration, WavePhaseSpeedOffsetIsTheLatticeTermOfTheScheme) {
+  const double at100 = linearisedSpeedError(100, 1.0), at800 = linearisedSpeedError(800, 1.0);
+  const double alias13 = linearisedSpeedError(100, kAliasFreeEta);
+  const WaveRun d = runWave({{"n", 100}}, Reconstruction::Second);
+  std::printf("linearised c/Cs - 1: %.4g (N 100), %.4g (N 800) at eta 1; %.3g at eta %.1f; run at eta 1: %.4g\n", at100,
+              at800, alias13, kAliasFreeEta, d.speed - 1);
+  EXPECT_GT(at100, 1e-3);  // beyond the 0.1 % target: the lattice, not the states
+  EXPECT_LT(std::abs(at100 - at800), 1e-5);
+  EXPECT_LT(std::abs(alias13), 2e-5);
+  EXPECT_LT(std::abs((d.speed - 1) - at100), 2.5e-4);
 }
 
 TEST(SecondOrderAccuracyIntegration, WaveErrorConvergesAtSecondOrder) {

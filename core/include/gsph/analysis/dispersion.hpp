@@ -24,6 +24,8 @@ struct DispersionSpec {
   double amplitude = 1e-3; // displacement amplitude epsilon / Delta x of the central difference
   bool richardson = true;  // extrapolate the central difference from epsilon and 2 epsilon (error O(eps^4))
   double artificialStressEpsilon = 0.2;  // standard_as (§7)
+  // Riemann P* states (4.10); the static displacement has v = 0, so only the y = ln rho slopes act.
+  Reconstruction reconstruction = Reconstruction::First;
 };
 
 // Allowed ranges (InvalidArgument names the field otherwise).
