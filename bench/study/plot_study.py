@@ -31,7 +31,7 @@ ACCURACY = {"wave": ("l2_error", "L2 error of rho at t = 1 / amplitude"),
             "plate3d": ("period_error", "|T / T_thin - 1|"),
             "tube": ("l1_rho", "L1 error of rho at t = 0.1"),
             "collision": ("l1_rho", "L1 error of rho at t = 0.1"),
-            "pullapart": ("noise_growth", "largest grid-scale irregularity of the spacing / its initial level")}
+            "pullapart": ("noise_growth", "largest spacing noise of the middle state / initial")}
 TITLES = {"wave": "1-D sound wave, P0 = -0.5 rho Cs^2",
           "plate2d": "plate, 2-D plane strain",
           "plate3d": "plate, 3-D periodic strip",

@@ -78,7 +78,8 @@ Preset makePreset(const std::string& name) {
     const std::vector<std::string> methods = {"standard", "godunov_auto_riemann", "godunov_auto_riemann_second"};
     p.blocks.push_back({SceneKind::Tube, methods, {100, 200, 400, 800}, {5.0}, 0, 0, 120});
     p.blocks.push_back({SceneKind::Collision, methods, {100, 200, 400, 800}, {5.0}, 0, 0, 120});
-    p.blocks.push_back({SceneKind::PullApart, methods, {400}, {5.0}, 0, 0, 120});
+    // n = 500: 100 dx/Cs = 0.2 within the clean time of the pull-apart (0.22, docs/riemann_study.md).
+    p.blocks.push_back({SceneKind::PullApart, methods, {500}, {5.0}, 0, 0, 120});
     return p;
   }
   if (name == "riemann") {
@@ -91,7 +92,7 @@ Preset makePreset(const std::string& name) {
     // unstable at P > 0 (quintic with the mean P* on the tube) shrink their step without bound.
     p.blocks.push_back({SceneKind::Tube, methods, {100, 200, 400, 800, 1600, 3200}, {5.0}, 0, 0, 60});
     p.blocks.push_back({SceneKind::Collision, methods, {100, 200, 400, 800, 1600, 3200}, {5.0}, 0, 0, 60});
-    p.blocks.push_back({SceneKind::PullApart, methods, {400, 800}, {5.0}, 0, 0, 60});
+    p.blocks.push_back({SceneKind::PullApart, methods, {500, 1000}, {5.0}, 0, 0, 60});
     return p;
   }
   if (name == "quick") {

@@ -21,11 +21,13 @@ double cpuSeconds() {
   return double(ts.tv_sec) + 1e-9 * double(ts.tv_nsec);
 }
 
-// Particles initially within 0.02 ... 0.1 of the centre x = 1/2 on either side: away from the
-// initial jump (whose first particles separate at once), reached by the fans of the pull-apart
-// (tails at x = 1/2 -+ Cs t, u* = 0) and, for t <= 100 Delta x / Cs at n >= 400 (t <= 0.25), not
-// yet by the shocks of the ends' collision (entering at about 0.78 Cs).
-constexpr double kInnerHalfWidth = 0.02, kOuterHalfWidth = 0.1;
+// The pull-apart's noise (riemannPlateauNoise): the spacing irregularity of the particles in the
+// uniform middle state at least 3 h from the fans' tails, counted from the time that plateau holds
+// kPlateauMinimum particles, over its initial level on the whole lattice. 3 h: the kernel's
+// smoothing of the tails' kinks reaches about 2-3 h; the fans themselves (smooth profiles, whose
+// early few-h width dominated an earlier measure over fixed particles) stay outside.
+constexpr double kTailMarginInH = 3.0;
+constexpr std::size_t kPlateauMinimum = 16;
 
 }  // namespace
 
@@ -48,23 +50,19 @@ void runRiemann(RunResult& out, const RunSpec& spec, SimulationSetup<1> setup, c
   const ParameterValues params =
       resolveParameters(findScene("riemann_problem").info.parameters, spec.sceneParameters, "scene_parameters");
   const double cpu0 = cpuSeconds();
-  std::vector<std::size_t> left, right;
-  for (std::size_t i = 0; i < setup.particles.size(); ++i) {
-    const double d = setup.particles.x[i][0] - 0.5;
-    if (std::abs(d) > kInnerHalfWidth && std::abs(d) < kOuterHalfWidth) (d < 0 ? left : right).push_back(i);
-  }
+  std::vector<std::size_t> all(setup.particles.size());
+  for (std::size_t i = 0; i < all.size(); ++i) all[i] = i;
+  const double noise0 = spacingNoise(setup.particles, all), margin = kTailMarginInH * setup.kernel.h;
   Simulation<1> sim(std::move(setup));
-  auto noise = [&] { return 0.5 * (spacingNoise(sim.particles(), left) + spacingNoise(sim.particles(), right)); };
   double diagCpu = 0;
-  const double noise0 = noise();
-  double noiseMax = noise0;
+  double noiseMax = 0;
   Observer<1> obs;
   obs.onStep = [&](const StepReport& rep) {
     out.pairEvaluations += rep.diagnostics.pairEvaluations;
     if (r.scene == SceneKind::PullApart) {
       const double c0 = cpuSeconds();
-      const double v = noise();
-      if (!(v <= noiseMax)) noiseMax = v;  // NaN counts as growth
+      const PlateauNoise v = riemannPlateauNoise(sim.particles(), params, sim.time(), margin);
+      if (v.count >= kPlateauMinimum && !(v.noise <= noiseMax)) noiseMax = v.noise;  // NaN counts as growth
       diagCpu += cpuSeconds() - c0;
     }
   };

@@ -83,8 +83,8 @@ struct RunResult {
   double period = -1, periodAnalytic = -1, periodError = -1, bondStretch = -1, tipAmplitude = -1;
   // Riemann problems at tReached: L1 errors of rho and u against the exact solution (cleanUntil:
   // the time up to which it holds), the largest excursion of rho above the exact maximum and below
-  // the exact minimum as fractions of the exact range (the jump); pull-apart: the largest grid-scale
-  // irregularity of the central particles' spacing (spacingNoise) over its value at t = 0.
+  // the exact minimum as fractions of the exact range (the jump); pull-apart: the largest noise of
+  // the middle state (riemannPlateauNoise, 3 h inside the fans' tails) over that of the initial lattice.
   double l1Rho = -1, l1U = -1, cleanUntil = -1, overshoot = -1, undershoot = -1, noiseGrowth = -1;
   std::vector<double> tipTime, tipDisplacement;  // plate only, when requested
 };

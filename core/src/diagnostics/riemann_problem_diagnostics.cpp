@@ -44,4 +44,14 @@ double spacingNoise(const ParticleSet<1>& p, const std::vector<std::size_t>& set
   return count ? std::sqrt(sum / double(count)) : 0.0;
 }
 
+PlateauNoise riemannPlateauNoise(const ParticleSet<1>& p, const ParameterValues& params, double t, double margin) {
+  const RiemannWaves& centre = riemannProblemSolution(params).centre;
+  const double lo = 0.5 + centre.leftTail * t + margin, hi = 0.5 + centre.rightTail * t - margin;
+  std::vector<std::size_t> inside;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    if (p.x[i][0] > lo && p.x[i][0] < hi) inside.push_back(i);
+  if (inside.size() < 3) return {0.0, inside.size()};
+  return {spacingNoise(p, inside), inside.size()};
+}
+
 }  // namespace gsph

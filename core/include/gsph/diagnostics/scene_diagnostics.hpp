@@ -46,6 +46,17 @@ RiemannMeasures measureRiemannProblem(const ParticleSet<1>& p, const ParameterVa
 // density's response to the same displacements, which falls with h over the spacing).
 double spacingNoise(const ParticleSet<1>& p, const std::vector<std::size_t>& set);
 
+// The pull-apart's short-wavelength noise (docs/riemann_study.md): spacingNoise of the particles
+// that lie, at time t, in the centre problem's middle state at least `margin` from its two tails
+// (x in (1/2 + leftTail t + margin, 1/2 + rightTail t - margin)). The exact solution is uniform
+// there, so a uniformly stretched lattice gives 0 and the fans' smooth profiles do not count;
+// count < 3 gives noise 0 (no plateau yet). params: the riemann_problem scene's resolved parameters.
+struct PlateauNoise {
+  double noise = 0;
+  std::size_t count = 0;
+};
+PlateauNoise riemannPlateauNoise(const ParticleSet<1>& p, const ParameterValues& params, double t, double margin);
+
 // Unwrapped phase history -> phase speed by a least-squares line through (t, phase) / k.
 double phaseSpeed(const std::vector<double>& t, const std::vector<double>& phase, double k);
 
