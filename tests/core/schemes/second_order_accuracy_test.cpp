@@ -114,8 +114,8 @@ double linearisedSpeedError(int n, double eta) {
 // depend on k (N = 100 and 800 alike; the O(k^2 h^2) dispersion of first-order states, 3/8 k^2 h^2
 // = 1.5e-3 at N = 100, would fall 64x): it is the lattice term of the kernel sums, which decay as
 // exp(-(pi h/dx)^2) and are gone at h = 1.3 dx (6e-8 per mode). The run agrees with the analyser to
-// within 2.5e-4, the part the static linearisation leaves out (the velocity terms of P*, the time
-// step), which is what the run at h = 1.3 dx shows against an analyser value of ~0.
+// within 2.5e-4: the dynamic dispersion the static linearisation (v = 0) leaves out, which the run at
+// h = 1.3 dx, N = 100 shows against an analyser value of ~0 (-2.5e-4, falling to -2.9e-5 at N = 200).
 TEST(SecondOrderAccuracyIntegration, WavePhaseSpeedOffsetIsTheLatticeTermOfTheScheme) {
   const double at100 = linearisedSpeedError(100, 1.0), at800 = linearisedSpeedError(800, 1.0);
   const double alias13 = linearisedSpeedError(100, kAliasFreeEta);
