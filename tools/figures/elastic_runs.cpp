@@ -144,7 +144,7 @@ int runPlateD(const Args& a, const RunSpec& spec) {
   const double dx = sim.setup().dx;
   PlateProbe<D> probe(sim.particles(), sim.setup().box, dx);
   std::ofstream series(out / (tag + "_series.csv"));
-  series << "t,tip,bond_stretch,nn_gap,p_min,p_max\n" << std::setprecision(10);
+  series << "t,tip,bond_stretch,nn_gap,p_min,p_max,kinetic,elastic\n" << std::setprecision(10);
   std::vector<double> ts, tips;
   double maxBond = 1, crackTime = -1, prevTip = 0;
   bool dumpedMax = false;
@@ -162,11 +162,30 @@ int runPlateD(const Args& a, const RunSpec& spec) {
   RunOutcome r{};
   // One row of the series per sample, from t = 0 (the tip at rest): periodFromZeroCrossings
   // measures the crossings from the first sample. Returns the tip displacement and bond stretch.
+  // Energy of the free and clamped particles: kinetic sum m v^2 / 2 and the elastic energy
+  // sum (m / rho) (P^2 / (2 K) + S:S / (4 mu)) of linear elasticity (K = rho0 Cs^2, equations.md §5).
+  const double K = sim.setup().eos.rho0 * sim.setup().eos.Cs * sim.setup().eos.Cs;
+  const double mu = sim.setup().material ? sim.setup().material->shearModulus() : 0.0;
+  auto energies = [&](const ParticleSet<D>& p) {
+    double kin = 0, el = 0;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      kin += 0.5 * p.m[i] * p.v[i].squaredNorm();
+      double ss = 0;
+      if (!p.S.empty() && mu > 0) ss = (p.S[i].cwiseProduct(p.S[i])).sum() / (4.0 * mu);
+      el += p.m[i] / p.rho[i] * (p.P[i] * p.P[i] / (2.0 * K) + ss);
+    }
+    return std::pair{kin, el};
+  };
+  double energy0 = -1, energyEnd = 0;
   auto record = [&](const ParticleSet<D>& p) {
     const double tip = probe.tipDisplacement(p), bond = probe.bondStretch(p);
+    const auto [kin, el] = energies(p);
+    if (energy0 < 0) energy0 = kin + el;
+    energyEnd = kin + el;
     const auto [pmin, pmax] = std::minmax_element(p.P.begin(), p.P.end());
     const double gap = PlateProbe<D>::nearestNeighbourGap(p, sim.setup().box, dx);
-    series << sim.time() << "," << tip << "," << bond << "," << gap << "," << *pmin << "," << *pmax << "\n"
+    series << sim.time() << "," << tip << "," << bond << "," << gap << "," << *pmin << "," << *pmax << "," << kin
+           << "," << el << "\n"
            << std::flush;
     return std::pair{tip, bond};
   };
@@ -199,7 +218,12 @@ int runPlateD(const Args& a, const RunSpec& spec) {
             << "  steps " << sim.step() << "  tip amplitude " << amp << "  period " << T << "  plane-strain period "
             << T0 << "  period error " << (T > 0 ? T / T0 - 1 : NAN) << "  max bond stretch " << maxBond
             << "  crack(bond>1.5) at t " << crackTime << "  cpu_s " << cpu << "  wall_s " << wall
-            << "  cpu_s per plane-strain period " << cpu / sim.time() * T0 << "\n";
+            << "  cpu_s per plane-strain period " << cpu / sim.time() * T0 << "  energy(0) " << energy0
+            << "  energy(end) " << energyEnd << "  energy change per plane-strain period "
+            << (energyEnd / energy0 - 1) / sim.time() * T0 << "  gradient_correction "
+            << static_cast<int>(sim.setup().velocityGradientCorrection) << "  interpolation "
+            << toString(sim.setup().scheme.interpolation.positive) << "/"
+            << toString(sim.setup().scheme.interpolation.nonPositive) << "\n";
   return 0;
 }
 

@@ -2,6 +2,7 @@
 // The service converts its protobuf JobSpec into this; validation happens in buildSetup().
 #pragma once
 #include <string>
+#include <vector>
 
 #include "gsph/parameters.hpp"
 #include "gsph/schemes/scheme_options.hpp"
@@ -25,6 +26,9 @@ struct RunSpec {
   double outputInterval = 0.0;   // 0: only the final state
   bool allowUnstable = false;    // run even if no interpolation is stable for these parameters
   std::string inputFile;         // HDF5 file of the initial_conditions scene (docs/elastic.md)
+  // Elastic solids: {low, high} of P / (rho Cs^2) the job can meet, in [-0.9, 0.9]; empty: the
+  // initial pressures +- c_L max|v(0)| / Cs^2 (docs/solid_stability.md, "auto for solids").
+  std::vector<double> pressureRange;
 };
 
 // Allowed ranges of the numerical fields (documented with the field names used in specs).

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "gsph/elastic/material.hpp"
+#include "gsph/elastic/pressure_range.hpp"
 #include "gsph/schemes/force_evaluator.hpp"
 
 namespace gsph {
@@ -51,6 +52,8 @@ struct SimulationSetup {
   ClampGhosts<D> clampGhosts;          // fixed particles acting as mirrored ghosts (solids; empty: none)
   std::vector<Mat<D>> restartStressRate;
   std::vector<double> restartDensityRate;
+  // Godunov solids: the pressure range the setup judged the scheme over (setup/solid_scheme.hpp).
+  std::optional<SolidPressureRange> solidPressureRange;
 };
 
 enum class RunStatus { Completed, Stopped, Failed };

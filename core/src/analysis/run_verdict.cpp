@@ -7,6 +7,7 @@
 
 #include "gsph/analysis/stability_table.hpp"
 #include "gsph/schemes/scheme_registry.hpp"
+#include "gsph/setup/solid_scheme.hpp"
 
 namespace gsph {
 
@@ -84,6 +85,26 @@ RunVerdict runVerdict(const AnySetup& setup, InterpolationChoice choice, const P
           sv.eFoldingTime = r.stable || !(r.growthRate > 0) ? 0.0 : timeUnit / r.growthRate;
           sv.branch = r.branch;
           sv.kAtMin = r.kAtMin;
+        }
+        if (isJudgedSolid(s)) {
+          // The solid table over the job's pressure range (setup/solid_scheme.hpp) replaces the fluid rows.
+          const SolidRuleResult j = solidJudgementOf(setup);
+          if (j.covered) {
+            const SolidSideJudgement* side[2] = {&j.positive, &j.nonPositive};
+            for (int k = 0; k < 2; ++k) {
+              SignVerdict& sv = v.signs[static_cast<std::size_t>(k)];
+              const SolidSideJudgement& js = *side[k];
+              sv.met = js.met;
+              sv.stable = js.stable;
+              sv.tolerated = js.tolerated;
+              sv.growthRate = js.stable ? 0.0 : js.growth;
+              sv.eFoldingTime = js.stable || !(js.growth > 0) ? 0.0 : timeUnit / js.growth;
+              sv.branch = js.stable ? "" : js.where;
+              sv.kAtMin = 0;
+            }
+            v.note = j.note;
+            return v;
+          }
         }
         if (s.particles.isSolid())
           v.note =

@@ -7,6 +7,7 @@
 #include "gsph/analysis/stability_table.hpp"
 #include "gsph/errors.hpp"
 #include "gsph/scenes/scene.hpp"
+#include "gsph/setup/solid_scheme.hpp"
 
 namespace gsph {
 
@@ -53,6 +54,13 @@ InterpolationRule resolveInterpolationRule(const SimulationSetup<D>& s, const Ru
   if (s.scheme.method != Method::GodunovSPH || spec.interpolation != InterpolationChoice::Auto)
     return interpolationRule(spec.interpolation, rule);
   const double eta = std::round(s.kernel.h / s.dx * 1e9) / 1e9, kappa = s.kernel.kappa;
+  if (isJudgedSolid(s) && solidRuleCoverage(solidSchemeKeyOf(s), SolidPressureRange{}).empty()) {
+    // The solid table decides (resolveSolidScheme); the fluid rule is only its first candidate.
+    const AutoRuleResult r = stableSignRule(D, eta, kappa);
+    if (r.positiveStable) rule.positive = r.rule.positive;
+    if (r.nonPositiveStable) rule.nonPositive = r.rule.nonPositive;
+    return interpolationRule(InterpolationChoice::Auto, rule);
+  }
   if (eta < DispersionLimits::etaMin || eta > DispersionLimits::etaMax || kappa < DispersionLimits::kappaMin ||
       kappa > DispersionLimits::kappaMax) {
     if (spec.allowUnstable) return interpolationRule(InterpolationChoice::Auto, rule);
@@ -109,7 +117,14 @@ AnySetup buildSetup(const RunSpec& given) {
   AnySetup setup = scene.build(spec, sceneParameters(scene, spec), d);
   std::visit([](const auto& s) { checkBox(s); }, setup);
   std::visit([&](const auto& s) { checkReconstruction(s, spec); }, setup);
-  std::visit([&](auto& s) { s.scheme.interpolation = resolveInterpolationRule(s, spec); }, setup);
+  std::visit(
+      [&](auto& s) {
+        s.scheme.interpolation = resolveInterpolationRule(s, spec);
+        // Godunov solids: the solid table over the job's pressure range (setup/solid_scheme.hpp).
+        if (isJudgedSolid(s))
+          resolveSolidScheme(s, spec, {s.scheme.interpolation.positive, s.scheme.interpolation.nonPositive});
+      },
+      setup);
   return setup;
 }
 

@@ -1,0 +1,130 @@
+// Solid jobs judged by the solid stability table (see setup/solid_scheme.hpp).
+#include "gsph/setup/solid_scheme.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "gsph/errors.hpp"
+
+namespace gsph {
+
+namespace {
+std::string fmt(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.3g", v);
+  return b;
+}
+}  // namespace
+
+template <int D>
+SolidPressureRange solidPressureRangeOf(const SimulationSetup<D>& s, const std::vector<double>& declared) {
+  SolidPressureRange r;
+  if (!declared.empty()) {
+    if (declared.size() != 2)
+      throw InvalidArgument("pressure_range", "two values {low, high} of P / (rho Cs^2), got " +
+                                                  std::to_string(declared.size()));
+    checkRange("pressure_range", declared[0], -0.9, 0.9);
+    checkRange("pressure_range", declared[1], -0.9, 0.9);
+    if (declared[0] > declared[1])
+      throw InvalidArgument("pressure_range", "low " + fmt(declared[0]) + " above high " + fmt(declared[1]));
+    r.low = declared[0];
+    r.high = declared[1];
+    r.declared = true;
+    return r;
+  }
+  const Simulation<D> sim(s);  // the density pass gives P_i = Cs^2 (rho_i - rho0_eos) (§3, §5)
+  const ParticleSet<D>& p = sim.particles();
+  const double cs2 = s.eos.Cs * s.eos.Cs;
+  double lo = 1e300, hi = -1e300, vmax = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const double q = p.P[i] / (p.rho[i] * cs2);
+    lo = std::min(lo, q);
+    hi = std::max(hi, q);
+    vmax = std::max(vmax, p.v[i].norm());
+  }
+  const double cL = s.signalSpeed > 0 ? s.signalSpeed : s.eos.Cs;
+  r.initialLow = lo;
+  r.initialHigh = hi;
+  r.amplitude = cL * vmax / cs2;
+  r.low = lo - r.amplitude;
+  r.high = hi + r.amplitude;
+  return r;
+}
+
+template <int D>
+SolidSchemeKey solidSchemeKeyOf(const SimulationSetup<D>& s) {
+  SolidSchemeKey k;
+  k.dimension = D;
+  k.eta = std::round(s.kernel.h / s.dx * 1e9) / 1e9;  // as the fluid auto rule rounds it (setup.cpp)
+  k.kappa = s.kernel.kappa;
+  double rho = 0;
+  if (!s.particles.rhoEvolved.empty()) {
+    for (double r : s.particles.rhoEvolved) rho += r;
+    rho /= static_cast<double>(s.particles.rhoEvolved.size());
+  } else {
+    rho = s.eos.rho0;
+  }
+  k.mu = s.material ? s.material->shearModulus() / (rho * s.eos.Cs * s.eos.Cs) : 0.0;
+  k.shearDamping = s.scheme.shearDamping;
+  k.interfacePressure = s.scheme.interfacePressure;
+  return k;
+}
+
+template <int D>
+SolidRuleResult resolveSolidScheme(SimulationSetup<D>& s, const RunSpec& spec, const SignRule& fluidRule) {
+  const SolidSchemeKey key = solidSchemeKeyOf(s);
+  SolidRuleResult r;
+  if (const std::string why = solidRuleCoverage(key, SolidPressureRange{}); !why.empty()) {
+    r.covered = false;  // not judged (3-D, h/dx or kappa outside the analysis): the fluid rule stays
+    r.note = why;
+    return r;
+  }
+  s.solidPressureRange = solidPressureRangeOf(s, spec.pressureRange);
+  if (spec.interpolation == InterpolationChoice::Auto) {
+    // Order 0 only where nothing needs a corrected gradient (damping, clamp ghosts).
+    const bool plainAllowed = key.shearDamping == 0 && s.clampGhosts.ghost.empty();
+    r = solidAutoRule(key, s.velocityGradientCorrection, *s.solidPressureRange, fluidRule, plainAllowed);
+    if (r.covered) {
+      s.scheme.interpolation = interpolationRule(InterpolationChoice::Auto, r.rule);
+      s.velocityGradientCorrection = r.correction;
+    }
+  } else {
+    r = judgeSolidRule(key, s.velocityGradientCorrection,
+                       {s.scheme.interpolation.positive, s.scheme.interpolation.nonPositive}, *s.solidPressureRange);
+  }
+  if (!r.acceptable() && !spec.allowUnstable)
+    throw InvalidArgument("interpolation", "the elastic solid is predicted unstable over its pressure range: " +
+                                               r.explanation() +
+                                               "; choose another interpolation or gradient_correction, declare "
+                                               "pressure_range, or set allow_unstable to run anyway");
+  return r;
+}
+
+SolidRuleResult solidJudgementOf(const AnySetup& setup) {
+  return std::visit(
+      [](const auto& s) {
+        const SolidSchemeKey key = solidSchemeKeyOf(s);
+        if (const std::string why = solidRuleCoverage(key, SolidPressureRange{}); !why.empty()) {
+          SolidRuleResult r;
+          r.covered = false;
+          r.note = why;
+          return r;
+        }
+        const SolidPressureRange range = s.solidPressureRange ? *s.solidPressureRange : solidPressureRangeOf(s, {});
+        return judgeSolidRule(key, s.velocityGradientCorrection,
+                              {s.scheme.interpolation.positive, s.scheme.interpolation.nonPositive}, range);
+      },
+      setup);
+}
+
+#define GSPH_SOLID_SCHEME(D)                                                                              \
+  template SolidPressureRange solidPressureRangeOf<D>(const SimulationSetup<D>&, const std::vector<double>&); \
+  template SolidSchemeKey solidSchemeKeyOf<D>(const SimulationSetup<D>&);                                 \
+  template SolidRuleResult resolveSolidScheme<D>(SimulationSetup<D>&, const RunSpec&, const SignRule&);
+GSPH_SOLID_SCHEME(1)
+GSPH_SOLID_SCHEME(2)
+GSPH_SOLID_SCHEME(3)
+#undef GSPH_SOLID_SCHEME
+
+}  // namespace gsph
