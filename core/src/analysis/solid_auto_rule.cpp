@@ -172,16 +172,18 @@ SolidRuleResult judgeSolidRule(const SolidSchemeKey& key, GradientCorrection cor
 }
 
 SolidRuleResult solidAutoRule(const SolidSchemeKey& key, GradientCorrection jobCorrection,
-                              const SolidPressureRange& range, const SignRule& fluidRule, bool plainAllowed) {
+                              const SolidPressureRange& range, const SignRule& fluidRule, bool plainAllowed,
+                              bool orderFixed) {
   const auto t0 = std::chrono::steady_clock::now();
   if (const std::string why = solidRuleCoverage(key, range); !why.empty()) {
     SolidRuleResult r = judgeSolidRule(key, jobCorrection, fluidRule, range);
     return r;
   }
   std::vector<GradientCorrection> orders{jobCorrection};
-  for (GradientCorrection g : {GradientCorrection::Linear, GradientCorrection::SignAware, GradientCorrection::Quadratic,
+  if (!orderFixed)
+    for (GradientCorrection g : {GradientCorrection::Linear, GradientCorrection::SignAware, GradientCorrection::Quadratic,
                                GradientCorrection::Bilinear, GradientCorrection::Plain})
-    if (g != jobCorrection && (g != GradientCorrection::Plain || plainAllowed)) orders.push_back(g);
+      if (g != jobCorrection && (g != GradientCorrection::Plain || plainAllowed)) orders.push_back(g);
   int computed = 0;
   SolidRuleResult first;
   for (std::size_t n = 0; n < orders.size(); ++n) {
@@ -194,14 +196,21 @@ SolidRuleResult solidAutoRule(const SolidSchemeKey& key, GradientCorrection jobC
     if (r.correctionChanged)
       r.note += "; auto changed gradient_correction from " + gName(jobCorrection) + " (no interpolation stable there)";
     if (n == 0) first = r;
-    if (allStable(r) || n + 1 == orders.size()) {
-      SolidRuleResult& out = allStable(r) ? r : first;  // none stable anywhere: the job's order, least unstable
-      out.rowsComputed = computed;
-      out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      return out;
+    if (allStable(r)) {
+      r.rowsComputed = computed;
+      r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      return r;
     }
   }
-  return first;
+  // None stable anywhere: the job's order, and at a sign with no stable interpolation the fluid
+  // rule's choice (what runs under allow_unstable, as the fluid auto keeps the paper's choice).
+  SignRule keep = first.rule;
+  if (first.positive.met && !first.positive.stable) keep.positive = fluidRule.positive;
+  if (first.nonPositive.met && !first.nonPositive.stable) keep.nonPositive = fluidRule.nonPositive;
+  SolidRuleResult out = judgeSolidRule(key, jobCorrection, keep, range);
+  out.rowsComputed = computed;
+  out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return out;
 }
 
 }  // namespace gsph

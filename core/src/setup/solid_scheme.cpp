@@ -84,7 +84,9 @@ SolidRuleResult resolveSolidScheme(SimulationSetup<D>& s, const RunSpec& spec, c
   if (spec.interpolation == InterpolationChoice::Auto) {
     // Order 0 only where nothing needs a corrected gradient (damping, clamp ghosts).
     const bool plainAllowed = key.shearDamping == 0 && s.clampGhosts.ghost.empty();
-    r = solidAutoRule(key, s.velocityGradientCorrection, *s.solidPressureRange, fluidRule, plainAllowed);
+    // An order the spec names is the user's (scene_parameters.gradient_correction); auto keeps it.
+    const bool orderFixed = spec.sceneParameters.count("gradient_correction") > 0;
+    r = solidAutoRule(key, s.velocityGradientCorrection, *s.solidPressureRange, fluidRule, plainAllowed, orderFixed);
     if (r.covered) {
       s.scheme.interpolation = interpolationRule(InterpolationChoice::Auto, r.rule);
       s.velocityGradientCorrection = r.correction;

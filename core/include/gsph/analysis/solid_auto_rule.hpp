@@ -50,11 +50,13 @@ struct SolidRuleResult {
 
 inline constexpr int kSolidRuleNk = 8;  // k per direction of the rows (peak near k = 1.96 lies on the grid)
 
-// `auto` for a solid (the job's order first, then 1, 3, 2, 4, 0 where the job's has no stable choice;
-// 0 only if plainAllowed: no damping, no clamp ghosts). fluidRule: the fluid table's choice, tried
-// first at each sign.
+// `auto` for a solid (the job's order first, then, unless orderFixed (the spec names the order),
+// 1, 3, 2, 4, 0 where the job's has no stable choice; 0 only if plainAllowed: no damping, no clamp
+// ghosts). fluidRule: the fluid table's choice, tried first at each sign, and kept at a sign where
+// nothing is stable.
 SolidRuleResult solidAutoRule(const SolidSchemeKey& key, GradientCorrection jobCorrection,
-                              const SolidPressureRange& range, const SignRule& fluidRule, bool plainAllowed);
+                              const SolidPressureRange& range, const SignRule& fluidRule, bool plainAllowed,
+                              bool orderFixed);
 // The judgement of a fixed rule (a fixed interpolation, or auto as resolved).
 SolidRuleResult judgeSolidRule(const SolidSchemeKey& key, GradientCorrection correction, const SignRule& rule,
                                const SolidPressureRange& range);
