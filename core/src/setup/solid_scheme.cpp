@@ -84,8 +84,12 @@ SolidRuleResult resolveSolidScheme(SimulationSetup<D>& s, const RunSpec& spec, c
   if (spec.interpolation == InterpolationChoice::Auto) {
     // Order 0 only where nothing needs a corrected gradient (damping, clamp ghosts).
     const bool plainAllowed = key.shearDamping == 0 && s.clampGhosts.ghost.empty();
-    // An order the spec names is the user's (scene_parameters.gradient_correction); auto keeps it.
-    const bool orderFixed = spec.sceneParameters.count("gradient_correction") > 0;
+    // An order the spec names is the user's (scene_parameters.gradient_correction); auto keeps it,
+    // and keeps it for bodies with a free surface, which the periodic lattice of the table does not
+    // represent (a plate switched to order 3 gained energy, docs/elastic.md).
+    bool periodic = true;
+    for (int k = 0; k < D; ++k) periodic = periodic && s.box.periodic[k];
+    const bool orderFixed = spec.sceneParameters.count("gradient_correction") > 0 || !periodic;
     r = solidAutoRule(key, s.velocityGradientCorrection, *s.solidPressureRange, fluidRule, plainAllowed, orderFixed);
     if (r.covered) {
       s.scheme.interpolation = interpolationRule(InterpolationChoice::Auto, r.rule);
