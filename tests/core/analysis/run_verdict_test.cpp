@@ -118,7 +118,8 @@ TEST(RunVerdict, OutsideTheAnalysedRangeIsNotJudged) {
   EXPECT_NE(v.warning().find("h/dx = 3.5"), std::string::npos) << v.warning();
 }
 
-// A solid may meet both signs; its verdict says what the fluid analysis leaves out.
+// A solid may meet both signs (the plate's range is +-c_L V_f c0 / Cs^2); its verdict is the solid
+// table's over that range (setup/solid_scheme.hpp), stable for the plate's linear / cubic at G = 4.
 TEST(RunVerdict, SolidMeetsBothSigns) {
   RunSpec spec;
   spec.scene = "plate";
@@ -127,12 +128,9 @@ TEST(RunVerdict, SolidMeetsBothSigns) {
   spec.allowUnstable = true;
   const RunVerdict v = verdictOf(spec);
   EXPECT_TRUE(v.signs[0].met && v.signs[1].met);
-  EXPECT_NE(v.note.find("shear stress"), std::string::npos);
-  for (const SignVerdict& sv : v.signs) {
-    if (!sv.stable) {
-      EXPECT_EQ(sv.tolerated, sv.growthRate < kRuleTolerableRate) << sv.sign;
-    }
-  }
+  EXPECT_NE(v.note.find("solid table"), std::string::npos) << v.note;
+  for (const SignVerdict& sv : v.signs) EXPECT_TRUE(sv.stable) << sv.sign << " " << sv.growthRate;
+  EXPECT_FALSE(v.warns()) << v.warning();
   // auto accepted these interpolations (tolerable on every branch): the verdict agrees.
   EXPECT_FALSE(v.warns()) << v.warning();
 }
