@@ -2,6 +2,7 @@
 // The service converts its protobuf JobSpec into this; validation happens in buildSetup().
 #pragma once
 #include <string>
+#include <vector>
 
 #include "gsph/diagnostics/health_thresholds.hpp"
 #include "gsph/parameters.hpp"
@@ -29,6 +30,9 @@ struct RunSpec {
   // Run health (diagnostics/run_health.hpp): end the run FAILED when an indicator crosses its threshold.
   bool stopOnInstability = false;
   HealthThresholds healthThresholds;
+  // Elastic solids: {low, high} of P / (rho Cs^2) the job can meet, in [-0.9, 0.9]; empty: the
+  // initial pressures +- c_L max|v(0)| / Cs^2 (docs/solid_stability.md, "auto for solids").
+  std::vector<double> pressureRange;
 };
 
 // Allowed ranges of the numerical fields (documented with the field names used in specs).
