@@ -10,5 +10,5 @@ bash scripts/build.sh -DGSPH_WERROR=ON  # a new warning fails the test run
 docker_rc=0
 bash tests/docker/docker_test.sh --client build/release/client/gsph --summary build/release/docker_test.log || docker_rc=$?
 bash fuzz/run_ci.sh 60  # libFuzzer targets, 60 s each (ASan + UBSan; skipped without clang-14)
-ctest --test-dir build/release -L 'unit|integration' --output-on-failure -j2
+ctest --test-dir build/release -L 'unit|integration|mpi' --output-on-failure -j2  # mpi: 2 and 3 ranks on loopback
 [ "$docker_rc" = 0 ] || [ "$docker_rc" = 77 ]

@@ -54,6 +54,7 @@ RunSpec toRunSpec(const v1::JobSpec& in) {
   s.outputInterval = in.output_interval();
   s.inputFile = in.input_file();
   s.stopOnInstability = in.stop_on_instability();
+  s.pressureRange.assign(in.pressure_range().begin(), in.pressure_range().end());
   s.healthThresholds = toHealthThresholds(in.health_thresholds());
   return s;
 }

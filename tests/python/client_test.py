@@ -99,11 +99,22 @@ class ClientAgainstLiveServer(unittest.TestCase):
                 "scheme": {"interpolation": "auto"}, "tEnd": 1e-3, "outputInterval": 5e-4}
         job = self.client.submit(spec)
         self.assertTrue(job.id.startswith("job-"))
-        kinds = []
-        final = self.client.watch(job.id, callback=lambda ev: kinds.append(ev.WhichOneof("event")))
+        kinds, health = [], []
+
+        def on_event(ev):
+            kinds.append(ev.WhichOneof("event"))
+            if ev.HasField("progress") and ev.progress.HasField("health"):
+                health.append(ev.progress.health)
+
+        final = self.client.watch(job.id, callback=on_event)
         self.assertEqual(job_state_name(final.state), "SUCCEEDED", final.message)
         self.assertEqual(kinds[0], "job")  # the current state first
         self.assertIn("progress", kinds)
+        # The run's health comes with the progress: a small breathing disc stays intact.
+        self.assertTrue(health)
+        self.assertTrue(health[-1].has_bonds)
+        self.assertLess(health[-1].max_bond_stretch, 1.5)
+        self.assertNotIn("warning", final.final_verdict)
         self.assertAlmostEqual(final.t, 1e-3, delta=1e-12)
 
         out = os.path.join(self.tmp, "fetched")

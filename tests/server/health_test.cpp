@@ -40,14 +40,14 @@ double maxNoiseGrowth(const std::vector<v1::JobEvent>& events) {
   return worst;
 }
 
-// Runs to t = 2, not the t = 10 of the full case: the noise crosses 100x near t = 1.1 to 1.6
-// (docs/service.md, "Run health"), and t = 2 to 10 costs 15 s of tiny steps between clumps.
+// The full case, to t = 10 (about 8000 steps, 5.4 CPU-s): the noise crosses 100x near t = 1.1 to
+// 1.9 (docs/service.md, "Run health") and the clumps then collide.
 TEST(HealthIntegration, TensileInstabilityEndsSucceededWithAWarningThatSurvivesARestart) {
   TempDir tmp;
   std::string id;
   {
     Server s(options(tmp.path()));
-    id = submit(*s.stub, cubicWave(2.0, 0.5)).id();
+    id = submit(*s.stub, cubicWave(10.0, 1.0)).id();
     const double worst = maxNoiseGrowth(watchAll(*s.stub, id));
     EXPECT_GT(worst, 100.0);
     const v1::Job j = getJob(*s.stub, id);

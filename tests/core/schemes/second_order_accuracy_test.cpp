@@ -125,7 +125,9 @@ TEST(SecondOrderAccuracyIntegration, WavePhaseSpeedOffsetIsTheLatticeTermOfTheSc
   EXPECT_GT(at100, 1e-3);  // beyond the 0.1 % target: the lattice, not the states
   EXPECT_LT(std::abs(at100 - at800), 1e-5);
   EXPECT_LT(std::abs(alias13), 2e-5);
-  EXPECT_LT(std::abs((d.speed - 1) - at100), 2.5e-4);
+  // The claim is that the run's offset is the scheme's lattice term: the run must show the
+  // analyser's offset to within a tenth of it (the dynamic terms the static analysis leaves out).
+  EXPECT_LT(std::abs((d.speed - 1) - at100), 0.1 * at100);
 }
 
 TEST(SecondOrderAccuracyIntegration, WaveErrorConvergesAtSecondOrder) {
