@@ -1,6 +1,8 @@
 // Cell-list neighbour search (see neighbors/neighbor_list.hpp).
 #include "gsph/neighbors/neighbor_list.hpp"
 
+#include "gsph/neighbors/cell_counts.hpp"
+
 #include <algorithm>
 #include <cmath>
 
@@ -91,13 +93,7 @@ Grid<D> sortIntoCells(std::span<const Vec<D>> x, const Box<D>& box, double radiu
   // At most about 8 cells per particle: widely spread particles get coarser cells instead of a
   // grid whose size follows the spread (memory O(N), not O(extent^D)).
   const std::size_t maxCells = std::max<std::size_t>(64, 8 * N);
-  for (std::size_t total = g.count(); total > maxCells; total = g.count()) {
-    int widest = 0;
-    for (int k = 1; k < D; ++k)
-      if (g.n[k] > g.n[widest]) widest = k;
-    if (g.n[widest] == 1) break;
-    g.n[widest] = (g.n[widest] + 1) / 2;
-  }
+  coarsenCellCounts<D>(g.n, maxCells);
   for (int k = 0; k < D; ++k) {
     double lo = box.lower[k], hi = box.lower[k] + box.length[k];
     if (!box.periodic[k]) {

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "gsph/riemann/pair_check.hpp"
+#include "gsph/output_times.hpp"
 
 namespace gsph {
 
@@ -106,11 +107,7 @@ std::optional<std::size_t> Simulation<D>::firstNonFinite() const {
 template <int D>
 RunOutcome Simulation<D>::run(double tEnd, double outputInterval, std::stop_token stop, const Observer<D>& observer) {
   // Output times are k * outputInterval; the step is shortened to land on them and on tEnd.
-  auto nextOutput = [&](double t) {
-    if (!(outputInterval > 0)) return tEnd;
-    const double k = std::floor(t / outputInterval * (1 + 1e-12)) + 1;
-    return std::min(tEnd, k * outputInterval);
-  };
+  auto nextOutput = [&](double t) { return nextOutputTime(t, outputInterval, tEnd); };
   const double eps = 1e-12 * std::max(1.0, tEnd);
   double target = nextOutput(time_);
   while (time_ < tEnd - eps) {

@@ -1,6 +1,8 @@
 // Cell grid, recursive bisection and halo cells (see mpi/cell_decomposition.hpp).
 #include "gsph/mpi/cell_decomposition.hpp"
 
+#include "gsph/neighbors/cell_counts.hpp"
+
 #include <algorithm>
 #include <cmath>
 
@@ -52,13 +54,7 @@ DecompositionGrid<D> makeGrid(const Box<D>& box, const Vec<D>& lo, const Vec<D>&
     const double cells = std::floor(extent[k] / minSide);
     g.n[k] = cells < double(1 << 20) ? std::max(1, static_cast<int>(cells)) : (1 << 20);
   }
-  for (std::size_t total = g.count(); total > maxCells; total = g.count()) {
-    int widest = 0;
-    for (int k = 1; k < D; ++k)
-      if (g.n[k] > g.n[widest]) widest = k;
-    if (g.n[widest] == 1) break;
-    g.n[widest] = (g.n[widest] + 1) / 2;
-  }
+  coarsenCellCounts<D>(g.n, maxCells);
   for (int k = 0; k < D; ++k) g.cell[k] = extent[k] / g.n[k];
   return g;
 }

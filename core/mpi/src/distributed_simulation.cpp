@@ -2,6 +2,8 @@
 // ::run with the halo exchanges between the steps' parts (docs/equations.md §8).
 #include "gsph/mpi/distributed_simulation.hpp"
 
+#include "gsph/output_times.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <ctime>
@@ -89,11 +91,7 @@ std::uint64_t DistributedSimulation<D>::firstNonFiniteGid() const {
 template <int D>
 RunOutcome DistributedSimulation<D>::run(double tEnd, double outputInterval,
                                          const std::function<bool(const DistributedSimulation&)>& onOutput) {
-  auto nextOutput = [&](double t) {  // as Simulation<D>::run
-    if (!(outputInterval > 0)) return tEnd;
-    const double k = std::floor(t / outputInterval * (1 + 1e-12)) + 1;
-    return std::min(tEnd, k * outputInterval);
-  };
+  auto nextOutput = [&](double t) { return nextOutputTime(t, outputInterval, tEnd); };  // as Simulation<D>::run
   const double eps = 1e-12 * std::max(1.0, tEnd);
   double target = nextOutput(time_);
   while (time_ < tEnd - eps) {
