@@ -60,6 +60,13 @@ inline bool submitPath(const v1::JobSpec& proto) {
     // itself only sees D, h/dx and kappa, range-checked before it runs).
     const int dim = spec.dimension != 0 ? spec.dimension : findScene(spec.scene).info.dimensions.front();
     if (dim == 3 && spec.interpolation == InterpolationChoice::Auto) spec.interpolation = InterpolationChoice::Linear;
+    // Likewise the solid stability table behind an elastic solid's rule (1-D, 2-D): several
+    // seconds per new (shear modulus, h/dx, kappa, damping) under ASan; solids run the same setup
+    // with an explicit interpolation and allow_unstable, which skips the table (setup/solid_scheme.cpp).
+    if (spec.scene == "plate" || spec.scene == "initial_conditions") {
+      if (spec.interpolation == InterpolationChoice::Auto) spec.interpolation = InterpolationChoice::Linear;
+      spec.allowUnstable = true;
+    }
     const std::size_t n = particleCount(spec);
     if (n > kMaxParticles) return false;  // RESOURCE_EXHAUSTED in the server
     const double wall = proto.limits().max_wall_time_s();

@@ -81,6 +81,13 @@ SolidRuleResult resolveSolidScheme(SimulationSetup<D>& s, const RunSpec& spec, c
     return r;
   }
   s.solidPressureRange = solidPressureRangeOf(s, spec.pressureRange);
+  // An explicit interpolation run with allow_unstable is neither chosen nor refused here: its
+  // judgement (solidJudgementOf, the job's verdict) is computed where it is reported.
+  if (spec.interpolation != InterpolationChoice::Auto && spec.allowUnstable) {
+    r.covered = false;
+    r.note = "explicit interpolation with allow_unstable: judged by the verdict";
+    return r;
+  }
   if (spec.interpolation == InterpolationChoice::Auto) {
     // Order 0 only where nothing needs a corrected gradient (damping, clamp ghosts).
     const bool plainAllowed = key.shearDamping == 0 && s.clampGhosts.ghost.empty();
