@@ -10,6 +10,7 @@
 #include <ctime>
 
 #include "gsph/engine.hpp"
+#include "gsph/cpu_time.hpp"
 
 namespace {
 
@@ -20,12 +21,6 @@ struct Case {
   InterpolationChoice interp;
   InterfacePressure pstar;
 };
-
-double processCpuSeconds() {
-  timespec ts{};
-  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
-  return ts.tv_sec + 1e-9 * ts.tv_nsec;
-}
 
 template <int D>
 std::size_t particleBytes(const ParticleSet<D>& p) {

@@ -10,16 +10,11 @@
 #include "gsph/diagnostics/scene_diagnostics.hpp"
 #include "gsph/scenes/scenes.hpp"
 #include "study_runs.hpp"
+#include "gsph/cpu_time.hpp"
 
 namespace gsph::study {
 
 namespace {
-
-double cpuSeconds() {
-  timespec ts{};
-  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
-  return double(ts.tv_sec) + 1e-9 * double(ts.tv_nsec);
-}
 
 // The pull-apart's noise (riemannPlateauNoise): the spacing irregularity of the particles in the
 // uniform middle state at least 3 h from the fans' tails, counted from the time that plateau holds
@@ -49,7 +44,7 @@ double riemannDefaultEnd(const RunRequest& r) {
 void runRiemann(RunResult& out, const RunSpec& spec, SimulationSetup<1> setup, const RunRequest& r, double tEnd) {
   const ParameterValues params =
       resolveParameters(findScene("riemann_problem").info.parameters, spec.sceneParameters, "scene_parameters");
-  const double cpu0 = cpuSeconds();
+  const double cpu0 = processCpuSeconds();
   std::vector<std::size_t> all(setup.particles.size());
   for (std::size_t i = 0; i < all.size(); ++i) all[i] = i;
   const double noise0 = spacingNoise(setup.particles, all), margin = kTailMarginInH * setup.kernel.h;
@@ -60,14 +55,14 @@ void runRiemann(RunResult& out, const RunSpec& spec, SimulationSetup<1> setup, c
   obs.onStep = [&](const StepReport& rep) {
     out.pairEvaluations += rep.diagnostics.pairEvaluations;
     if (r.scene == SceneKind::PullApart) {
-      const double c0 = cpuSeconds();
+      const double c0 = processCpuSeconds();
       const PlateauNoise v = riemannPlateauNoise(sim.particles(), params, sim.time(), margin);
       if (v.count >= kPlateauMinimum && !(v.noise <= noiseMax)) noiseMax = v.noise;  // NaN counts as growth
-      diagCpu += cpuSeconds() - c0;
+      diagCpu += processCpuSeconds() - c0;
     }
   };
   const RunOutcome o = sim.run(tEnd, 0.0, std::stop_token(), obs);
-  out.cpuSeconds = cpuSeconds() - cpu0 - diagCpu;
+  out.cpuSeconds = processCpuSeconds() - cpu0 - diagCpu;
   out.diagCpuSeconds = diagCpu;
   out.tReached = sim.time();
   out.steps = sim.step();

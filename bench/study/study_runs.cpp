@@ -17,16 +17,11 @@
 #include "gsph/errors.hpp"
 #include "gsph/scenes/scenes.hpp"
 #include "gsph/schemes/scheme_registry.hpp"
+#include "gsph/cpu_time.hpp"
 
 namespace gsph::study {
 
 namespace {
-
-double processCpuSeconds() {
-  timespec ts{};
-  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
-  return double(ts.tv_sec) + 1e-9 * double(ts.tv_nsec);
-}
 
 double wallSeconds() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();

@@ -3,6 +3,7 @@
 #include "gsph/mpi/distributed_simulation.hpp"
 
 #include "gsph/output_times.hpp"
+#include "gsph/cpu_time.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -11,13 +12,6 @@
 
 namespace gsph::mpi {
 
-namespace {
-double processCpuSeconds() {
-  timespec t{};
-  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
-  return double(t.tv_sec) + 1e-9 * double(t.tv_nsec);
-}
-}  // namespace
 
 template <int D>
 double DistributedSimulation<D>::stableTimeStep() const {

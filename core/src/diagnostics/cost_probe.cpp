@@ -1,5 +1,6 @@
 // Timed probe of a setup (see diagnostics/cost_probe.hpp).
 #include "gsph/diagnostics/cost_probe.hpp"
+#include "gsph/cpu_time.hpp"
 
 #include <time.h>
 
@@ -8,11 +9,6 @@
 namespace gsph {
 
 namespace {
-double threadCpuSeconds() {
-  timespec ts{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
-}
 
 template <int D>
 CostProbe probe(const SimulationSetup<D>& setup, int maxSteps, double cpuBudget) {
