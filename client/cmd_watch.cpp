@@ -65,6 +65,8 @@ int watchJob(Context& ctx, const std::string& jobId, bool fields, unsigned strid
         line << std::setprecision(3) << std::defaultfloat << "  noise " << h.noise_growth() << "x";
         if (h.has_bonds()) line << "  bonds " << h.max_bond_stretch() << "x";
         line << "  min pair " << h.min_pair_distance_over_dx() << " dx";
+        if (h.negative_volume_pairs() > 0) line << "  V<0 pairs " << h.negative_volume_pairs();
+        if (h.gradient_order_drops() > 0) line << "  order drops " << h.gradient_order_drops();
       }
       line << "  ETA " << duration(p.eta_s());
       if (tty) {

@@ -181,6 +181,8 @@ void toProto(const ProgressInfo& p, v1::Progress* out) {
   h->set_has_bonds(p.health.hasBonds);
   h->set_max_bond_stretch(p.health.maxBondStretch);
   h->set_min_pair_distance_over_dx(p.health.minPairDistanceOverDx);
+  h->set_negative_volume_pairs(p.health.negativeVolumePairs);
+  h->set_gradient_order_drops(p.health.gradientOrderDrops);
 }
 
 void toProto(const FieldFrameData& f, v1::FieldFrame* out) {

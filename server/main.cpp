@@ -46,6 +46,7 @@ int runOffline(const std::string& specFile, const std::string& outDir, int threa
   }
   std::cout << "completed " << r.step << " steps to t = " << r.time << "; results in " << outDir << "\n";
   for (const std::string& w : r.health.warnings(spec.healthThresholds)) std::cout << "warning: " << w << "\n";
+  for (const std::string& n : r.health.fallbackNotes()) std::cout << "note: " << n << "\n";
   for (const auto& f : resultFiles(outDir)) std::cout << "  " << f << "\n";
   return 0;
 }

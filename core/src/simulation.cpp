@@ -65,6 +65,7 @@ StepReport Simulation<D>::advance(double maxDt) {
     stats_ = forces_.evaluateSolidForces(p_);
     stats_.pairEvaluations += rates.pairEvaluations;
     stats_.maxDivV = rates.maxDivV;
+    stats_.gradientOrderDrops = rates.gradientOrderDrops;
   } else {
     if (p_.evolvesDensity()) {  // fluid with a continuity density: rates from a full evaluation
       forces_.evaluate(p_);
@@ -94,6 +95,7 @@ Diagnostics Simulation<D>::diagnostics() const {
   }
   d.minPairDistanceOverDx = stats_.minPairDistance / setup_.dx;
   d.pairEvaluations = stats_.pairEvaluations;
+  d.gradientOrderDrops = stats_.gradientOrderDrops;
   return d;
 }
 

@@ -21,6 +21,8 @@ struct Diagnostics {
   double minDensity = 0, maxDensity = 0;
   double minPairDistanceOverDx = 0;  // min |x_ij| / Delta x (clumping indicator)
   std::uint64_t pairEvaluations = 0;
+  // Solid particles whose gradient correction fell below its order in the last step (§5).
+  std::uint64_t gradientOrderDrops = 0;
 };
 
 struct StepReport {

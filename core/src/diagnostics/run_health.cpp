@@ -79,7 +79,22 @@ bool HealthSummary::add(const HealthSample& s, const HealthThresholds& l) {
   track(noise, noiseCrosses(s, l), s.noiseGrowth, s.noiseGrowth > noise.worst);
   track(bonds, bondsCross(s, l), s.maxBondStretch, s.maxBondStretch > bonds.worst);
   track(pairs, pairsCross(s, l), s.minPairDistanceOverDx, s.minPairDistanceOverDx < pairs.worst);
+  negativeVolume.add(s.negativeVolumePairs, s.t);
+  gradientOrder.add(s.gradientOrderDrops, s.t);
   return newly;
+}
+
+std::vector<std::string> HealthSummary::fallbackNotes() const {
+  std::vector<std::string> out;
+  if (negativeVolume.most > 0)
+    out.push_back("the spline V(s) went negative inside up to " + std::to_string(negativeVolume.most) +
+                  " pairs of a sampled step (linear V used there; first at t = " + g3(negativeVolume.firstT) +
+                  ", most at t = " + g3(negativeVolume.mostT) + ")");
+  if (gradientOrder.most > 0)
+    out.push_back("the corrected velocity gradient fell below its order at up to " +
+                  std::to_string(gradientOrder.most) + " particles of a sampled step (moments near-singular; first at t = " +
+                  g3(gradientOrder.firstT) + ", most at t = " + g3(gradientOrder.mostT) + ")");
+  return out;
 }
 
 std::vector<std::string> HealthSummary::warnings(const HealthThresholds& l) const {
@@ -131,6 +146,8 @@ HealthSample HealthMonitor<D>::sample(const Simulation<D>& sim) const {
   s.maxBondStretch = maxBondStretch<D>(p.x, f.box(), bonds_);
   s.minPairDistanceOverDx = minPairDistance<D>(p.x, f.box(), f.neighbors()) / sim.setup().dx;
   s.minPressure = p.P.empty() ? 0.0 : *std::min_element(p.P.begin(), p.P.end());
+  s.negativeVolumePairs = f.negativeVolumePairs(p);
+  s.gradientOrderDrops = sim.diagnostics().gradientOrderDrops;
   return s;
 }
 

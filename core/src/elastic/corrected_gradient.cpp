@@ -9,7 +9,11 @@ namespace gsph {
 
 template <int D>
 typename CorrectedGradient<D>::Weights CorrectedGradient<D>::weights(const Moments& M, GradientCorrection order,
-                                                                     double pressure, double s, double h) {
+                                                                     double pressure, double s, double h,
+                                                                     GradientCorrection* used) {
+  auto report = [used](GradientCorrection g) {
+    if (used) *used = g;
+  };
   Weights Q = Weights::Zero();
   Q.template leftCols<D>() = Mat<D>::Identity() * h;  // plain weights: u = gamma r = g
   // Order 4 (bilinear): the fit on the basis [r, r_a r_b (a < b)] only, exact for
@@ -25,6 +29,7 @@ typename CorrectedGradient<D>::Weights CorrectedGradient<D>::weights(const Momen
       const Eigen::Matrix<double, D, KB> QB = lu.inverse().template topRows<D>() / (s * h);
       Q.setZero();
       for (int c = 0; c < KB; ++c) Q.col(index[c]) = QB.col(c);
+      report(GradientCorrection::Bilinear);
       return Q;
     }
   } else if (order == GradientCorrection::Quadratic || (order == GradientCorrection::SignAware && pressure > 0.0)) {
@@ -33,11 +38,18 @@ typename CorrectedGradient<D>::Weights CorrectedGradient<D>::weights(const Momen
     // reciprocal condition number of the (h-scaled) moments is 5e-3 to 9e-3 in plates of 3 or
     // more layers and 1e-15 with 2 layers, where it grows to spurious values once the layers
     // deform; 1e-4 separates the two.
-    if (lu.rank() == K && lu.rcond() > 1e-4) return lu.inverse().template topRows<D>() / (s * h);
+    if (lu.rank() == K && lu.rcond() > 1e-4) {
+      report(GradientCorrection::Quadratic);
+      return lu.inverse().template topRows<D>() / (s * h);
+    }
   }
   const Mat<D> M1 = M.template topLeftCorner<D, D>();
-  if (std::abs(M1.determinant()) > 1e-2 * std::pow(std::abs(M1.trace()) / D, D))
+  if (std::abs(M1.determinant()) > 1e-2 * std::pow(std::abs(M1.trace()) / D, D)) {
     Q.template leftCols<D>() = M1.inverse() / (s * h);
+    report(GradientCorrection::Linear);
+  } else {
+    report(GradientCorrection::Plain);
+  }
   return Q;
 }
 

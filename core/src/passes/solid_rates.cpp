@@ -33,8 +33,8 @@ ForceStats computeSolidRates(ParticleSet<D>& p, const PassContext<D>& ctx, const
   if (corrected) correctionQ.resize(N);
   const ClampGhostField<D>& ghosts = in.ghosts;
   const bool withGhosts = !ghosts.empty();
-  std::uint64_t pairs = 0;
-#pragma omp parallel for schedule(static) reduction(+ : pairs)
+  std::uint64_t pairs = 0, orderDrops = 0;
+#pragma omp parallel for schedule(static) reduction(+ : pairs, orderDrops)
   for (std::size_t i = 0; i < N; ++i) {
     const bool seesGhosts = withGhosts && !p.isFixed(i);  // a free particle sees the ghosts' view
     Mat<D> L = Mat<D>::Zero();
@@ -66,7 +66,9 @@ ForceStats computeSolidRates(ParticleSet<D>& p, const PassContext<D>& ctx, const
     });
     const double s = gradientScale(godunov, p.rho[i]);
     if (corrected) {
-      const typename CG::Weights Q = CG::weights(M, in.correction, p.P[i], s, h);
+      GradientCorrection used = in.correction;
+      const typename CG::Weights Q = CG::weights(M, in.correction, p.P[i], s, h, &used);
+      if (used != CG::intendedOrder(in.correction, p.P[i])) ++orderDrops;
       correctionQ[i] = Q;
       p.gradVel[i] = s * (Y * Q.transpose());
       if (cont) drho = -p.rho[i] * p.gradVel[i].trace();  // continuity with the corrected div v
@@ -79,6 +81,7 @@ ForceStats computeSolidRates(ParticleSet<D>& p, const PassContext<D>& ctx, const
   }
   ForceStats st;
   st.pairEvaluations = pairs;
+  st.gradientOrderDrops = orderDrops;
   for (double d : p.divV) st.maxDivV = std::max(st.maxDivV, std::abs(d));
   return st;
 }

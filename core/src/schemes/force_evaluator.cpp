@@ -8,6 +8,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "gsph/diagnostics/negative_volume.hpp"
 #include "gsph/passes/density.hpp"
 #include "gsph/passes/fluid_forces.hpp"
 #include "gsph/schemes/scheme_registry.hpp"
@@ -123,6 +124,11 @@ ForceStats ForceEvaluator<D>::evaluateSolidForces(ParticleSet<D>& p) {
   }
   prepareSolidPairs(p);
   return computeSolidAccelerations(p, context(), solidInputs(), solidPairCache_, correctionQ_);
+}
+
+template <int D>
+std::uint64_t ForceEvaluator<D>::negativeVolumePairs(const ParticleSet<D>& p) const {
+  return countNegativeVolumePairs<D>(states_, p.x, box_, neighbors_, cutoff(), kernel_.h, scheme_, eos_);
 }
 
 template class ForceEvaluator<1>;

@@ -15,8 +15,10 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <initializer_list>
 
 #include "gsph/riemann/riemann_solver.hpp"
+#include "gsph/schemes/godunov_pair.hpp"
 #include "gsph/simd/godunov_pair_lanes.hpp"
 
 HWY_BEFORE_NAMESPACE();
@@ -120,6 +122,28 @@ HWY_INLINE V64 v2Quintic(D64 d, V64 Va, V64 Vb, V64 dVa, V64 dVb, V64 d2Va, V64 
 
 HWY_INLINE bool anyLane(D64 d, hn::Mask<D64> m) { return !hn::AllFalse(d, m); }
 
+// Lanes with a negative Bernstein coefficient of the cubic / quintic spline (splineBernstein, the
+// same operations): the candidates on which splineVolumeGoesNegative decides, lane by lane.
+HWY_INLINE hn::Mask<D64> anyNegative(D64 d, std::initializer_list<V64> b) {
+  auto m = hn::FirstN(d, 0);
+  for (const V64& v : b) m = hn::Or(m, hn::Lt(v, hn::Zero(d)));
+  return m;
+}
+HWY_INLINE hn::Mask<D64> cubicBernsteinNegative(D64 d, V64 Va, V64 Vb, V64 dVa, V64 dVb, V64 ds) {
+  const V64 three = hn::Set(d, 3.0);
+  return anyNegative(d, {Vb, hn::Add(Vb, hn::Div(hn::Mul(ds, dVb), three)),
+                         hn::Sub(Va, hn::Div(hn::Mul(ds, dVa), three)), Va});
+}
+HWY_INLINE hn::Mask<D64> quinticBernsteinNegative(D64 d, V64 Va, V64 Vb, V64 dVa, V64 dVb, V64 d2Va, V64 d2Vb,
+                                                  V64 ds) {
+  const V64 two = hn::Set(d, 2.0), five = hn::Set(d, 5.0), twenty = hn::Set(d, 20.0), ds2 = hn::Mul(ds, ds);
+  const V64 b1 = hn::Add(Vb, hn::Div(hn::Mul(ds, dVb), five));
+  const V64 b2 = hn::Add(hn::Add(Vb, hn::Div(hn::Mul(hn::Mul(two, ds), dVb), five)), hn::Div(hn::Mul(ds2, d2Vb), twenty));
+  const V64 b3 = hn::Add(hn::Sub(Va, hn::Div(hn::Mul(hn::Mul(two, ds), dVa), five)), hn::Div(hn::Mul(ds2, d2Va), twenty));
+  const V64 b4 = hn::Sub(Va, hn::Div(hn::Mul(ds, dVa), five));
+  return anyNegative(d, {Vb, b1, b2, b3, b4, Va});
+}
+
 // Lane k of a mask, through a stored vector (portable across targets).
 HWY_INLINE void maskLanes(D64 d, hn::Mask<D64> m, double* out) { hn::Store(hn::VecFromMask(d, m), d, out); }
 
@@ -204,11 +228,37 @@ void ComputeGodunovPairLanes(GodunovPairLanes& L, std::size_t n, const GodunovPa
     if (anyLane(d, hn::Or(cubic, quintic))) {
       const V64 dVa = dotAt(d, L.gradVa, e, dim, at), dVb = dotAt(d, L.gradVb, e, dim, at);
       V64 spline = linear;
-      if (anyLane(d, cubic)) spline = hn::IfThenElse(cubic, v2Cubic(d, Va, Vb, dVa, dVb, ds, h), spline);
-      if (anyLane(d, quintic))
-        spline = hn::IfThenElse(quintic, v2Quintic(d, Va, Vb, dVa, dVb, hn::Load(d, L.d2Va + at),
-                                                   hn::Load(d, L.d2Vb + at), ds, h), spline);
+      auto candidates = hn::FirstN(d, 0);  // positivity of V on the pair (§3)
+      if (anyLane(d, cubic)) {
+        spline = hn::IfThenElse(cubic, v2Cubic(d, Va, Vb, dVa, dVb, ds, h), spline);
+        candidates = hn::And(cubic, cubicBernsteinNegative(d, Va, Vb, dVa, dVb, ds));
+      }
+      if (anyLane(d, quintic)) {
+        const V64 d2Va = hn::Load(d, L.d2Va + at), d2Vb = hn::Load(d, L.d2Vb + at);
+        spline = hn::IfThenElse(quintic, v2Quintic(d, Va, Vb, dVa, dVb, d2Va, d2Vb, ds, h), spline);
+        candidates = hn::Or(candidates, hn::And(quintic, quinticBernsteinNegative(d, Va, Vb, dVa, dVb, d2Va, d2Vb, ds)));
+      }
       auto use = hn::Or(cubic, quintic);
+      if (anyLane(d, candidates)) {  // decided by the scalar test; linear where V goes negative
+        alignas(64) double quinticLane[kMaxLanes], dsLane[kMaxLanes], dVaLane[kMaxLanes], dVbLane[kMaxLanes];
+        alignas(64) double negative[kMaxLanes];
+        maskLanes(d, candidates, flag);
+        maskLanes(d, quintic, quinticLane);
+        hn::Store(ds, d, dsLane);
+        hn::Store(dVa, d, dVaLane);
+        hn::Store(dVb, d, dVbLane);
+        for (std::size_t k = 0; k < N; ++k) {
+          negative[k] = 0.0;
+          if (flag[k] == 0.0) continue;
+          const std::size_t q = at + k;
+          const bool quinticHere = quinticLane[k] != 0.0;
+          const AxisState a{L.Va[q], dVaLane[k], quinticHere ? L.d2Va[q] : 0.0};
+          const AxisState b{L.Vb[q], dVbLane[k], quinticHere ? L.d2Vb[q] : 0.0};
+          if (splineVolumeGoesNegative(quinticHere ? Interpolation::Quintic : Interpolation::Cubic, a, b, dsLane[k]))
+            negative[k] = 1.0;
+        }
+        use = hn::AndNot(hn::Ne(hn::Load(d, negative), zero), use);
+      }
       if (c.safeguard) {
         const V64 rhoBar = hn::Mul(hn::Set(d, 0.5), hn::Add(rhoA, hn::Load(d, L.rhoB + at)));
         use = hn::AndNot(hn::Gt(hn::Mul(spline, hn::Mul(rhoBar, rhoBar)), hn::Set(d, 10.0)), use);

@@ -1,7 +1,7 @@
 // The SIMD Godunov pair state equals the scalar pair functions bit for bit, on every instruction
 // set this CPU supports (each forced through the dispatcher, the portable baseline included),
 // for random pairs from weak to extreme states, every interpolation: Newton's budget exceeded, expm1 and the shock
-// curve beyond their Taylor ranges, the safeguard, both signs of P*.
+// curve beyond their Taylor ranges, the safeguard, the positivity fallback (3.11), both signs of P*.
 #include <gtest/gtest.h>
 
 #include <cstring>
@@ -50,8 +50,10 @@ RandomPairs<D> randomPairs(std::size_t n, double spread, const LinearEos& eos, d
   return out;
 }
 
+// Returns the pairs whose spline V went negative (linear used), so that callers can check the set
+// exercised the positivity fallback (3.11).
 template <int D>
-void expectLanesEqualScalar(const SchemeOptions& o, double spread, std::uint64_t seed) {
+std::size_t expectLanesEqualScalar(const SchemeOptions& o, double spread, std::uint64_t seed) {
   const LinearEos eos{1.3, 1.1};
   const double h = 0.7, kappa = 3.0;
   const GaussianKernel<D> W2(std::sqrt(2.0) * h, kappa);
@@ -70,10 +72,12 @@ void expectLanesEqualScalar(const SchemeOptions& o, double spread, std::uint64_t
   std::mt19937_64 rng(seed);
   const std::size_t n = 997;  // not a multiple of any lane count
   const RandomPairs<D> pairs = randomPairs<D>(n, spread, eos, h, kappa, rng);
+  std::size_t negativeVolume = 0;
   for (const std::int64_t target : supportedSimdTargets()) {
     restrictSimdTo(target);
-    ASSERT_EQ(simdTargetName(), simdTargetName(target));
+    EXPECT_EQ(simdTargetName(), simdTargetName(target));
     std::size_t mismatches = 0;
+    negativeVolume = 0;
     for (std::size_t at = 0; at < n; at += kPairLanes) {
       const std::size_t m = std::min(kPairLanes, n - at);
       GodunovPairLanes L{};
@@ -95,6 +99,7 @@ void expectLanesEqualScalar(const SchemeOptions& o, double spread, std::uint64_t
         const double r2 = L.r2[q];
         const GodunovPairDetail ref = godunovPairState<D>(pairs.a[at + q], pairs.b[at + q], pairs.x[at + q], r2, h, o, eos);
         const double F = W2.gradFactor(r2);
+        negativeVolume += ref.negativeVolume ? 1 : 0;
         if (!sameBits(ref.Pstar, L.Pstar[q]) || !sameBits(ref.V2, L.V2[q]) || !sameBits(F, L.F[q])) {
           if (++mismatches <= 3)
             ADD_FAILURE() << simdTargetName(target) << " D=" << D << " pair " << at + q << ": P* " << ref.Pstar
@@ -106,6 +111,7 @@ void expectLanesEqualScalar(const SchemeOptions& o, double spread, std::uint64_t
     EXPECT_EQ(mismatches, 0u) << simdTargetName(target);
   }
   restrictSimdTo(0);
+  return negativeVolume;
 }
 
 SchemeOptions godunov(InterfacePressure p, Interpolation positive, Interpolation nonPositive, bool safeguard) {
@@ -150,9 +156,16 @@ TEST_P(GodunovPairLanesBits, EqualScalarOnEveryTarget) {
       const SchemeOptions quintic1d = godunov(p, Interpolation::Linear, Interpolation::Quintic, safeguard);
       const SchemeOptions mixed = godunov(p, Interpolation::Quintic, Interpolation::Cubic, safeguard);
       for (const SchemeOptions& o : {autoRule, cubic, linear, quintic1d, mixed}) {
-        expectLanesEqualScalar<1>(o, spread, seed);
-        expectLanesEqualScalar<2>(o, spread, seed + 1);
-        expectLanesEqualScalar<3>(o, spread, seed + 2);
+        const std::size_t negative = expectLanesEqualScalar<1>(o, spread, seed) +
+                                     expectLanesEqualScalar<2>(o, spread, seed + 1) +
+                                     expectLanesEqualScalar<3>(o, spread, seed + 2);
+        // The random gradients (|grad V| up to 0.5/h over pairs up to 4.2 h) take some cubic
+        // and quintic splines below zero: the fallback is compared too.
+        if (&o == &cubic || &o == &mixed) {
+          EXPECT_GT(negative, 0u);
+        } else if (&o == &linear) {
+          EXPECT_EQ(negative, 0u);
+        }
       }
     }
 }

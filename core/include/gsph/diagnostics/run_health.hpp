@@ -37,6 +37,10 @@ struct HealthSample {
   double maxBondStretch = 0;       // (10.2), current / initial length; 0 without bonds
   double minPairDistanceOverDx = std::numeric_limits<double>::infinity();  // (10.3)
   double minPressure = 0;          // smallest P (names a noise growth under tension "tensile")
+  // Fallbacks of the last step: Godunov pairs whose spline V(s) went negative (linear V used;
+  // docs/equations.md §3) and solid particles whose gradient correction fell below its order (§5).
+  std::uint64_t negativeVolumePairs = 0;
+  std::uint64_t gradientOrderDrops = 0;
 };
 
 // What crossed its threshold, when first, and the worst value seen.
@@ -47,8 +51,20 @@ struct IndicatorHistory {
   bool underTension = false;  // P < 0 somewhere when it first crossed (density noise)
 };
 
+// The largest count of a fallback per sample and when it first appeared (not stored in
+// checkpoints: after a resume it covers the resumed part of the run).
+struct FallbackHistory {
+  std::uint64_t most = 0;
+  double firstT = 0, mostT = 0;
+  void add(std::uint64_t count, double t) {
+    if (count > 0 && most == 0) firstT = t;
+    if (count > most) most = count, mostT = t;
+  }
+};
+
 struct HealthSummary {
   IndicatorHistory noise, bonds, pairs;  // pairs.worst: the smallest distance (Delta x)
+  FallbackHistory negativeVolume, gradientOrder;
   bool sampled = false;
   // Adds a sample; returns true when it makes an indicator cross that had not crossed before.
   bool add(const HealthSample& s, const HealthThresholds& limits);
@@ -56,6 +72,9 @@ struct HealthSummary {
   // One line per crossed indicator, e.g. "short-wavelength density noise grew 250x by t = 2.1
   // (above 100x from t = 1.3; tensile instability)"; empty for a healthy run.
   std::vector<std::string> warnings(const HealthThresholds& limits) const;
+  // One line per fallback seen (not instabilities), e.g. "the spline V(s) went negative in up to
+  // 12 pairs of a step (linear V used; first at t = 0.01)"; empty if none.
+  std::vector<std::string> fallbackNotes() const;
 };
 
 // The line of the indicator a sample crossed (for the reason of a stopped run); "" if none.

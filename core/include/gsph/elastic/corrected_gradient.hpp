@@ -62,8 +62,15 @@ struct CorrectedGradient {
   // Q_i from the moments M = sum_j m_j gamma_ij phi phi^T of particle i with pressure P_i.
   // Order 3 is order 2 where P_i > 0 and order 1 where P_i <= 0. Where the moments are
   // near-singular (reciprocal condition <= 1e-4: too few neighbour layers) the order falls back
-  // to 1, and where even the linear moments are near-singular to the plain weights u = gamma r.
-  static Weights weights(const Moments& M, GradientCorrection order, double pressure, double s, double h);
+  // to 1, and where even the linear moments are near-singular to the plain weights u = gamma r;
+  // `used` (if given) receives the order the weights have (Plain, Linear, Quadratic, Bilinear).
+  static Weights weights(const Moments& M, GradientCorrection order, double pressure, double s, double h,
+                         GradientCorrection* used = nullptr);
+  // The order weights() aims at for a particle with pressure P (order 3 resolved by the sign of P).
+  static GradientCorrection intendedOrder(GradientCorrection order, double pressure) {
+    if (order != GradientCorrection::SignAware) return order;
+    return pressure > 0.0 ? GradientCorrection::Quadratic : GradientCorrection::Linear;
+  }
 };
 
 }  // namespace gsph

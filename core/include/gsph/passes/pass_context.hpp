@@ -18,6 +18,9 @@ struct ForceStats {
   std::uint64_t pairEvaluations = 0;  // (i, j) interactions evaluated in the acceleration pass
   double minPairDistance = 0;         // smallest |x_ij| among neighbours
   double maxDivV = 0;                 // max |div v|
+  // Solids: particles whose corrected velocity gradient fell below its order in the rates pass
+  // (moments near-singular, reciprocal condition <= 1e-4; elastic/corrected_gradient.hpp).
+  std::uint64_t gradientOrderDrops = 0;
 };
 
 template <int D>

@@ -67,6 +67,10 @@ class ForceEvaluator {
   // evaluation of each step (0 before the first).
   void setTimeStep(double dt) { scheme_.reconstructionDt = dt; }
 
+  // Pairs of the last evaluation whose spline V went negative, so linear V was used (§3;
+  // diagnostics/negative_volume.hpp): one sweep over the pairs, for the health cadence.
+  std::uint64_t negativeVolumePairs(const ParticleSet<D>& p) const;
+
   // Accelerations a of the target particles only, for the linear stability analysis (§6):
   // rho, P, gradV, hessV are filled for the targets and their neighbours, nothing else changes.
   void evaluateTargets(ParticleSet<D>& p, std::span<const std::uint32_t> targets) const;

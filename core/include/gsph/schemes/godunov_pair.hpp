@@ -105,6 +105,52 @@ inline double V2ij(Interpolation interp, const AxisState& i, const AxisState& j,
   return V2Linear(i.V, j.V, ds, h);
 }
 
+// Whether the spline V(s) goes negative on the pair segment -ds/2 <= s <= ds/2 (docs/equations.md
+// §3, "Positivity"), for V_i, V_j > 0. With t = (s + ds/2)/ds from j to i, the Hermite spline has
+// the Bernstein coefficients b_0 = V_j, b_n = V_i and, from V' and V'' at the ends (n = 3 or 5),
+//   cubic:   b_1 = V_j + ds V'_j/3,                 b_2 = V_i - ds V'_i/3,
+//   quintic: b_1 = V_j + ds V'_j/5, b_2 = V_j + 2 ds V'_j/5 + ds^2 V''_j/20, and their mirror;
+// V >= min b_k on the segment (convex hull). Only where some b_k < 0 is the polynomial searched by
+// de Casteljau halving (the values at the halving points are the spline's own).
+struct BernsteinCoefficients {
+  std::array<double, 6> b{};
+  int degree = 0;
+};
+inline BernsteinCoefficients splineBernstein(Interpolation interp, const AxisState& i, const AxisState& j, double ds) {
+  BernsteinCoefficients c;
+  if (interp == Interpolation::Cubic) {
+    c.degree = 3;
+    c.b = {j.V, j.V + ds * j.dV / 3.0, i.V - ds * i.dV / 3.0, i.V, 0, 0};
+  } else if (interp == Interpolation::Quintic) {
+    c.degree = 5;
+    const double ds2 = ds * ds;
+    c.b = {j.V, j.V + ds * j.dV / 5.0, j.V + 2.0 * ds * j.dV / 5.0 + ds2 * j.d2V / 20.0,
+           i.V - 2.0 * ds * i.dV / 5.0 + ds2 * i.d2V / 20.0, i.V - ds * i.dV / 5.0, i.V};
+  }
+  return c;
+}
+// The search below b_k < 0; depth 24 resolves the segment to 6e-8 of ds, where the control
+// polygon lies within (6e-8)^2 of the spline relative to its second difference.
+inline bool bernsteinGoesNegative(const std::array<double, 6>& b, int degree, int depth = 24) {
+  double lowest = b[0];
+  for (int k = 1; k <= degree; ++k) lowest = lowest < b[k] ? lowest : b[k];
+  if (lowest >= 0.0) return false;
+  if (b[0] < 0.0 || b[degree] < 0.0) return true;
+  if (depth == 0) return false;
+  std::array<double, 6> left{}, right{}, w = b;
+  for (int r = 0; r <= degree; ++r) {  // de Casteljau at t = 1/2
+    left[r] = w[0];
+    right[degree - r] = w[degree - r];
+    for (int k = 0; k < degree - r; ++k) w[k] = 0.5 * (w[k] + w[k + 1]);
+  }
+  return bernsteinGoesNegative(left, degree, depth - 1) || bernsteinGoesNegative(right, degree, depth - 1);
+}
+inline bool splineVolumeGoesNegative(Interpolation interp, const AxisState& i, const AxisState& j, double ds) {
+  if (interp == Interpolation::Linear) return false;  // between two positive values
+  const BernsteinCoefficients c = splineBernstein(interp, i, j, ds);
+  return bernsteinGoesNegative(c.b, c.degree);
+}
+
 // Interface position s* = <s V^2> / V^2 (docs/equations.md §3), for second-order states and S*.
 inline double interfacePosition(const AxisPolynomial& a, double h) { return firstMomentOfSquare(a, h) / meanSquare(a, h); }
 

@@ -70,13 +70,16 @@ inline Interpolation resolveInterpolation(const SchemeOptions& o, double pairPre
 struct GodunovPairDetail {
   double Pstar, V2;
   Interpolation used;
+  bool negativeVolume = false;  // the spline V(s) went negative on the pair: linear was used
 };
 
 // V2_ij(h) of the pair with the interpolation resolved from the sign of the pair pressure
-// (docs/equations.md §3, incl. the safeguard); shared by the fluid and solid Godunov pair terms.
+// (docs/equations.md §3, incl. the positivity fallback and the safeguard); shared by the fluid
+// and solid Godunov pair terms.
 template <int D>
 double godunovPairV2(const PairParticle<D>& i, const PairParticle<D>& j, const Vec<D>& e, double ds, double h,
-                     const SchemeOptions& o, double pairPressure, Interpolation* used = nullptr) {
+                     const SchemeOptions& o, double pairPressure, Interpolation* used = nullptr,
+                     bool* negativeVolume = nullptr) {
   Interpolation interp = resolveInterpolation(o, pairPressure);
   const double Vi = i.V, Vj = j.V;
   double V2;
@@ -88,8 +91,14 @@ double godunovPairV2(const PairParticle<D>& i, const PairParticle<D>& j, const V
       si.d2V = e.dot(i.hessV * e);
       sj.d2V = e.dot(j.hessV * e);
     }
-    V2 = V2ij(interp, si, sj, ds, h);
-    if (o.interpolation.safeguard) {
+    if (splineVolumeGoesNegative(interp, si, sj, ds)) {  // positivity of V on the pair (§3)
+      V2 = V2Linear(Vi, Vj, ds, h);
+      interp = Interpolation::Linear;
+      if (negativeVolume) *negativeVolume = true;
+    } else {
+      V2 = V2ij(interp, si, sj, ds, h);
+    }
+    if (o.interpolation.safeguard && interp != Interpolation::Linear) {
       const double rhoBar = 0.5 * (i.rho + j.rho);
       if (V2 * (rhoBar * rhoBar) > 10.0) {  // safeguard of §3: V2 > 10 / rho_bar^2
         V2 = V2Linear(Vi, Vj, ds, h);
@@ -112,8 +121,8 @@ GodunovPairDetail godunovPairState(const PairParticle<D>& i, const PairParticle<
   const double Pstar = o.reconstruction != Reconstruction::First && o.interfacePressure == InterfacePressure::Riemann
                            ? reconstructedInterfacePressure<D>(i, j, e, ds, h, o, eos)
                            : interfacePressure<D>(o.interfacePressure, i, j, e, eos);
-  GodunovPairDetail g{Pstar, 0.0, Interpolation::Linear};
-  g.V2 = godunovPairV2<D>(i, j, e, ds, h, o, Pstar, &g.used);
+  GodunovPairDetail g{Pstar, 0.0, Interpolation::Linear, false};
+  g.V2 = godunovPairV2<D>(i, j, e, ds, h, o, Pstar, &g.used, &g.negativeVolume);
   return g;
 }
 
