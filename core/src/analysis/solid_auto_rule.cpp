@@ -9,6 +9,8 @@
 #include <mutex>
 #include <tuple>
 
+#include <omp.h>
+
 #include "gsph/analysis/dispersion.hpp"
 #include "gsph/analysis/solid_stability_table.hpp"
 
@@ -57,7 +59,18 @@ const SolidTableRow& cachedRow(const SolidSchemeKey& key, Interpolation interp, 
     std::lock_guard<std::mutex> lock(mutex);
     if (auto it = cache.find(k); it != cache.end()) return it->second;
   }
-  SolidTableRow row = computeSolidTableRow(rowOptions(key), key.dimension, choiceOf(interp), g, std::get<3>(k));
+  // One thread for the row: its slabs are small (hundreds to a few thousand particles), whose passes' parallel loops
+  // only wait on each other (a server's request thread met 25 s instead of 1 s on a loaded
+  // machine). The thread count does not change the results (schemes/force_evaluator.cpp).
+  struct OneThread {  // this thread's setting only, restored on every exit
+    int before = omp_get_max_threads();
+    OneThread() { omp_set_num_threads(1); }
+    ~OneThread() { omp_set_num_threads(before); }
+  };
+  SolidTableRow row = [&] {
+    const OneThread serial;
+    return computeSolidTableRow(rowOptions(key), key.dimension, choiceOf(interp), g, std::get<3>(k));
+  }();
   ++computed;
   std::lock_guard<std::mutex> lock(mutex);
   return cache.emplace(k, std::move(row)).first->second;  // std::map: references stay valid
