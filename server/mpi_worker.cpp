@@ -2,7 +2,7 @@
 // snapshots as `gsphd run SPEC -o DIR` (docs/hdf5_schema.md), gathered to and written by rank 0.
 //
 //   mpirun -n R gsph-mpi-worker SPEC.json OUTDIR [--threads T] [--rebuild-displacement F]
-//                               [--halo-depth K] [--checkpoint FILE] [--stop-after-output K] [--stats FILE]
+//                               [--halo-depth K] [--deep-halo] [--checkpoint FILE] [--stop-after-output K] [--stats FILE]
 //
 // --checkpoint FILE continues a run from a checkpoint of any rank count (or of gsphd);
 // --stop-after-output K writes OUTDIR/checkpoint.h5 after snapshot K and stops (exit 5).
@@ -36,6 +36,7 @@ struct WorkerOptions {
   int threads = 1;
   double rebuildDisplacement = 0.1;
   int haloDepth = 0;
+  bool deepHalo = false;  // every pass on every local particle (the halo of docs/scaling.md before the per-pass one)
   std::int64_t stopAfterOutput = -1;
 };
 
@@ -72,6 +73,7 @@ WorkerOptions parse(int argc, char** argv) {
     else if (a == "--stop-after-output") o.stopAfterOutput = number(integer);
     else if (a == "--checkpoint") o.checkpoint = value();
     else if (a == "--stats") o.stats = value();
+    else if (a == "--deep-halo") o.deepHalo = true;
     else if (!a.empty() && a[0] == '-') throw std::invalid_argument("unknown option " + a);
     else if (positional == 0) o.spec = a, ++positional;
     else if (positional == 1) o.out = a, ++positional;
@@ -79,7 +81,7 @@ WorkerOptions parse(int argc, char** argv) {
   }
   if (positional != 2)
     throw std::invalid_argument("usage: gsph-mpi-worker SPEC.json OUTDIR [--threads T] [--rebuild-displacement F] "
-                                "[--halo-depth K] [--checkpoint FILE] [--stop-after-output K] [--stats FILE]");
+                                "[--halo-depth K] [--deep-halo] [--checkpoint FILE] [--stop-after-output K] [--stats FILE]");
   if (o.threads < 1 || o.threads > 1024) throw std::invalid_argument("--threads must be in [1, 1024]");
   if (!(o.rebuildDisplacement > 0 && o.rebuildDisplacement <= 1))
     throw std::invalid_argument("--rebuild-displacement must be in (0, 1] cut-offs");
@@ -92,7 +94,7 @@ WorkerOptions parse(int argc, char** argv) {
 template <int D>
 int runOn(SimulationSetup<D> setup, const RunSpec& spec, const WorkerOptions& o, std::int64_t firstIndex) {
   const auto start = std::chrono::steady_clock::now();
-  mpi::DistributedSimulation<D> sim(std::move(setup), MPI_COMM_WORLD, {o.rebuildDisplacement, o.haloDepth});
+  mpi::DistributedSimulation<D> sim(std::move(setup), MPI_COMM_WORLD, {o.rebuildDisplacement, o.haloDepth, !o.deepHalo});
   const fs::path dir = o.out;
   std::int64_t index = firstIndex;
   const fs::path checkpoint = dir / "checkpoint.h5";  // the job runner's name (docs/hdf5_schema.md)
@@ -119,6 +121,8 @@ int runOn(SimulationSetup<D> setup, const RunSpec& spec, const WorkerOptions& o,
   const double evalMax = mpi::maxOverRanks(MPI_COMM_WORLD, c.evaluationCpuSeconds);
   double evalSum = 0;
   MPI_Allreduce(&c.evaluationCpuSeconds, &evalSum, 1, MPI_DOUBLE, MPI_SUM, MPI_COMM_WORLD);
+  const double exchangeWallMax = mpi::maxOverRanks(MPI_COMM_WORLD, c.exchangeWallSeconds);
+  const double exchangeCpuMax = mpi::maxOverRanks(MPI_COMM_WORLD, c.exchangeCpuSeconds);
   const int rc = r.status == RunStatus::Completed ? 0 : (r.status == RunStatus::Stopped ? 5 : 4);
   if (sim.rank() != 0) return rc;
   const std::int64_t steps = sim.step() - step0;
@@ -127,6 +131,9 @@ int runOn(SimulationSetup<D> setup, const RunSpec& spec, const WorkerOptions& o,
   js << "{\"ranks\": " << sim.ranks() << ", \"particles\": " << sim.setup().particles.size() << ", \"steps\": " << steps
      << ", \"wall_seconds\": " << wall << ", \"rebuilds\": " << c.rebuilds << ", \"migrated\": " << migrated
      << ", \"halo_per_owned\": " << haloFraction << ", \"halo_depth_cutoffs\": " << sim.haloDepth()
+     << ", \"per_pass_halo\": " << (sim.perPassHalo() ? "true" : "false")
+     << ", \"exchange_wall_seconds_max_rank\": " << exchangeWallMax
+     << ", \"exchange_cpu_seconds_max_rank\": " << exchangeCpuMax
      << ", \"step_cpu_seconds_max_rank\": " << evalMax << ", \"step_cpu_seconds_all_ranks\": " << evalSum
      << ", \"bytes_sent\": " << bytes << ", \"bytes_per_step\": " << (steps ? double(bytes) / double(steps) : 0.0)
      << "}";

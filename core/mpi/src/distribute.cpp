@@ -2,8 +2,10 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <stdexcept>
 
+#include "gsph/cpu_time.hpp"
 #include "gsph/mpi/distributed_simulation.hpp"
 #include "gsph/schemes/scheme_registry.hpp"
 
@@ -11,15 +13,39 @@ namespace gsph::mpi {
 
 namespace {
 
+// Adds the wall and CPU time of its scope to the exchange counters.
+struct ExchangeTimer {
+  explicit ExchangeTimer(ExchangeCounters& c) : counters(c), wall0(MPI_Wtime()), cpu0(processCpuSeconds()) {}
+  ~ExchangeTimer() {
+    counters.exchangeWallSeconds += MPI_Wtime() - wall0;
+    counters.exchangeCpuSeconds += processCpuSeconds() - cpu0;
+  }
+  ExchangeTimer(const ExchangeTimer&) = delete;
+  ExchangeTimer& operator=(const ExchangeTimer&) = delete;
+  ExchangeCounters& counters;
+  double wall0, cpu0;
+};
+
 // Chained neighbour dependencies of one step on the fields the halo refresh brings: for fluids,
 // a particle's force reads its neighbours' density-pass results (rho, grad V, grad grad V, the
 // velocity gradient of the second-order states), which read theirs' positions: two cut-offs.
 // Solids add the corrected gradient's weights Q_j to the force (three); clamp ghosts add the
 // mirrored view, interpolated from the free particles around the mirror point, whose force goes
 // back to those particles (four).
+// With the per-pass halo (fluids with the summation density and first-order states), the
+// density-pass results of the halo come from their owners between the passes, so a particle's
+// force needs only its neighbours' positions and velocities: one cut-off.
 template <int D>
-int requiredHaloDepth(const SimulationSetup<D>& s) {
-  if (s.particles.S.empty()) return 2;
+bool coveredByPerPassHalo(const SimulationSetup<D>& s) {
+  const ParticleSet<D>& p = s.particles;
+  return p.S.empty() && p.rhoEvolved.empty() &&
+         !(s.scheme.method == Method::GodunovSPH && s.scheme.interfacePressure == InterfacePressure::Riemann &&
+           s.scheme.reconstruction != Reconstruction::First);
+}
+
+template <int D>
+int requiredHaloDepth(const SimulationSetup<D>& s, bool perPass) {
+  if (s.particles.S.empty()) return perPass ? 1 : 2;
   return s.clampGhosts.empty() ? 3 : 4;
 }
 
@@ -41,7 +67,8 @@ DistributedSimulation<D>::DistributedSimulation(SimulationSetup<D> setup, MPI_Co
   lastDt_ = setup_.scheme.reconstructionDt;
   if (options_.haloDepth < 0 || options_.haloDepth > 16)
     throw std::invalid_argument("halo depth must be in [0, 16] cut-offs, got " + std::to_string(options_.haloDepth));
-  depth_ = options_.haloDepth > 0 ? options_.haloDepth : requiredHaloDepth(setup_);
+  perPass_ = options_.perPassHalo && coveredByPerPassHalo(setup_);
+  depth_ = options_.haloDepth > 0 ? options_.haloDepth : requiredHaloDepth(setup_, perPass_);
   // Cells of half a cut-off over the box (open axes: the particles' extent and a margin of the
   // halo reach; particles that leave it are clamped into the edge cells, which stays correct).
   const double reach = depth_ * cutoff_ + 2.0 * options_.rebuildDisplacement * cutoff_;
@@ -85,6 +112,7 @@ DistributedSimulation<D>::~DistributedSimulation() = default;
 
 template <int D>
 void DistributedSimulation<D>::distribute(const ParticleSet<D>& held, const std::vector<std::uint64_t>& heldGid) {
+  std::optional<ExchangeTimer> timer(std::in_place, counters_);
   // Cell weights over all ranks, then the same bisection everywhere.
   std::vector<std::uint64_t> count(grid_.count(), 0);
   for (const auto& x : held.x) ++count[grid_.cellOf(x)];
@@ -133,6 +161,7 @@ void DistributedSimulation<D>::distribute(const ParticleSet<D>& held, const std:
   ++counters_.rebuilds;
   counters_.ownedAtRebuilds += ownedCount_;
   counters_.haloAtRebuilds += p_.size() - ownedCount_;
+  timer.reset();
   makeEvaluator();
 }
 
@@ -176,6 +205,7 @@ void DistributedSimulation<D>::assemble(const Received& owned, const Received& h
 template <int D>
 void DistributedSimulation<D>::refreshHalo(Fields which) {
   if (ranks_ == 1) return;
+  const ExchangeTimer timer(counters_);
   std::vector<std::vector<char>> out(ranks_);
   for (int q = 0; q < ranks_; ++q)
     for (std::uint32_t i : sendIdx_[q]) appendRecord(p_, i, which, out[q]);
@@ -239,6 +269,7 @@ void DistributedSimulation<D>::makeEvaluator() {
     ghosts.mirrorPoint.push_back(s.clampGhosts.mirrorPoint[q]);
   }
   if (!s.clampGhosts.empty()) forces_->setClampGhosts(std::move(ghosts));
+  if (perPass_) forces_->setNeededRows(owned_.data(), [this](ParticleSet<D>&) { refreshHalo(Fields::DensityPass); });
 }
 
 template class DistributedSimulation<1>;

@@ -42,10 +42,10 @@ double DistributedSimulation<D>::advance(double maxDt) {
   if (needsRebuild()) rebuild();
   else refreshHalo(Fields::Motion);
   forces_->setTimeStep(dt);  // (4.10)
-  auto timed = [&](auto&& evaluation) {  // CPU time of the passes alone, no waiting in MPI
-    const double cpu0 = processCpuSeconds();
+  auto timed = [&](auto&& evaluation) {  // CPU time of the passes alone, without the exchanges in them
+    const double cpu0 = processCpuSeconds(), exchange0 = counters_.exchangeCpuSeconds;
     evaluation();
-    counters_.evaluationCpuSeconds += processCpuSeconds() - cpu0;
+    counters_.evaluationCpuSeconds += processCpuSeconds() - cpu0 - (counters_.exchangeCpuSeconds - exchange0);
   };
   auto advanceRates = [&] {  // S and rhoEvolved as coordinates (Simulation<D>::advance)
     for (std::size_t i = 0; i < p_.S.size(); ++i) p_.S[i] += dt * p_.dSdt[i];

@@ -48,13 +48,15 @@ void computeDensity(ParticleSet<D>& p, const PassContext<D>& ctx, DensityDerivat
                     std::vector<double>& kernelValues, std::vector<Mat<D>>* velocityGradient) {
   const GaussianKernel<D> W = ctx.kernelH();
   fillPairEntries<D>(ctx.neighbors, ctx.box, p, W.cutoff2(), kernelValues,
-                     [&](std::size_t, std::size_t, const Vec<D>&, double r2) GSPH_ALWAYS_INLINE { return W.W(r2); });
+                     [&](std::size_t, std::size_t, const Vec<D>&, double r2) GSPH_ALWAYS_INLINE { return W.W(r2); },
+                     ctx.rows);
   const std::size_t N = p.size();
   if (velocityGradient) velocityGradient->resize(N);
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < N; ++i)
-    densityAt(p, i, ctx.neighbors.of(i), ctx.box, ctx.kernel, ctx.eos, which,
-              kernelValues.data() + ctx.neighbors.offset(i), velocityGradient ? &(*velocityGradient)[i] : nullptr);
+    if (rowNeeded(ctx.rows, i))
+      densityAt(p, i, ctx.neighbors.of(i), ctx.box, ctx.kernel, ctx.eos, which,
+                kernelValues.data() + ctx.neighbors.offset(i), velocityGradient ? &(*velocityGradient)[i] : nullptr);
 }
 
 #define GSPH_INSTANTIATE(D)                                                                                       \

@@ -19,6 +19,7 @@ ForceStats gatherFluidAccelerations(ParticleSet<D>& p, const PassContext<D>& ctx
   std::uint64_t pairs = 0;
 #pragma omp parallel for schedule(static) reduction(+ : pairs) reduction(min : minDist2)
   for (std::size_t i = 0; i < N; ++i) {
+    if (!rowNeeded(ctx.rows, i)) continue;
     Vec<D> acc = Vec<D>::Zero();
     double div = 0.0, dmin2 = std::numeric_limits<double>::infinity();
     forEachPairOf<D>(i, ctx.neighbors, ctx.box, p, rc2, [&](std::size_t e, std::uint32_t j, const Vec<D>& r, double r2) GSPH_ALWAYS_INLINE {
@@ -42,7 +43,8 @@ ForceStats gatherFluidAccelerations(ParticleSet<D>& p, const PassContext<D>& ctx
   ForceStats st;
   st.pairEvaluations = pairs;
   st.minPairDistance = std::sqrt(minDist2);
-  for (double d : p.divV) st.maxDivV = std::max(st.maxDivV, std::abs(d));
+  for (std::size_t i = 0; i < N; ++i)
+    if (rowNeeded(ctx.rows, i)) st.maxDivV = std::max(st.maxDivV, std::abs(p.divV[i]));
   return st;
 }
 
@@ -51,6 +53,7 @@ void computeContinuityRate(ParticleSet<D>& p, const PassContext<D>& ctx) {
   const GaussianKernel<D> Wh = ctx.kernelH();
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < p.size(); ++i) {
+    if (!rowNeeded(ctx.rows, i)) continue;
     double drho = 0.0;
     forEachPairOf<D>(i, ctx.neighbors, ctx.box, p, Wh.cutoff2(), [&](std::size_t e, std::uint32_t j, const Vec<D>& r, double) GSPH_ALWAYS_INLINE {
       drho += p.m[j] * Wh.gradFactorOfW(ctx.kernelValues[e]) * (p.v[i] - p.v[j]).dot(r);

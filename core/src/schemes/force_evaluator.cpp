@@ -88,7 +88,10 @@ ForceStats ForceEvaluator<D>::evaluate(ParticleSet<D>& p) {
     st.maxDivV = rates.maxDivV;
     return st;
   }
+  if (rows_ && !perPassHaloCovers(p))
+    throw std::logic_error("needed rows: only for fluids with the summation density and first-order states");
   prepare(p);
+  if (afterDensity_) afterDensity_(p);
   const PassContext<D> ctx = context();
   fillPairStates(p, states_, secondOrderStates() ? &velocityGradient_ : nullptr);
   kernels_->of<D>().fluidPairScalars(p, ctx, states_, fluidPairScalar_);
@@ -124,6 +127,12 @@ ForceStats ForceEvaluator<D>::evaluateSolidForces(ParticleSet<D>& p) {
   }
   prepareSolidPairs(p);
   return computeSolidAccelerations(p, context(), solidInputs(), solidPairCache_, correctionQ_);
+}
+
+template <int D>
+void ForceEvaluator<D>::setNeededRows(const std::uint8_t* rows, std::function<void(ParticleSet<D>&)> afterDensity) {
+  rows_ = rows;
+  afterDensity_ = std::move(afterDensity);
 }
 
 template <int D>

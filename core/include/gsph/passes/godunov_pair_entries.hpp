@@ -59,12 +59,13 @@ void fillGodunovPairEntries(const PassContext<D>& ctx, const ParticleSet<D>& p, 
     };
 #pragma omp for schedule(static)
     for (std::size_t i = 0; i < N; ++i) {
+      if (!rowNeeded(ctx.rows, i)) continue;  // as fillPairEntries with rows
       const auto nbrs = nl.of(i);
       const std::size_t base = nl.offset(i);
       for (std::size_t k = 0; k < nbrs.size(); ++k) {
         const std::uint32_t j = nbrs[k];
         const std::uint64_t m = nl.mirror(base + k);
-        if (j < i && m != NeighborList<D>::kNoMirror) continue;  // written from j's row
+        if (j < i && m != NeighborList<D>::kNoMirror && rowNeeded(ctx.rows, j)) continue;  // written from j's row
         const Vec<D> xij = box.minimumImage(p.x[i] - p.x[j]);
         const double r2 = xij.squaredNorm();
         if (r2 > rc2) continue;  // in the Verlet skin

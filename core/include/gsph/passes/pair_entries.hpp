@@ -33,21 +33,28 @@ GSPH_ALWAYS_INLINE inline void forEachPairOf(std::size_t i, const NeighborList<D
   }
 }
 
+// Rows whose outputs a pass must produce (PassContext::rows): all where `rows` is null, else
+// those with rows[i] != 0 (a distributed run's owned particles, docs/scaling.md).
+inline bool rowNeeded(const std::uint8_t* rows, std::size_t i) { return rows == nullptr || rows[i] != 0; }
+
 // out[e] = value(i, j, x_ij, r2) for every entry e = (i, j) with r2 = |x_ij|^2 <= rc2 (entries in
-// the Verlet skin are left as they are). value is called once per pair, from row i.
+// the Verlet skin are left as they are). value is called once per pair, from row i. With `rows`,
+// only the entries of the needed rows are written: a pair is computed from the lower index's row
+// if that row is needed, else from the other's.
 template <int D, class T, class Value>
 void fillPairEntries(const NeighborList<D>& nl, const Box<D>& box, const ParticleSet<D>& p, double rc2,
-                     std::vector<T>& out, Value&& value) {
+                     std::vector<T>& out, Value&& value, const std::uint8_t* rows = nullptr) {
   const std::size_t N = p.size();
   out.resize(nl.totalPairs());
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < N; ++i) {
+    if (!rowNeeded(rows, i)) continue;
     const auto nbrs = nl.of(i);
     const std::size_t base = nl.offset(i);
     for (std::size_t k = 0; k < nbrs.size(); ++k) {
       const std::uint32_t j = nbrs[k];
       const std::uint64_t mirror = nl.mirror(base + k);
-      if (j < i && mirror != NeighborList<D>::kNoMirror) continue;  // written from j's row
+      if (j < i && mirror != NeighborList<D>::kNoMirror && rowNeeded(rows, j)) continue;  // written from j's row
       const Vec<D> xij = box.minimumImage(p.x[i] - p.x[j]);
       const double r2 = xij.squaredNorm();
       if (r2 > rc2) continue;  // in the Verlet skin (the same test from both sides)

@@ -33,6 +33,8 @@ struct PassContext {
   double cutoff;  // interaction radius: kappa sqrt(2) h (Godunov SPH) or kappa h (§1)
   // W(x_ij, h) per neighbour entry from the density pass (valid where |x_ij| <= kappa h).
   const std::vector<double>& kernelValues;
+  // Fluid passes: the rows whose outputs are needed (rows[i] != 0), null: all (pair_entries.hpp).
+  const std::uint8_t* rows = nullptr;
 
   GaussianKernel<D> kernelH() const { return GaussianKernel<D>(kernel.h, kernel.kappa); }
   // W(., sqrt(2) h) of the Godunov equation of motion (§3).

@@ -22,7 +22,7 @@ void computeFluidPairScalarsOf(const ParticleSet<D>& p, const PassContext<D>& ct
                      [&](std::size_t i, std::size_t j, const Vec<D>& xij, double r2) GSPH_ALWAYS_INLINE {
                        if (r2 == 0.0) return 0.0;
                        return i < j ? scalar(i, j, xij, r2) : scalar(j, i, Vec<D>(-xij), r2);
-                     });
+                     }, ctx.rows);
 }
 
 // A scheme without solidPairTerm (Godunov SPH, whose solids take the cached pair state of

@@ -5,6 +5,7 @@
 // two halves. ForceEvaluator owns the neighbour lists and the per-entry caches between passes.
 #pragma once
 #include <cstdint>
+#include <functional>
 #include <span>
 #include <vector>
 
@@ -67,6 +68,14 @@ class ForceEvaluator {
   // evaluation of each step (0 before the first).
   void setTimeStep(double dt) { scheme_.reconstructionDt = dt; }
 
+  // A distributed run's fluid evaluation (docs/scaling.md, "Per-pass halo"): the passes produce
+  // the outputs of the rows with rows[i] != 0 only (rows: one flag per particle, kept alive by
+  // the caller), and afterDensity(p) runs between the density pass and the pair passes, where it
+  // brings rho, P, grad V, grad grad V of the other rows from their owners. Fluids with the
+  // summation density and first-order states only (perPassHaloCovers); null rows: every row.
+  void setNeededRows(const std::uint8_t* rows, std::function<void(ParticleSet<D>&)> afterDensity);
+  bool perPassHaloCovers(const ParticleSet<D>& p) const { return !p.isSolid() && !p.evolvesDensity() && !secondOrderStates(); }
+
   // Pairs of the last evaluation whose spline V went negative, so linear V was used (§3;
   // diagnostics/negative_volume.hpp): one sweep over the pairs, for the health cadence.
   std::uint64_t negativeVolumePairs(const ParticleSet<D>& p) const;
@@ -76,7 +85,9 @@ class ForceEvaluator {
   void evaluateTargets(ParticleSet<D>& p, std::span<const std::uint32_t> targets) const;
 
  private:
-  PassContext<D> context() const { return {box_, kernel_, eos_, scheme_, neighbors_, cutoff(), kernelValues_}; }
+  PassContext<D> context() const {
+    return {box_, kernel_, eos_, scheme_, neighbors_, cutoff(), kernelValues_, rows_};
+  }
   SolidPassInputs<D> solidInputs() {
     return {states_, artificialStress_, shearModulus_, gradientCorrection_, ghosts_, kernels_->of<D>().solidPairTerm};
   }
@@ -100,6 +111,8 @@ class ForceEvaluator {
   std::vector<double> fluidPairScalar_;          // per neighbour entry (fluids)
   std::vector<SolidPairCache> solidPairCache_;   // per neighbour entry (Godunov solids)
   std::vector<typename CorrectedGradient<D>::Weights> correctionQ_;  // Q_i of the last rates pass
+  const std::uint8_t* rows_ = nullptr;                  // setNeededRows
+  std::function<void(ParticleSet<D>&)> afterDensity_;
 };
 
 }  // namespace gsph

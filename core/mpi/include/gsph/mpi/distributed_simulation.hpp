@@ -31,6 +31,11 @@ struct DistributedOptions {
   // Cut-offs of halo around the owned particles; 0: what the scheme's passes need (docs/scaling.md).
   // Less gives wrong owned results near the cuts, which the tests use to show they can fail.
   int haloDepth = 0;
+  // Fluids with the summation density and first-order states: the passes work on the owned
+  // rows only and the density-pass results of the halo come from their owners between the
+  // passes, so the halo is one cut-off deep (docs/scaling.md, "Per-pass halo"). false: the deep
+  // halo, every pass on every local particle.
+  bool perPassHalo = true;
 };
 
 // What the exchanges cost, summed over the run on this rank.
@@ -42,6 +47,8 @@ struct ExchangeCounters {
   std::uint64_t refreshes = 0;        // halo refreshes
   std::uint64_t bytesSent = 0;        // to other ranks, all exchanges but the output gather
   double evaluationCpuSeconds = 0;    // CPU time of this process in the force evaluations
+  double exchangeWallSeconds = 0;     // wall time in the halo exchanges (refreshes and rebuilds)
+  double exchangeCpuSeconds = 0;      // CPU time of this process in them (MPI progress included)
 };
 
 template <int D>
@@ -73,6 +80,7 @@ class DistributedSimulation {
   // Halo cells around the owned ones along each axis, and the cut-off depth they cover.
   const std::array<int, D>& haloReach() const { return reach_; }
   int haloDepth() const { return depth_; }
+  bool perPassHalo() const { return perPass_; }
 
  private:
   void distribute(const ParticleSet<D>& held, const std::vector<std::uint64_t>& heldGid);
@@ -97,6 +105,7 @@ class DistributedSimulation {
   DecompositionGrid<D> grid_;
   std::array<int, D> reach_{};
   int depth_ = 2;
+  bool perPass_ = false;
   std::vector<std::vector<std::uint32_t>> sendIdx_, recvSlot_;  // halo refresh plan, per rank
   std::unique_ptr<ForceEvaluator<D>> forces_;
   double cutoff_ = 0, lastDt_ = 0;

@@ -2,7 +2,9 @@
 // the run uses (those a scene leaves empty are empty on every rank, so a record has a fixed size).
 // All: every primary and derived field (migration, the halo at a rebuild, the gather for output);
 // Motion: what changes in a step and the passes read, x, v, S, rhoEvolved (halo refresh after
-// the drift); Evolved: S and rhoEvolved (halo refresh after they are advanced, §8).
+// the drift); Evolved: S and rhoEvolved (halo refresh after they are advanced, §8);
+// DensityPass: rho, P, grad V, grad grad V (the per-pass halo's refresh between the density pass
+// and the pair passes of a fluid, docs/scaling.md).
 #pragma once
 #include <cstring>
 #include <type_traits>
@@ -12,11 +14,15 @@
 
 namespace gsph::mpi {
 
-enum class Fields { All, Motion, Evolved };
+enum class Fields { All, Motion, Evolved, DensityPass };
 
 // f(vector) for every field of the set, in a fixed order.
 template <int D, class P, class F>
 void forEachField(P& p, Fields which, F&& f) {
+  if (which == Fields::DensityPass) {
+    f(p.rho), f(p.P), f(p.gradV), f(p.hessV);
+    return;
+  }
   if (which == Fields::Motion) f(p.x), f(p.v);
   if (which != Fields::All) {
     f(p.S), f(p.rhoEvolved);

@@ -1,0 +1,38 @@
+#!/usr/bin/env bash
+# Strong scaling of a distributed run (docs/scaling.md): the same spec on 1 rank, on 2 ranks
+# with one thread each, and on 1 rank with 2 threads; per-pass and deep halo; every run's
+# snapshots compared bit for bit with the first. Prints one JSON line per run (the worker's
+# --stats, the wall and CPU time of the whole command, the load average before it).
+#   bench/mpi/strong_scaling.sh BUILD OUT [N] [T_END] [REPS]
+# N: lattice points per axis of the 3-D perturbed lattice (59: 205 379 particles), T_END its end
+# time (0.9: 4 steps), REPS repetitions of each configuration (the median is what to report).
+set -euo pipefail
+build="$1" out="$2" n="${3:-59}" tend="${4:-0.9}" reps="${5:-1}"
+here="$(cd "$(dirname "$0")/../.." && pwd)"
+mkdir -p "$out"
+spec="$out/lattice.json"
+printf '{"scene":"perturbed_lattice","dimension":3,"sceneParameters":{"n":%s},"scheme":{"method":"godunov","interpolation":"auto"},"tEnd":%s}\n' \
+  "$n" "$tend" > "$spec"
+mpiexec="$(command -v mpiexec)"
+run() {  # name ranks threads worker-args...
+  local name="$1" ranks="$2" threads="$3"; shift 3
+  for rep in $(seq 1 "$reps"); do
+    local dir="$out/${name}_$rep" load
+    rm -rf "$dir"
+    load="$(cut -d' ' -f1 /proc/loadavg)"
+    /usr/bin/time -f '%e %U %S %M' -o "$dir.time" env OMP_NUM_THREADS="$threads" \
+      bash "$here/tests/mpi/mpirun.sh" "$mpiexec" "$ranks" "$build/server/gsph-mpi-worker" "$spec" "$dir" \
+      --threads "$threads" --stats "$dir.stats.json" "$@" > "$dir.log" 2>&1
+    read -r wall user sys rss < "$dir.time"
+    printf '{"run": "%s", "rep": %s, "load_before": %s, "command_wall_s": %s, "command_cpu_s": %s, "peak_rss_kb_one_process": %s, "stats": %s}\n' \
+      "$name" "$rep" "$load" "$wall" "$(awk -v u="$user" -v s="$sys" 'BEGIN { print u + s }')" "$rss" "$(cat "$dir.stats.json")"
+  done
+}
+run one_rank 1 1
+run two_ranks 2 1
+run two_ranks_deep_halo 2 1 --deep-halo
+run one_rank_two_threads 1 2
+for name in two_ranks two_ranks_deep_halo one_rank_two_threads; do
+  /usr/bin/python3 "$here/tests/golden/compare_h5.py" "$out/one_rank_1" "$out/${name}_1" > "$out/$name.cmp" 2>&1 &&
+    echo "{\"bit_identical\": \"$name\", \"result\": \"same\"}" || echo "{\"bit_identical\": \"$name\", \"result\": \"DIFFERENT\"}"
+done
