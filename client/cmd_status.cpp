@@ -13,6 +13,7 @@ void printJob(Context& ctx, const v1::Job& j) {
   *ctx.out << std::left << std::setw(10) << j.id() << " " << std::setw(9) << stateName(j.state()) << " "
            << std::setw(18) << j.spec().scene() << " step " << j.step() << "  t " << j.t() << "/" << j.t_end()
            << "  " << j.particle_count() << " particles";
+  if (j.spec().has_ranks()) *ctx.out << "  " << j.spec().ranks() << (j.spec().ranks() == 1 ? " rank" : " ranks");
   if (!j.message().empty()) *ctx.out << "  (" << j.message() << ")";
   *ctx.out << "\n";
 }

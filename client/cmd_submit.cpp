@@ -16,7 +16,7 @@ namespace {
 struct SubmitArgs {
   std::string specFile, scene, method, interpolation, interfacePressure, reconstruction, requestId, input, inputId;
   std::vector<std::string> params;
-  std::optional<unsigned> dimension;
+  std::optional<unsigned> dimension, ranks;
   std::optional<double> kappa, cfl, tEnd, outputInterval, maxWallTime;
   bool watch = false, strict = false, dryRun = false, stopOnInstability = false;
 };
@@ -75,6 +75,7 @@ v1::JobSpec buildSpec(const SubmitArgs& a) {
   if (a.outputInterval) spec.set_output_interval(*a.outputInterval);
   if (a.maxWallTime) spec.mutable_limits()->set_max_wall_time_s(*a.maxWallTime);
   if (a.stopOnInstability) spec.set_stop_on_instability(true);
+  if (a.ranks) spec.set_ranks(*a.ranks);
   if (spec.scene().empty()) throw UsageError("give a spec file or --scene (see 'gsph scenes')");
   return spec;
 }
@@ -100,6 +101,7 @@ Command addSubmit(CLI::App& app, Context& ctx) {
   s->add_option("--t-end", a->tEnd, "end time");
   s->add_option("--output-interval", a->outputInterval, "time between snapshots");
   s->add_option("--max-wall-time", a->maxWallTime, "wall seconds for this job");
+  s->add_option("--ranks", a->ranks, "MPI ranks to run the job on (the server's mpirun; default 1, allowed 1..256)");
   s->add_option("--request-id", a->requestId, "idempotency key: a retry with it returns the same job");
   s->add_flag("--stop-on-instability", a->stopOnInstability,
               "end the job FAILED as soon as a run health indicator crosses its threshold (docs/service.md, \"Run health\")");

@@ -25,6 +25,7 @@ Command addWatch(CLI::App& app, Context& ctx);
 Command addStatus(CLI::App& app, Context& ctx);
 Command addList(CLI::App& app, Context& ctx);
 Command addCancel(CLI::App& app, Context& ctx);
+Command addResume(CLI::App& app, Context& ctx);
 Command addFetch(CLI::App& app, Context& ctx);
 Command addStability(CLI::App& app, Context& ctx);
 Command addScenes(CLI::App& app, Context& ctx);
@@ -38,7 +39,7 @@ inline std::vector<Command> registerCommands(CLI::App& app, Context& ctx) {
   return {addSubmit(app, ctx), addWatch(app, ctx),     addStatus(app, ctx),  addList(app, ctx),
           addCancel(app, ctx), addFetch(app, ctx),     addStability(app, ctx), addScenes(app, ctx),
           addSchemes(app, ctx), addHealth(app, ctx),     addUpload(app, ctx),  addInputs(app, ctx),
-          addDeleteInput(app, ctx)};
+          addDeleteInput(app, ctx), addResume(app, ctx)};
 }
 
 // Adds --json to a subcommand.

@@ -77,6 +77,11 @@ v1::Job Connection::cancel(const std::string& id) {
   req.set_job_id(id);
   return impl_->unary<v1::CancelJobRequest, v1::Job>(&v1::Gsph::Stub::CancelJob, req);
 }
+v1::Job Connection::resume(const std::string& id) {
+  v1::ResumeJobRequest req;
+  req.set_job_id(id);
+  return impl_->unary<v1::ResumeJobRequest, v1::Job>(&v1::Gsph::Stub::ResumeJob, req);
+}
 v1::AnalyzeStabilityResponse Connection::analyzeStability(const v1::AnalyzeStabilityRequest& req) {
   return impl_->unary<v1::AnalyzeStabilityRequest, v1::AnalyzeStabilityResponse>(&v1::Gsph::Stub::AnalyzeStability, req);
 }

@@ -37,6 +37,7 @@ class Connection {
   v1::Job get(const std::string& jobId);
   v1::ListJobsResponse list(const v1::ListJobsRequest& req);
   v1::Job cancel(const std::string& jobId);
+  v1::Job resume(const std::string& jobId);  // ResumeJob: a FAILED job goes on from its checkpoint
   // Calls onEvent for each event until the stream ends (or onEvent returns false).
   void watch(const v1::WatchJobRequest& req, const std::function<bool(const v1::JobEvent&)>& onEvent);
   void fetch(const v1::FetchResultRequest& req, const std::function<void(const v1::ResultChunk&)>& onChunk);

@@ -11,6 +11,7 @@
 #include "gsph/scenes/scene.hpp"
 #include "gsph/scenes/solid_options.hpp"
 #include "gsph/schemes/scheme_registry.hpp"
+#include "mpi_launch.hpp"
 
 namespace gsph::server {
 
@@ -56,6 +57,12 @@ RunSpec toRunSpec(const v1::JobSpec& in) {
   s.stopOnInstability = in.stop_on_instability();
   s.pressureRange.assign(in.pressure_range().begin(), in.pressure_range().end());
   s.healthThresholds = toHealthThresholds(in.health_thresholds());
+  if (in.has_ranks()) {
+    if (in.ranks() < 1 || in.ranks() > static_cast<std::uint32_t>(kMaxRanks))
+      throw InvalidArgument("ranks", "got " + std::to_string(in.ranks()) + ", allowed range [1, " +
+                                         std::to_string(kMaxRanks) + "]");
+    s.ranks = static_cast<int>(in.ranks());
+  }
   return s;
 }
 
@@ -172,6 +179,7 @@ void toProto(const ProgressInfo& p, v1::Progress* out) {
   d->set_max_density(g.maxDensity);
   d->set_min_pair_distance_over_dx(g.minPairDistanceOverDx);
   d->set_pair_evaluations(g.pairEvaluations);
+  if (!p.healthSampled) return;  // a multi-rank run (mpi_launch.hpp)
   v1::RunHealth* h = out->mutable_health();
   h->set_step(p.health.step);
   h->set_t(p.health.t);

@@ -172,6 +172,7 @@ std::pair<JobRecord, AnySetup> JobManager::prepare(const RunSpec& spec, const st
                                                     " particles; this server allows at most " +
                                                     std::to_string(cfg_.maxParticles));
   if (!(maxWallTime >= 0)) throw InvalidArgument("limits.max_wall_time_s", "must be >= 0");
+  if (const std::string why = whyNoRanks(cfg_.mpi, spec.ranks); !why.empty()) throw FailedPrecondition("ranks: " + why);
   AnySetup setup = buildSetup(spec);
   // Scenes that know their size only once built (initial_conditions) are checked here.
   const std::size_t built = std::visit([](const auto& st) { return st.particles.size(); }, setup);
@@ -304,6 +305,35 @@ JobRecord JobManager::cancel(const std::string& id) {
   return snapshotRecord(*e);
 }
 
+JobRecord JobManager::resume(const std::string& id) {
+  std::lock_guard lock(mu_);
+  auto e = find(id);
+  if (e->rec.state != JobState::Failed)
+    throw FailedPrecondition("job_id: job " + id + " is " + toString(e->rec.state) + "; only a FAILED job resumes");
+  if (!std::filesystem::exists(resultDir(id) / kCheckpointName))
+    throw FailedPrecondition("job_id: job " + id + " has no checkpoint to resume from");
+  if (!accepting_) throw Unavailable("the server is shutting down");
+  if (queue_.size() >= cfg_.queueLimit)
+    throw ResourceExhausted("queue", "the queue holds " + std::to_string(queue_.size()) + " jobs; retry later");
+  e->rec.spec = resolveInput(cfg_.decodeSpec(e->rec.specJson), cfg_.dataDir);  // terminal jobs keep no decoded spec
+  if (const std::string why = whyNoRanks(cfg_.mpi, e->rec.spec.ranks); !why.empty()) throw FailedPrecondition("ranks: " + why);
+  e->rec.state = JobState::Queued;
+  e->rec.finished = 0;
+  e->rec.message.clear();
+  e->rec.finalVerdict.clear();
+  e->rec.failureStep = 0;
+  e->rec.failureTime = 0;
+  ++e->rec.resumes;
+  e->stop = std::stop_source{};
+  e->why = Entry::StopWhy::None;
+  e->ch = std::make_shared<Channel>();  // watchers of the failed run keep its ended channel
+  e->ch->capacity = cfg_.eventBuffer;
+  persist(store_, e->rec);
+  queue_.push_back(e);
+  queueCv_.notify_one();
+  return snapshotRecord(*e);
+}
+
 std::vector<std::string> JobManager::resultFiles(const std::string& id) const {
   {
     std::lock_guard lock(mu_);
@@ -356,7 +386,8 @@ void JobManager::workerLoop(std::stop_token stop) {
 void JobManager::runOne(const std::shared_ptr<Entry>& e) {
   const std::string id = e->rec.id;
   const RunSpec spec = e->rec.spec;
-  Channel& ch = *e->ch;
+  const std::shared_ptr<Channel> channel = e->ch;  // resume() gives the entry a new one later
+  Channel& ch = *channel;
   RunHooks hooks;
   hooks.threads = cfg_.threadsPerJob;
   hooks.checkpointInterval = std::chrono::duration<double>(cfg_.checkpointInterval);
@@ -382,7 +413,7 @@ void JobManager::runOne(const std::shared_ptr<Entry>& e) {
     std::lock_guard lock(mu_);
     e->rec.step = p.step;
     e->rec.t = p.t;
-    e->rec.health = health;
+    if (spec.ranks <= 1) e->rec.health = health;  // multi-rank runs sample no health
     persist(store_, e->rec);
   };
 
@@ -398,7 +429,11 @@ void JobManager::runOne(const std::shared_ptr<Entry>& e) {
       if (verdict) e->rec.verdict = std::move(verdict);
       persist(store_, e->rec);  // the rule and the verdict are kept with the job
     }
-    r = runSpec(spec, resultDir(id), /*resume=*/true, stop, hooks, std::move(setup));
+    if (spec.ranks > 1)  // gsph-mpi-worker under mpirun (mpi_launch.hpp); the setup was only for the verdict
+      r = runSpecOnRanks(spec, e->rec.specJson, resultDir(id), /*resume=*/true, stop, hooks, cfg_.mpi,
+                         [&id](const std::string& line) { spdlog::info("{}: {}", id, line); });
+    else
+      r = runSpec(spec, resultDir(id), /*resume=*/true, stop, hooks, std::move(setup));
   } catch (const std::exception& ex) {
     std::lock_guard lock(mu_);
     setState(*e, JobState::Failed, std::string(e->rec.resumes > 0 ? "cannot resume: " : "cannot start: ") + ex.what());
@@ -407,7 +442,7 @@ void JobManager::runOne(const std::shared_ptr<Entry>& e) {
   std::lock_guard lock(mu_);
   e->rec.step = r.step;
   e->rec.t = r.time;
-  e->rec.health = r.health;
+  if (spec.ranks <= 1) e->rec.health = r.health;
   switch (r.end) {
     case RunEnd::Completed:
       setState(*e, JobState::Succeeded);

@@ -20,6 +20,7 @@
 #include "job.hpp"
 #include "job_runner.hpp"
 #include "job_store.hpp"
+#include "mpi_launch.hpp"
 
 namespace gsph::server {
 
@@ -43,6 +44,9 @@ struct ManagerConfig {
   int maxDryRuns = 2;  // dry runs at once (each takes an RPC thread and a core); beyond: RESOURCE_EXHAUSTED
   // Called inside a dry run's slot before its work; tests hold a dry run there. gsphd leaves it empty.
   std::function<void()> dryRunHook;
+  // How jobs with ranks > 1 start (mpirun, hostfile, arguments, gsph-mpi-worker); the default
+  // refuses them (builtWithMpi false).
+  MpiLaunch mpi;
 };
 
 struct JobEvent {
@@ -85,6 +89,9 @@ class JobManager {
   JobRecord get(const std::string& id) const;
   ListResult list(std::size_t pageSize, const std::string& pageToken, const std::vector<JobState>& states) const;
   JobRecord cancel(const std::string& id);
+  // Queues a FAILED job again to go on from the checkpoint in its result directory (resumes + 1);
+  // FailedPrecondition (field job_id) for a job in another state or without a checkpoint.
+  JobRecord resume(const std::string& id);
   std::vector<std::string> resultFiles(const std::string& id) const;
   std::filesystem::path resultDir(const std::string& id) const;
 

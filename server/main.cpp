@@ -8,6 +8,7 @@
 #include <iostream>
 #include <optional>
 #include <sstream>
+#include <vector>
 
 #include "convert.hpp"
 #include "gsph/errors.hpp"
@@ -17,7 +18,21 @@
 
 namespace {
 
-int runOffline(const std::string& specFile, const std::string& outDir, int threads) {
+// Whether this build has gsph-mpi-worker (GSPH_MPI); set by server/CMakeLists.txt.
+#ifndef GSPH_WITH_MPI_WORKER
+#define GSPH_WITH_MPI_WORKER 0
+#endif
+
+// Splits --mpi-args on whitespace.
+std::vector<std::string> words(const std::string& text) {
+  std::istringstream in(text);
+  std::vector<std::string> out;
+  for (std::string w; in >> w;) out.push_back(w);
+  return out;
+}
+
+int runOffline(const std::string& specFile, const std::string& outDir, int threads,
+               const gsph::server::MpiLaunch& launch) {
   using namespace gsph::server;
   std::ifstream in(specFile);
   if (!in) {
@@ -38,7 +53,17 @@ int runOffline(const std::string& specFile, const std::string& outDir, int threa
   }
   RunHooks hooks;
   hooks.threads = threads;
-  const RunResult r = runSpec(spec, outDir, false, {}, hooks, std::move(setup));
+  RunResult r;
+  if (spec.ranks > 1) {  // gsph-mpi-worker under mpirun, the same files (mpi_launch.hpp)
+    if (const std::string why = whyNoRanks(launch, spec.ranks); !why.empty()) {
+      std::cerr << "gsphd run: ranks: " << why << "\n";
+      return 3;
+    }
+    r = runSpecOnRanks(spec, ss.str(), outDir, false, {}, hooks, launch,
+                       [](const std::string& line) { std::cerr << line << "\n"; });
+  } else {
+    r = runSpec(spec, outDir, false, {}, hooks, std::move(setup));
+  }
   if (r.end != RunEnd::Completed) {
     // stop_on_instability: the snapshots so far and one of the moment it stopped stay in outDir.
     std::cerr << "gsphd run: failed: " << r.message << "\n";
@@ -91,6 +116,16 @@ int main(int argc, char** argv) {
       ->capture_default_str()->check(CLI::Range(1, 1024));
   app.add_option("--max-input-bytes", o.maxInputBytes, "largest input file accepted by UploadInput")
       ->capture_default_str()->check(CLI::PositiveNumber);
+  MpiLaunch& mpi = o.manager.mpi;
+  mpi = defaultMpiLaunch("/proc/self/exe", GSPH_WITH_MPI_WORKER != 0);
+  std::string mpiArgs;
+  app.add_option("--mpirun", mpi.mpirun, "mpirun of jobs with ranks > 1 (a path, or a name looked up in PATH)")
+      ->capture_default_str();
+  app.add_option("--hostfile", mpi.hostfile, "passed to mpirun as --hostfile for jobs with ranks > 1")
+      ->check(CLI::ExistingFile);
+  app.add_option("--mpi-args", mpiArgs, "more mpirun arguments, split on whitespace, before the program");
+  app.add_option("--mpi-worker", mpi.worker, "gsph-mpi-worker of jobs with ranks > 1 (default: next to gsphd)")
+      ->capture_default_str();
   app.add_option("--log-level", logLevel, "trace, debug, info, warn, error")->capture_default_str();
   std::string simd = "auto";
   app.add_option("--simd", simd,
@@ -113,9 +148,10 @@ int main(int argc, char** argv) {
   }
   spdlog::set_level(spdlog::level::from_str(logLevel));
   gsph::restrictSimdToBaseline(simd == "baseline");
+  mpi.args = words(mpiArgs);
   if (*run) {
     try {
-      return runOffline(specFile, outDir, offlineThreads);
+      return runOffline(specFile, outDir, offlineThreads, mpi);
     } catch (const std::exception& e) {
       std::cerr << "gsphd run: " << e.what() << "\n";
       return 1;
@@ -137,6 +173,11 @@ int main(int argc, char** argv) {
     return 2;
   }
   spdlog::info("pair kernels: {} instructions", gsph::simdTargetName());
+  if (const std::string why = whyNoRanks(mpi, 2); !why.empty()) spdlog::info("jobs with ranks > 1 are refused: {}", why);
+  else spdlog::info("jobs with ranks > 1 run {} under {}", mpi.worker.string(), findProgram(mpi.mpirun));
+  if (mpi.asRoot)
+    spdlog::info("running as root: mpirun of jobs with ranks > 1 gets OMPI_ALLOW_RUN_AS_ROOT=1 and "
+                 "OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 in its own environment (Open MPI refuses root otherwise)");
   try {
     ServerApp server(o);
     std::cout << "gsphd listening on port " << server.port() << std::endl;

@@ -3,14 +3,23 @@
 //
 //   mpirun -n R gsph-mpi-worker SPEC.json OUTDIR [--threads T] [--rebuild-displacement F]
 //                               [--halo-depth K] [--checkpoint FILE] [--stop-after-output K] [--stats FILE]
+//                               [--progress] [--progress-period S] [--checkpoint-interval S]
 //
 // --checkpoint FILE continues a run from a checkpoint of any rank count (or of gsphd);
-// --stop-after-output K writes OUTDIR/checkpoint.h5 after snapshot K and stops (exit 5).
+// --stop-after-output K writes OUTDIR/checkpoint.h5 after snapshot K and stops (exit 5);
+// --checkpoint-interval S writes OUTDIR/checkpoint.h5 every S wall seconds (rank 0's clock);
+// --progress: rank 0 writes gsphd's event lines on stdout (mpi_progress.hpp) every
+// --progress-period S wall seconds (default 0.1), at the last step and per snapshot / checkpoint.
+// SIGTERM (mpirun forwards it to every rank) stops the run after the current step on all ranks
+// (they agree through one reduction per step): checkpoint.h5 is written and the exit status is 5.
 //
 // Open MPI refuses to start as root unless asked (--allow-run-as-root, or the environment
-// OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1); the tests' launcher sets them.
+// OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1); the tests' launcher and gsphd set them.
 #include <mpi.h>
 #include <omp.h>
+
+#include <signal.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <chrono>
@@ -25,6 +34,7 @@
 #include "gsph/io/snapshot.hpp"
 #include "gsph/mpi/distributed_simulation.hpp"
 #include "gsph/setup/setup.hpp"
+#include "mpi_progress.hpp"
 
 namespace {
 
@@ -37,6 +47,8 @@ struct WorkerOptions {
   double rebuildDisplacement = 0.1;
   int haloDepth = 0;
   std::int64_t stopAfterOutput = -1;
+  bool progress = false;
+  double progressPeriod = 0.1, checkpointInterval = 0;  // wall seconds; 0: no periodic checkpoints
 };
 
 std::string snapshotName(std::int64_t index) {  // as the job runner names them
@@ -71,6 +83,9 @@ WorkerOptions parse(int argc, char** argv) {
     else if (a == "--halo-depth") o.haloDepth = static_cast<int>(std::clamp<long long>(number(integer), -1, 1 << 20));
     else if (a == "--stop-after-output") o.stopAfterOutput = number(integer);
     else if (a == "--checkpoint") o.checkpoint = value();
+    else if (a == "--progress") o.progress = true;
+    else if (a == "--progress-period") o.progressPeriod = number(real);
+    else if (a == "--checkpoint-interval") o.checkpointInterval = number(real);
     else if (a == "--stats") o.stats = value();
     else if (!a.empty() && a[0] == '-') throw std::invalid_argument("unknown option " + a);
     else if (positional == 0) o.spec = a, ++positional;
@@ -79,35 +94,96 @@ WorkerOptions parse(int argc, char** argv) {
   }
   if (positional != 2)
     throw std::invalid_argument("usage: gsph-mpi-worker SPEC.json OUTDIR [--threads T] [--rebuild-displacement F] "
-                                "[--halo-depth K] [--checkpoint FILE] [--stop-after-output K] [--stats FILE]");
+                                "[--halo-depth K] [--checkpoint FILE] [--stop-after-output K] [--stats FILE] [--progress] "
+                                "[--progress-period S] [--checkpoint-interval S]");
   if (o.threads < 1 || o.threads > 1024) throw std::invalid_argument("--threads must be in [1, 1024]");
   if (!(o.rebuildDisplacement > 0 && o.rebuildDisplacement <= 1))
     throw std::invalid_argument("--rebuild-displacement must be in (0, 1] cut-offs");
   if (o.haloDepth < 0 || o.haloDepth > 16) throw std::invalid_argument("--halo-depth must be in [0, 16] cut-offs");
   if (o.stopAfterOutput == 0 || o.stopAfterOutput < -1)
     throw std::invalid_argument("--stop-after-output must be a snapshot index >= 1");
+  if (!(o.progressPeriod >= 0 && o.progressPeriod <= 1e6)) throw std::invalid_argument("--progress-period must be in [0, 1e6] s");
+  if (!(o.checkpointInterval >= 0 && o.checkpointInterval <= 1e9))
+    throw std::invalid_argument("--checkpoint-interval must be in [0, 1e9] s");
   return o;
 }
 
+// True once this process received SIGTERM (blocked in main, so it stays pending).
+bool termRequested() {
+  sigset_t pending;
+  sigpending(&pending);
+  return sigismember(&pending, SIGTERM) == 1;
+}
+
+void emit(const std::string& line) { std::cout << line << std::endl; }  // rank 0; flushed: gsphd reads it live
+
 template <int D>
 int runOn(SimulationSetup<D> setup, const RunSpec& spec, const WorkerOptions& o, std::int64_t firstIndex) {
-  const auto start = std::chrono::steady_clock::now();
+  using Clock = std::chrono::steady_clock;
+  const auto start = Clock::now();
   mpi::DistributedSimulation<D> sim(std::move(setup), MPI_COMM_WORLD, {o.rebuildDisplacement, o.haloDepth});
   const fs::path dir = o.out;
   std::int64_t index = firstIndex;
   const fs::path checkpoint = dir / "checkpoint.h5";  // the job runner's name (docs/hdf5_schema.md)
+  const bool root = sim.rank() == 0;
+  {  // the ranks' process ids, for gsphd's log (which rank is which process)
+    const long long pid = getpid();
+    std::vector<long long> pids(static_cast<std::size_t>(sim.ranks()));
+    MPI_Gather(&pid, 1, MPI_LONG_LONG, pids.data(), 1, MPI_LONG_LONG, 0, MPI_COMM_WORLD);
+    if (root && o.progress) emit(server::ranksLine(pids));
+  }
+  auto writeCheckpoint = [&](const mpi::DistributedSimulation<D>& s) {
+    const ParticleSet<D> all = s.gather();
+    const io::SnapshotState<D> state{all, s.setup(), s.time(), s.step(), s.maxDivV()};
+    if (!root) return;
+    io::writeSnapshot(checkpoint, state, spec, io::SnapshotKind::Checkpoint, index);
+    if (o.progress) emit(server::checkpointLine(index, s.step(), s.time()));
+  };
   auto write = [&](const mpi::DistributedSimulation<D>& s) {
     const ParticleSet<D> all = s.gather();
     const io::SnapshotState<D> state{all, s.setup(), s.time(), s.step(), s.maxDivV()};
-    if (s.rank() == 0) io::writeSnapshot(dir / snapshotName(index), state, spec, io::SnapshotKind::Snapshot, index);
+    if (root) io::writeSnapshot(dir / snapshotName(index), state, spec, io::SnapshotKind::Snapshot, index);
+    if (root && o.progress) emit(server::snapshotLine(index, s.step(), s.time()));
     ++index;
     if (index - 1 != o.stopAfterOutput) return true;
-    if (s.rank() == 0) io::writeSnapshot(checkpoint, state, spec, io::SnapshotKind::Checkpoint, index);
+    if (root) io::writeSnapshot(checkpoint, state, spec, io::SnapshotKind::Checkpoint, index);
     return false;
   };
   if (firstIndex == 0) write(sim);
+  std::int64_t progressStep = -1;
+  auto publish = [&](const mpi::DistributedSimulation<D>& s) {  // collective
+    const Diagnostics d = s.diagnostics();
+    progressStep = s.step();
+    if (!root) return;
+    const double wall = std::chrono::duration<double>(Clock::now() - start).count();
+    emit(server::progressLine({s.step(), s.time(), spec.tEnd, s.lastDt(), wall, 0.0, d, {}}));
+  };
+  auto lastProgress = start, lastCheckpoint = start;
+  // Once per step, one reduction: any rank asked to stop; rank 0's clock says progress / checkpoint are due.
+  auto onStep = [&](const mpi::DistributedSimulation<D>& s) {
+    const auto now = Clock::now();
+    int flags[3] = {termRequested() ? 1 : 0, 0, 0};
+    if (root && o.progress && now - lastProgress >= std::chrono::duration<double>(o.progressPeriod)) flags[1] = 1;
+    if (root && o.checkpointInterval > 0 && now - lastCheckpoint >= std::chrono::duration<double>(o.checkpointInterval))
+      flags[2] = 1;
+    MPI_Allreduce(MPI_IN_PLACE, flags, 3, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
+    if (flags[1]) {
+      lastProgress = now;
+      publish(s);
+    }
+    if (flags[0]) {
+      writeCheckpoint(s);
+      return false;
+    }
+    if (flags[2]) {
+      lastCheckpoint = now;
+      writeCheckpoint(s);
+    }
+    return true;
+  };
   const std::int64_t step0 = sim.step();
-  const RunOutcome r = sim.run(spec.tEnd, spec.outputInterval, write);
+  const RunOutcome r = sim.run(spec.tEnd, spec.outputInterval, write, onStep);
+  if (o.progress && progressStep != sim.step() && r.status != RunStatus::Failed) publish(sim);  // the last step
   if (sim.rank() == 0 && r.status == RunStatus::Completed) fs::remove(checkpoint);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   // Exchange figures over all ranks (docs/scaling.md).
@@ -176,6 +252,11 @@ int work(const WorkerOptions& o, int rank) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // SIGTERM is taken as a stop request (termRequested): blocked before MPI starts its threads.
+  sigset_t term;
+  sigemptyset(&term);
+  sigaddset(&term, SIGTERM);
+  pthread_sigmask(SIG_BLOCK, &term, nullptr);
   MPI_Init(&argc, &argv);
   int rank = 0;
   MPI_Comm_rank(MPI_COMM_WORLD, &rank);

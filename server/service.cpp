@@ -85,6 +85,14 @@ class GsphService final : public v1::Gsph::Service {
     });
   }
 
+  grpc::Status ResumeJob(grpc::ServerContext* ctx, const v1::ResumeJobRequest* req, v1::Job* out) override {
+    return call(ctx, "ResumeJob", [&] {
+      toProto(jobs_.resume(req->job_id()), out);
+      spdlog::info("resume requested for {}", req->job_id());
+      return grpc::Status::OK;
+    });
+  }
+
   grpc::Status WatchJob(grpc::ServerContext* ctx, const v1::WatchJobRequest* req,
                         grpc::ServerWriter<v1::JobEvent>* writer) override {
     return call(ctx, "WatchJob", [&] {

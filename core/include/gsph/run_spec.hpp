@@ -33,6 +33,9 @@ struct RunSpec {
   // Elastic solids: {low, high} of P / (rho Cs^2) the job can meet, in [-0.9, 0.9]; empty: the
   // initial pressures +- c_L max|v(0)| / Cs^2 (docs/solid_stability.md, "auto for solids").
   std::vector<double> pressureRange;
+  // MPI ranks the service runs the job on (gsph-mpi-worker under mpirun); the results do not depend
+  // on it (docs/scaling.md). The engine itself ignores it.
+  int ranks = 1;
 };
 
 // Allowed ranges of the numerical fields (documented with the field names used in specs).

@@ -52,18 +52,20 @@ double DistributedSimulation<D>::advance(double maxDt) {
     for (std::size_t i = 0; i < p_.rhoEvolved.size(); ++i) p_.rhoEvolved[i] += dt * p_.drhodt[i];
   };
   if (p_.isSolid()) {
-    timed([&] { forces_->evaluateSolidRates(p_); });
+    std::uint64_t ratePairs = 0;
+    timed([&] { ratePairs = forces_->evaluateSolidRates(p_).pairEvaluations; });
     maxDivV_ = maxOverRanks(comm_, ownedMaxDivV());
     advanceRates();
     refreshHalo(Fields::Evolved);
-    timed([&] { forces_->evaluateSolidForces(p_); });
+    timed([&] { lastStats_ = forces_->evaluateSolidForces(p_); });
+    lastStats_.pairEvaluations += ratePairs;
   } else {
     if (p_.evolvesDensity()) {
       timed([&] { forces_->evaluate(p_); });
       advanceRates();
       refreshHalo(Fields::Evolved);
     }
-    timed([&] { forces_->evaluate(p_); });
+    timed([&] { lastStats_ = forces_->evaluate(p_); });
     maxDivV_ = maxOverRanks(comm_, ownedMaxDivV());
   }
   for (std::size_t i = 0; i < p_.size(); ++i)
@@ -83,8 +85,8 @@ std::uint64_t DistributedSimulation<D>::firstNonFiniteGid() const {
 }
 
 template <int D>
-RunOutcome DistributedSimulation<D>::run(double tEnd, double outputInterval,
-                                         const std::function<bool(const DistributedSimulation&)>& onOutput) {
+RunOutcome DistributedSimulation<D>::run(double tEnd, double outputInterval, const Callback& onOutput,
+                                         const Callback& onStep) {
   auto nextOutput = [&](double t) { return nextOutputTime(t, outputInterval, tEnd); };  // as Simulation<D>::run
   const double eps = 1e-12 * std::max(1.0, tEnd);
   double target = nextOutput(time_);
@@ -100,8 +102,39 @@ RunOutcome DistributedSimulation<D>::run(double tEnd, double outputInterval,
       if (onOutput && !onOutput(*this)) return {RunStatus::Stopped, "stopped after an output", step_, time_, -1};
       target = nextOutput(time_);
     }
+    if (onStep && !onStep(*this)) return {RunStatus::Stopped, "stop requested", step_, time_, -1};
   }
   return {RunStatus::Completed, "", step_, time_, -1};
+}
+
+template <int D>
+Diagnostics DistributedSimulation<D>::diagnostics() const {
+  // Sums: mass, momentum (3), kinetic energy, pair evaluations; maxima: |a|, -rho_min, rho_max,
+  // -min |x_ij| (Simulation<D>::diagnostics on the owned particles, then over the ranks).
+  double sums[6] = {0, 0, 0, 0, 0, double(lastStats_.pairEvaluations)};
+  double maxima[4] = {0, -std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity(),
+                      -lastStats_.minPairDistance};
+  for (std::size_t i = 0; i < p_.size(); ++i) {
+    if (!owned_[i]) continue;
+    sums[0] += p_.m[i];
+    for (int k = 0; k < D; ++k) sums[1 + k] += p_.m[i] * p_.v[i][k];
+    sums[4] += 0.5 * p_.m[i] * p_.v[i].squaredNorm();
+    maxima[0] = std::max(maxima[0], p_.a[i].norm());
+    maxima[1] = std::max(maxima[1], -p_.rho[i]);
+    maxima[2] = std::max(maxima[2], p_.rho[i]);
+  }
+  MPI_Allreduce(MPI_IN_PLACE, sums, 6, MPI_DOUBLE, MPI_SUM, comm_);
+  MPI_Allreduce(MPI_IN_PLACE, maxima, 4, MPI_DOUBLE, MPI_MAX, comm_);
+  Diagnostics d;
+  d.totalMass = sums[0];
+  d.momentum = {sums[1], sums[2], sums[3]};
+  d.kineticEnergy = sums[4];
+  d.pairEvaluations = static_cast<std::uint64_t>(sums[5]);
+  d.maxAcceleration = maxima[0];
+  d.minDensity = -maxima[1];
+  d.maxDensity = maxima[2];
+  d.minPairDistanceOverDx = -maxima[3] / setup_.dx;
+  return d;
 }
 
 template <int D>
@@ -134,8 +167,9 @@ ParticleSet<D> DistributedSimulation<D>::gather() const {
   template double DistributedSimulation<D>::ownedMaxDivV() const;                                  \
   template std::uint64_t DistributedSimulation<D>::firstNonFiniteGid() const;                      \
   template double DistributedSimulation<D>::advance(double);                                       \
-  template RunOutcome DistributedSimulation<D>::run(double, double,                                \
-                                                    const std::function<bool(const DistributedSimulation<D>&)>&); \
+  template RunOutcome DistributedSimulation<D>::run(double, double, const DistributedSimulation<D>::Callback&, \
+                                                    const DistributedSimulation<D>::Callback&);                  \
+  template Diagnostics DistributedSimulation<D>::diagnostics() const;                              \
   template ParticleSet<D> DistributedSimulation<D>::gather() const;
 GSPH_INSTANTIATE(1)
 GSPH_INSTANTIATE(2)

@@ -54,8 +54,16 @@ class DistributedSimulation {
   // One KDK step (collective), as Simulation<D>::advance; returns dt.
   double advance(double maxDt);
   // Run to tEnd landing on the output times, as Simulation<D>::run; onOutput is called on every
-  // rank at each output time and may stop the run (returns false: RunStatus::Stopped).
-  RunOutcome run(double tEnd, double outputInterval, const std::function<bool(const DistributedSimulation&)>& onOutput);
+  // rank at each output time and may stop the run (returns false: RunStatus::Stopped). onStep is
+  // called on every rank after each step (after its output, if any); it may make collective calls
+  // and stop the run the same way, but every rank must return the same answer.
+  using Callback = std::function<bool(const DistributedSimulation&)>;
+  RunOutcome run(double tEnd, double outputInterval, const Callback& onOutput, const Callback& onStep = {});
+
+  // Collective: the per-step diagnostics of Simulation<D>::diagnostics over all ranks' owned
+  // particles (sums in another order than on one process: equal to round-off, not bit for bit);
+  // pair evaluations are those of every rank's last acceleration pass, halo pairs included.
+  Diagnostics diagnostics() const;
 
   // Collective: the particles of all ranks by global index at rank 0 (an empty set elsewhere).
   ParticleSet<D> gather() const;
@@ -63,6 +71,7 @@ class DistributedSimulation {
   double time() const { return time_; }
   std::int64_t step() const { return step_; }
   double maxDivV() const { return maxDivV_; }
+  double lastDt() const { return lastDt_; }  // of the last step (0 before the first)
   double stableTimeStep() const;
   const SimulationSetup<D>& setup() const { return setup_; }
   int rank() const { return rank_; }
@@ -100,6 +109,7 @@ class DistributedSimulation {
   std::vector<std::vector<std::uint32_t>> sendIdx_, recvSlot_;  // halo refresh plan, per rank
   std::unique_ptr<ForceEvaluator<D>> forces_;
   double cutoff_ = 0, lastDt_ = 0;
+  ForceStats lastStats_;  // of this rank's last acceleration pass (diagnostics)
   double time_ = 0, maxDivV_ = 0;
   std::int64_t step_ = 0;
   ExchangeCounters counters_;

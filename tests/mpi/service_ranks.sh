@@ -1,0 +1,161 @@
+#!/usr/bin/env bash
+# Multi-rank jobs through gsphd (docs/service.md, "Multi-rank jobs"): a gsphd on 127.0.0.1 (port 0)
+# with the given mpirun runs JobSpec.ranks = 2 jobs of the 2-D plate (n = 6) as gsph-mpi-worker
+# under mpirun; each case compares with an independent run or checks the processes directly.
+#   tests/mpi/service_ranks.sh BUILD MPIEXEC CASE
+# CASE identity: SUCCEEDED, progress events seen, snapshots bit-identical to `gsphd run` of the same
+#                spec with ranks = 1 (compare_h5.py: every dataset and attribute); `gsphd run` of the
+#                ranks = 2 spec too.
+#      kill:     kill -9 of rank 1 mid-run -> FAILED within 30 s naming rank 1 and signal 9, snapshots
+#                and checkpoint kept; `gsph resume` -> SUCCEEDED, equal to the uninterrupted run.
+#      cancel:   CANCELLED, mpirun's process group and the ranks gone, first snapshot kept.
+#      refuse:   ranks 0 and 257 -> INVALID_ARGUMENT naming ranks and [1, 256]; ranks 2 with no
+#                mpirun -> FAILED_PRECONDITION naming ranks (the codes as gsphd logs them: 3, 9).
+set -uo pipefail
+here="$(cd "$(dirname "$0")" && pwd)"
+build="$1" mpiexec="$2" case="$3"
+out="$build/tests/mpi/service_$case"
+rm -rf "$out"; mkdir -p "$out"
+gsphd="$build/server/gsphd" gsph="$build/client/gsph"
+# gsphd itself must give mpirun the run-as-root permission (as root): none from here.
+unset OMPI_ALLOW_RUN_AS_ROOT OMPI_ALLOW_RUN_AS_ROOT_CONFIRM
+fail() { echo "FAIL: $*"; echo "--- gsphd log"; tail -40 "$out/gsphd.log" 2>/dev/null; exit 1; }
+json() { /usr/bin/python3 -c 'import json,sys; d=json.loads(sys.stdin.readline() or "{}"); print(d.get(sys.argv[1], ""))' "$1"; }
+spec() {  # tEnd outputInterval ranks
+  printf '{"scene":"plate","dimension":2,"sceneParameters":{"n_thickness":6},"scheme":{"method":"godunov","interpolation":"auto"},"tEnd":%s,"outputInterval":%s,"ranks":%s}\n' "$1" "$2" "$3"
+}
+server=""
+start_gsphd() {  # mpirun, extra gsphd options
+  # One OpenMP thread: the set-up's solid table on the RPC thread is slow with idle threads spinning
+  # beside other work on a small machine.
+  local mpirun="$1"; shift
+  OMP_NUM_THREADS=1 "$gsphd" --address 127.0.0.1:0 --data-dir "$out/data" --mpirun "$mpirun" \
+    --mpi-args "--oversubscribe --bind-to none --mca mpi_yield_when_idle 1" \
+    --checkpoint-interval 0.3 --progress-period 0.1 "$@" > "$out/gsphd.log" 2>&1 &
+  gsphd_pid=$!
+  for _ in $(seq 100); do
+    port=$(sed -n 's/^gsphd listening on port \([0-9]*\)$/\1/p' "$out/gsphd.log")
+    [ -n "$port" ] && break
+    sleep 0.1
+  done
+  [ -n "$port" ] || fail "gsphd did not start"
+  server="127.0.0.1:$port"
+}
+stop_gsphd() { kill -TERM "$gsphd_pid" 2>/dev/null; wait "$gsphd_pid" 2>/dev/null; }
+trap stop_gsphd EXIT
+cli() { "$gsph" -s "$server" "$@"; }
+state() { cli status "$1" --json | json state | sed 's/^JOB_STATE_//'; }
+wait_state() {  # job, state, seconds
+  for _ in $(seq $((${3} * 10))); do
+    [ "$(state "$1")" = "$2" ] && return 0
+    sleep 0.1
+  done
+  return 1
+}
+wait_ranks() {  # job: the log line naming the ranks' PIDs -> "P0 P1"
+  for _ in $(seq 300); do
+    line=$(grep "$1: ranks running, PIDs by rank" "$out/gsphd.log" | tail -1)
+    [ -n "$line" ] && { sed 's/.*{0: \([0-9]*\), 1: \([0-9]*\)}.*/\1 \2/' <<< "$line"; return 0; }
+    sleep 0.1
+  done
+  return 1
+}
+gone() {  # pid: true once it ended (a rank may take a moment after mpirun: 5 s)
+  for _ in $(seq 50); do
+    kill -0 "$1" 2>/dev/null || return 0
+    [ "$(ps -o stat= -p "$1" 2>/dev/null | cut -c1)" = Z ] && return 0
+    sleep 0.1
+  done
+  return 1
+}
+reference() {  # spec file, dir: the same spec in one process
+  "$gsphd" run "$1" -o "$2" --threads 1 > "$2.log" 2>&1 || { cat "$2.log"; fail "gsphd run $1"; }
+}
+compare() {  # dir a, dir b
+  /usr/bin/python3 "$here/../golden/compare_h5.py" "$1" "$2" > "$out/compare.txt" 2>&1
+  local same=$?
+  cat "$out/compare.txt"
+  [ $same = 0 ] || fail "$2 differs from $1"
+}
+
+case "$case" in
+identity)
+  spec 0.0013 0 2 > "$out/spec2.json"; spec 0.0013 0 1 > "$out/spec1.json"
+  start_gsphd "$mpiexec"
+  if [ "$(id -u)" = 0 ]; then grep -q "running as root: mpirun .* OMPI_ALLOW_RUN_AS_ROOT=1" "$out/gsphd.log" || fail "no root note in the log"; fi
+  job=$(cli submit "$out/spec2.json" --json | json id)
+  [ -n "$job" ] || fail "submit"
+  timeout 120 "$gsph" -s "$server" watch "$job" --json > "$out/watch.jsonl"
+  [ "$(state "$job")" = SUCCEEDED ] || fail "job $job is $(state "$job")"
+  cli status "$job" | grep -q " 2 ranks" || fail "gsph status does not show the ranks"
+  progress=$(grep -c '"progress"' "$out/watch.jsonl")
+  [ "$progress" -ge 1 ] || fail "no progress event"
+  grep '"progress"' "$out/watch.jsonl" | tail -1 | grep -q '"step":"51"' || fail "the last progress event is not step 51"
+  reference "$out/spec1.json" "$out/single"
+  compare "$out/single" "$out/data/jobs/$job"
+  "$gsphd" --mpirun "$mpiexec" --mpi-args "--oversubscribe --bind-to none" run "$out/spec2.json" -o "$out/offline" \
+    > "$out/offline.log" 2>&1 || { cat "$out/offline.log"; fail "gsphd run of ranks = 2"; }
+  grep -q "for 2 ranks" "$out/offline.log" || fail "gsphd run did not start mpirun"
+  compare "$out/single" "$out/offline"
+  echo "ok: ranks = 2 through gsphd, $progress progress events, bit-identical to ranks = 1"
+  ;;
+kill)
+  spec 0.06 0.01 2 > "$out/spec2.json"; spec 0.06 0.01 1 > "$out/spec1.json"
+  reference "$out/spec1.json" "$out/single" &
+  ref=$!
+  start_gsphd "$mpiexec"
+  job=$(cli submit "$out/spec2.json" --json | json id)
+  read -r p0 p1 < <(wait_ranks "$job") || fail "no ranks line for $job"
+  for _ in $(seq 100); do [ -f "$out/data/jobs/$job/checkpoint.h5" ] && break; sleep 0.1; done
+  [ -f "$out/data/jobs/$job/checkpoint.h5" ] || fail "no checkpoint"
+  [ "$(state "$job")" = RUNNING ] || fail "job $job is not running: $(state "$job")"
+  t0=$(date +%s.%N)
+  kill -9 "$p1" || fail "kill -9 $p1"
+  wait_state "$job" FAILED 30 || fail "not FAILED within 30 s: $(state "$job")"
+  t1=$(date +%s.%N)
+  message=$(cli status "$job" --json | json message)
+  echo "kill -9 of rank 1 (PID $p1) -> FAILED in $(/usr/bin/python3 -c "print(round($t1 - $t0, 2))") s: $message"
+  grep -q "rank 1 " <<< "$message" && grep -q "signal 9" <<< "$message" || fail "message '$message'"
+  ls "$out/data/jobs/$job" | grep -q snapshot_000000.h5 || fail "snapshots gone"
+  [ -f "$out/data/jobs/$job/checkpoint.h5" ] || fail "checkpoint gone"
+  gone "$p0" || fail "rank 0 (PID $p0) still runs"
+  cli resume "$job" > /dev/null || fail "resume"
+  wait_state "$job" SUCCEEDED 120 || fail "resumed job is $(state "$job")"
+  [ "$(cli status "$job" --json | json resumes)" = 1 ] || fail "resumes is not 1"
+  wait "$ref"
+  compare "$out/single" "$out/data/jobs/$job"
+  echo "ok: a killed rank ends the job FAILED; resumed, it equals the uninterrupted run"
+  ;;
+cancel)
+  spec 0.1 0.05 2 > "$out/spec2.json"
+  start_gsphd "$mpiexec"
+  job=$(cli submit "$out/spec2.json" --json | json id)
+  read -r p0 p1 < <(wait_ranks "$job") || fail "no ranks line for $job"
+  pg=$(sed -n "s/.*$job: started mpirun (PID \([0-9]*\).*/\1/p" "$out/gsphd.log")
+  [ -n "$pg" ] && pgrep -g "$pg" > /dev/null || fail "no mpirun process group"
+  cli cancel "$job" > /dev/null
+  wait_state "$job" CANCELLED 30 || fail "not CANCELLED within 30 s: $(state "$job")"
+  for p in "$p0" "$p1"; do gone "$p" || fail "rank PID $p still runs"; done
+  ! pgrep -g "$pg" > /dev/null || fail "processes left in mpirun's group $pg: $(pgrep -g "$pg")"
+  ! pgrep -f "$job" > /dev/null || fail "processes of $job left: $(pgrep -af "$job")"
+  [ -f "$out/data/jobs/$job/snapshot_000000.h5" ] || fail "snapshots gone"
+  echo "ok: cancelled, no processes left; $(cli status "$job" --json | json message)"
+  ;;
+refuse)
+  start_gsphd /nonexistent/mpirun
+  for r in 0 257; do
+    spec 0.0013 0 "$r" > "$out/spec.json"
+    cli submit "$out/spec.json" > "$out/submit.txt" 2>&1 && fail "ranks $r accepted"
+    grep -q "ranks: got $r, allowed range \[1, 256\]" "$out/submit.txt" &&
+      grep -q "SubmitJob: 3 ranks: got $r, allowed range" "$out/gsphd.log" ||
+      { cat "$out/submit.txt"; fail "ranks $r refusal"; }
+  done
+  spec 0.0013 0 2 > "$out/spec.json"
+  cli submit "$out/spec.json" > "$out/submit.txt" 2>&1 && fail "ranks 2 accepted without mpirun"
+  grep -q "ranks: .*mpirun" "$out/submit.txt" && grep -q "SubmitJob: 9 ranks: .*mpirun" "$out/gsphd.log" ||
+    { cat "$out/submit.txt"; fail "ranks 2 refusal"; }
+  cat "$out/submit.txt"
+  echo "ok: ranks 0, 257 and ranks 2 without mpirun refused"
+  ;;
+*) echo "unknown case $case" >&2; exit 2 ;;
+esac
