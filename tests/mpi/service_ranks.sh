@@ -8,6 +8,8 @@
 #                ranks = 2 spec too.
 #      kill:     kill -9 of rank 1 mid-run -> FAILED within 30 s naming rank 1 and signal 9, snapshots
 #                and checkpoint kept; `gsph resume` -> SUCCEEDED, equal to the uninterrupted run.
+#      restart:  gsphd stopped mid-run (SIGTERM): the ranks stop with a checkpoint and none is left;
+#                the restarted gsphd resumes the job (resumes 1), equal to the uninterrupted run.
 #      cancel:   CANCELLED, mpirun's process group and the ranks gone, first snapshot kept.
 #      refuse:   ranks 0 and 257 -> INVALID_ARGUMENT naming ranks and [1, 256]; ranks 2 with no
 #                mpirun -> FAILED_PRECONDITION naming ranks (the codes as gsphd logs them: 3, 9).
@@ -125,6 +127,27 @@ kill)
   wait "$ref"
   compare "$out/single" "$out/data/jobs/$job"
   echo "ok: a killed rank ends the job FAILED; resumed, it equals the uninterrupted run"
+  ;;
+restart)
+  spec 0.06 0.01 2 > "$out/spec2.json"; spec 0.06 0.01 1 > "$out/spec1.json"
+  reference "$out/spec1.json" "$out/single" &
+  ref=$!
+  start_gsphd "$mpiexec"
+  job=$(cli submit "$out/spec2.json" --json | json id)
+  read -r p0 p1 < <(wait_ranks "$job") || fail "no ranks line for $job"
+  sleep 0.5
+  stop_gsphd
+  for p in "$p0" "$p1"; do gone "$p" || fail "rank PID $p still runs after gsphd stopped"; done
+  grep -q "$job: mpirun: .*stopped at step\|$job: sent SIGTERM" "$out/gsphd.log" || fail "no stop of the ranks in the log"
+  [ -f "$out/data/jobs/$job/checkpoint.h5" ] || fail "no checkpoint after the stop"
+  mv "$out/gsphd.log" "$out/gsphd.first.log"
+  start_gsphd "$mpiexec"
+  wait_state "$job" SUCCEEDED 120 || fail "job after restart is $(state "$job")"
+  [ "$(cli status "$job" --json | json resumes)" = 1 ] || fail "resumes is not 1"
+  grep -q "$job: started mpirun .* from .*checkpoint.h5" "$out/gsphd.log" || fail "not resumed from the checkpoint"
+  wait "$ref"
+  compare "$out/single" "$out/data/jobs/$job"
+  echo "ok: stopped with gsphd, resumed by the restarted gsphd, equal to the uninterrupted run"
   ;;
 cancel)
   spec 0.1 0.05 2 > "$out/spec2.json"
