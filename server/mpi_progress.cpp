@@ -2,6 +2,8 @@
 #include "mpi_progress.hpp"
 
 #include <cstdio>
+#include <cstdlib>
+#include <stdexcept>
 #include <map>
 #include <sstream>
 
@@ -67,7 +69,13 @@ std::optional<WorkerEvent> parseWorkerLine(const std::string& line) {
   if (!fields(in, f)) return std::nullopt;
   WorkerEvent e;
   try {
-    auto real = [&](const char* k) { return std::stod(f.at(k)); };
+    auto real = [&](const char* k) {  // strtod: std::stod refuses subnormal values (ERANGE)
+      const std::string& v = f.at(k);
+      char* end = nullptr;
+      const double x = std::strtod(v.c_str(), &end);
+      if (v.empty() || end != v.c_str() + v.size()) throw std::invalid_argument(k);
+      return x;
+    };
     auto integer = [&](const char* k) { return static_cast<std::int64_t>(std::stoll(f.at(k))); };
     if (tag == "gsph-ranks") {
       e.kind = WorkerEvent::Kind::Ranks;
