@@ -62,6 +62,8 @@ RunSpec toRunSpec(const v1::JobSpec& in) {
       throw InvalidArgument("ranks", "got " + std::to_string(in.ranks()) + ", allowed range [1, " +
                                          std::to_string(kMaxRanks) + "]");
     s.ranks = static_cast<int>(in.ranks());
+    if (s.ranks > 1 && s.stopOnInstability)
+      throw InvalidArgument("stop_on_instability", "needs the run health, which runs on ranks > 1 do not sample; use ranks 1");
   }
   return s;
 }

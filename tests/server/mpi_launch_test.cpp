@@ -114,6 +114,15 @@ TEST(Ranks, RangeIsOneTo256) {
     spec.set_ranks(ok);
     EXPECT_EQ(toRunSpec(spec).ranks, int(ok));
   }
+  spec.set_stop_on_instability(true);  // the run health is not sampled on ranks
+  try {
+    toRunSpec(spec);
+    ADD_FAILURE() << "stop_on_instability with 256 ranks accepted";
+  } catch (const InvalidArgument& e) {
+    EXPECT_EQ(e.field(), "stop_on_instability");
+  }
+  spec.set_ranks(1);
+  EXPECT_TRUE(toRunSpec(spec).stopOnInstability);
 }
 
 TEST(Ranks, RefusedWithoutMpiMpirunOrWorker) {
