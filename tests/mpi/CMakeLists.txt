@@ -27,8 +27,8 @@ if(GSPH_BUILD_SERVICE)
   gsph_mpi_run(plate2d_n6_resume_on_3 "${plate_out}" 2 --resume-on 3 1)
   # A halo of one cut-off is too shallow for the solid's chained passes: the comparison must fail.
   gsph_mpi_run(plate2d_n6_shallow_halo "${plate}" 2 --expect-difference -- --halo-depth 1)
-  # JobSpec.ranks through gsphd: bit identity, a killed rank and its resume, a restart, cancel, refusals.
-  foreach(case identity kill restart cancel refuse)
+  # JobSpec.ranks through gsphd: bit identity, a restart, a killed rank and its resume, cancel, refusals.
+  foreach(case identity interrupt cancel refuse)
     add_test(NAME mpi.service.${case}
              COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/service_ranks.sh ${CMAKE_BINARY_DIR} ${MPIEXEC_EXECUTABLE} ${case})
     set_tests_properties(mpi.service.${case} PROPERTIES LABELS mpi TIMEOUT 180 RUN_SERIAL TRUE)

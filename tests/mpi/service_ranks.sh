@@ -6,10 +6,10 @@
 # CASE identity: SUCCEEDED, progress events seen, snapshots bit-identical to `gsphd run` of the same
 #                spec with ranks = 1 (compare_h5.py: every dataset and attribute); `gsphd run` of the
 #                ranks = 2 spec too.
-#      kill:     kill -9 of rank 1 mid-run -> FAILED within 30 s naming rank 1 and signal 9, snapshots
-#                and checkpoint kept; `gsph resume` -> SUCCEEDED, equal to the uninterrupted run.
-#      restart:  gsphd stopped mid-run (SIGTERM): the ranks stop with a checkpoint and none is left;
-#                the restarted gsphd resumes the job (resumes 1), equal to the uninterrupted run.
+#      interrupt: gsphd stopped mid-run (SIGTERM): the ranks stop with a checkpoint, none is left, the
+#                restarted gsphd resumes the job (resumes 1); then kill -9 of rank 1 -> FAILED within
+#                30 s naming rank 1 and signal 9, snapshots and checkpoint kept; `gsph resume` ->
+#                SUCCEEDED (resumes 2), the same files as the uninterrupted run.
 #      cancel:   CANCELLED, mpirun's process group and the ranks gone, first snapshot kept.
 #      refuse:   ranks 0 and 257 -> INVALID_ARGUMENT naming ranks and [1, 256]; ranks 2 with no
 #                mpirun -> FAILED_PRECONDITION naming ranks (the codes as gsphd logs them: 3, 9).
@@ -101,15 +101,28 @@ identity)
   compare "$out/single" "$out/offline"
   echo "ok: ranks = 2 through gsphd, $progress progress events, bit-identical to ranks = 1"
   ;;
-kill)
-  spec 0.06 0.01 2 > "$out/spec2.json"; spec 0.06 0.01 1 > "$out/spec1.json"
+interrupt)
+  spec 0.04 0.01 2 > "$out/spec2.json"; spec 0.04 0.01 1 > "$out/spec1.json"
   reference "$out/spec1.json" "$out/single" &
   ref=$!
   start_gsphd "$mpiexec"
   job=$(cli submit "$out/spec2.json" --json | json id)
+  dir="$out/data/jobs/$job"
+  # 1. gsphd stopped mid-run: the ranks stop with a checkpoint, none is left; the next gsphd resumes.
   read -r p0 p1 < <(wait_ranks "$job") || fail "no ranks line for $job"
-  for _ in $(seq 100); do [ -f "$out/data/jobs/$job/checkpoint.h5" ] && break; sleep 0.1; done
-  [ -f "$out/data/jobs/$job/checkpoint.h5" ] || fail "no checkpoint"
+  sleep 0.3
+  stop_gsphd
+  for p in "$p0" "$p1"; do gone "$p" || fail "rank PID $p still runs after gsphd stopped"; done
+  grep -q "$job: sent SIGTERM" "$out/gsphd.log" || fail "no stop of the ranks in the log"
+  [ -f "$dir/checkpoint.h5" ] || fail "no checkpoint after the stop"
+  mv "$out/gsphd.log" "$out/gsphd.first.log"
+  start_gsphd "$mpiexec"
+  read -r p0 p1 < <(wait_ranks "$job") || fail "no ranks line for $job after the restart"
+  grep -q "$job: started mpirun .* from .*checkpoint.h5" "$out/gsphd.log" || fail "not resumed from the checkpoint"
+  [ "$(cli status "$job" --json | json resumes)" = 1 ] || fail "resumes is not 1 after the restart"
+  # 2. kill -9 of rank 1 after the resumed run's first checkpoint: FAILED within 30 s, naming it.
+  for _ in $(seq 100); do [ "$dir/checkpoint.h5" -nt "$out/gsphd.first.log" ] && break; sleep 0.1; done
+  [ "$dir/checkpoint.h5" -nt "$out/gsphd.first.log" ] || fail "no checkpoint of the resumed run"
   [ "$(state "$job")" = RUNNING ] || fail "job $job is not running: $(state "$job")"
   t0=$(date +%s.%N)
   kill -9 "$p1" || fail "kill -9 $p1"
@@ -118,36 +131,16 @@ kill)
   message=$(cli status "$job" --json | json message)
   echo "kill -9 of rank 1 (PID $p1) -> FAILED in $(/usr/bin/python3 -c "print(round($t1 - $t0, 2))") s: $message"
   grep -q "rank 1 " <<< "$message" && grep -q "signal 9" <<< "$message" || fail "message '$message'"
-  ls "$out/data/jobs/$job" | grep -q snapshot_000000.h5 || fail "snapshots gone"
-  [ -f "$out/data/jobs/$job/checkpoint.h5" ] || fail "checkpoint gone"
+  [ -f "$dir/snapshot_000000.h5" ] || fail "snapshots gone"
+  [ -f "$dir/checkpoint.h5" ] || fail "checkpoint gone"
   gone "$p0" || fail "rank 0 (PID $p0) still runs"
+  # 3. gsph resume: from that checkpoint to the end, the same files as the uninterrupted run.
   cli resume "$job" > /dev/null || fail "resume"
   wait_state "$job" SUCCEEDED 120 || fail "resumed job is $(state "$job")"
-  [ "$(cli status "$job" --json | json resumes)" = 1 ] || fail "resumes is not 1"
+  [ "$(cli status "$job" --json | json resumes)" = 2 ] || fail "resumes is not 2"
   wait "$ref"
-  compare "$out/single" "$out/data/jobs/$job"
-  echo "ok: a killed rank ends the job FAILED; resumed, it equals the uninterrupted run"
-  ;;
-restart)
-  spec 0.06 0.01 2 > "$out/spec2.json"; spec 0.06 0.01 1 > "$out/spec1.json"
-  reference "$out/spec1.json" "$out/single" &
-  ref=$!
-  start_gsphd "$mpiexec"
-  job=$(cli submit "$out/spec2.json" --json | json id)
-  read -r p0 p1 < <(wait_ranks "$job") || fail "no ranks line for $job"
-  sleep 0.5
-  stop_gsphd
-  for p in "$p0" "$p1"; do gone "$p" || fail "rank PID $p still runs after gsphd stopped"; done
-  grep -q "$job: mpirun: .*stopped at step\|$job: sent SIGTERM" "$out/gsphd.log" || fail "no stop of the ranks in the log"
-  [ -f "$out/data/jobs/$job/checkpoint.h5" ] || fail "no checkpoint after the stop"
-  mv "$out/gsphd.log" "$out/gsphd.first.log"
-  start_gsphd "$mpiexec"
-  wait_state "$job" SUCCEEDED 120 || fail "job after restart is $(state "$job")"
-  [ "$(cli status "$job" --json | json resumes)" = 1 ] || fail "resumes is not 1"
-  grep -q "$job: started mpirun .* from .*checkpoint.h5" "$out/gsphd.log" || fail "not resumed from the checkpoint"
-  wait "$ref"
-  compare "$out/single" "$out/data/jobs/$job"
-  echo "ok: stopped with gsphd, resumed by the restarted gsphd, equal to the uninterrupted run"
+  compare "$out/single" "$dir"
+  echo "ok: stopped with gsphd and resumed, a killed rank ends it FAILED, resumed again it equals the uninterrupted run"
   ;;
 cancel)
   spec 0.1 0.05 2 > "$out/spec2.json"
