@@ -216,12 +216,23 @@ RunResult runSpecOnRanks(const RunSpec& spec, const std::string& specJson, const
 
   const auto start = Clock::now();
   std::optional<ProgressInfo> last;  // the newest progress, snapshot or checkpoint step
-  std::optional<double> t0;          // the time this run began at (the ETA's rate)
+  std::optional<double> t0;          // the time of the run's first event (the ETA's rate) ...
+  std::optional<Clock::time_point> firstEvent;  // ... and when it came
   std::vector<long long> rankPids;   // by rank (the worker's gsph-ranks line)
   std::deque<std::string> errLines;  // mpirun's standard error, the last 64 lines
   auto onOut = [&](const std::string& line) {
     const std::optional<WorkerEvent> ev = parseWorkerLine(line);
     if (!ev) return;
+    if (ev->kind == WorkerEvent::Kind::Ranks) {
+      rankPids = ev->pids;
+      std::string pids;
+      for (std::size_t r = 0; r < ev->pids.size(); ++r) {
+        if (r) pids += ", ";
+        pids += std::to_string(r) + ": " + std::to_string(ev->pids[r]);
+      }
+      say("ranks running, PIDs by rank {" + pids + "}");
+      return;
+    }
     ProgressInfo p = ev->progress;
     if (ev->kind != WorkerEvent::Kind::Progress) {  // keep the newest diagnostics with a later step
       ProgressInfo q = last.value_or(ProgressInfo{});
@@ -232,20 +243,13 @@ RunResult runSpecOnRanks(const RunSpec& spec, const std::string& specJson, const
     p.tEnd = spec.tEnd;
     p.healthSampled = false;
     p.wallTime = std::chrono::duration<double>(Clock::now() - start).count();
-    if (!t0) t0 = p.t;
-    if (p.t > *t0) p.eta = p.wallTime * (p.tEnd - p.t) / (p.t - *t0);
+    if (!t0) t0 = p.t, firstEvent = Clock::now();  // the rate leaves mpirun's start-up out
+    const double running = std::chrono::duration<double>(Clock::now() - *firstEvent).count();
+    if (p.t > *t0) p.eta = running * (p.tEnd - p.t) / (p.t - *t0);
     last = p;
     switch (ev->kind) {
-      case WorkerEvent::Kind::Ranks: {
-        rankPids = ev->pids;
-        std::string pids;
-        for (std::size_t r = 0; r < ev->pids.size(); ++r) {
-          if (r) pids += ", ";
-          pids += std::to_string(r) + ": " + std::to_string(ev->pids[r]);
-        }
-        say("ranks running, PIDs by rank {" + pids + "}");
+      case WorkerEvent::Kind::Ranks:
         break;
-      }
       case WorkerEvent::Kind::Progress:
         if (hooks.onProgress) hooks.onProgress(p);
         break;
@@ -274,21 +278,25 @@ RunResult runSpecOnRanks(const RunSpec& spec, const std::string& specJson, const
   int status = 0;
   bool exited = false;
   std::optional<Clock::time_point> exitedAt;
-  while (out.open() || err.open()) {
+  while (true) {  // until mpirun ended and its pipes closed (or 2 s after it ended)
     pollfd fds[2];
     nfds_t n = 0;
     for (LineReader* r : {&out, &err})
       if (r->open()) fds[n++] = {r->fd, POLLIN, 0};
-    if (poll(fds, n, 100) > 0)
+    if (poll(fds, n, 100) > 0)  // (no pipe left open: a 100 ms sleep)
       for (nfds_t i = 0; i < n; ++i)
         if (fds[i].revents) {
           if (fds[i].fd == out.fd) out.read(onOut);
           else err.read(onErr);
         }
     const auto now = Clock::now();
-    if (!exited && waitpid(child.pid, &status, WNOHANG) == child.pid) exited = true, exitedAt = now;
+    if (!exited) {
+      const pid_t w = waitpid(child.pid, &status, WNOHANG);
+      if (w < 0 && errno == ECHILD) status = 255 << 8;  // reaped elsewhere: its status is lost
+      if (w == child.pid || (w < 0 && errno == ECHILD)) exited = true, exitedAt = now;
+    }
     // A rank left behind holding a pipe must not keep the job open: stop reading 2 s after mpirun ended.
-    if (exitedAt && now - *exitedAt > std::chrono::seconds(2)) break;
+    if (exitedAt && ((!out.open() && !err.open()) || now - *exitedAt > std::chrono::seconds(2))) break;
     if (exited) continue;
     const double wall = std::chrono::duration<double>(now - start).count();
     if (!termSent && hooks.maxWallTime.count() > 0 && wall > hooks.maxWallTime.count()) wallExceeded = true;
@@ -305,7 +313,6 @@ RunResult runSpecOnRanks(const RunSpec& spec, const std::string& specJson, const
   }
   if (out.open()) close(out.fd);
   if (err.open()) close(err.fd);
-  if (!exited) waitpid(child.pid, &status, 0);
   std::error_code ec;
   fs::remove(specFile, ec);
 

@@ -95,6 +95,27 @@ identity)
   grep '"progress"' "$out/watch.jsonl" | tail -1 | grep -q '"step":"51"' || fail "the last progress event is not step 51"
   reference "$out/spec1.json" "$out/single"
   compare "$out/single" "$out/data/jobs/$job"
+  # The diagnostics of the last step, reduced over the ranks, against the same job on one process:
+  # extrema exactly (the owned particles are the same bit for bit), sums to round-off.
+  one=$(cli submit "$out/spec1.json" --json | json id)
+  timeout 120 "$gsph" -s "$server" watch "$one" --json > "$out/watch1.jsonl"
+  /usr/bin/python3 - "$out/watch1.jsonl" "$out/watch.jsonl" <<'PY' || fail "diagnostics differ from one process"
+import json, sys
+def last(path):
+    return [json.loads(l)["progress"] for l in open(path) if '"progress"' in l][-1]
+a, b = last(sys.argv[1]), last(sys.argv[2])
+assert a["step"] == b["step"] == "51", (a["step"], b["step"])
+da, db = a["diagnostics"], b["diagnostics"]
+for k in ("min_density", "max_density", "max_acceleration", "min_pair_distance_over_dx"):
+    assert da[k] == db[k], (k, da[k], db[k])
+for k in ("total_mass", "kinetic_energy"):
+    assert abs(da[k] - db[k]) <= 1e-12 * abs(da[k]), (k, da[k], db[k])
+scale = max(abs(x) for x in da["momentum"])
+for x, y in zip(da["momentum"], db["momentum"]):
+    assert abs(x - y) <= 1e-12 * scale, ("momentum", da["momentum"], db["momentum"])
+assert "health" in a and "health" not in b, "health: one process samples it, ranks do not"
+print("diagnostics of step 51 on 2 ranks match one process")
+PY
   "$gsphd" --mpirun "$mpiexec" --mpi-args "--oversubscribe --bind-to none" run "$out/spec2.json" -o "$out/offline" \
     > "$out/offline.log" 2>&1 || { cat "$out/offline.log"; fail "gsphd run of ranks = 2"; }
   grep -q "for 2 ranks" "$out/offline.log" || fail "gsphd run did not start mpirun"

@@ -108,6 +108,10 @@ class Client:
     def cancel(self, job_id):
         return self._unary("CancelJob", gsph_pb2.CancelJobRequest(job_id=job_id))
 
+    def resume(self, job_id):
+        """Queues a FAILED job again from its last checkpoint (ResumeJob; docs/service.md)."""
+        return self._unary("ResumeJob", gsph_pb2.ResumeJobRequest(job_id=job_id))
+
     def scenes(self):
         return list(self._unary("ListScenes", gsph_pb2.ListScenesRequest()).scenes)
 
