@@ -33,4 +33,10 @@ if(GSPH_BUILD_SERVICE)
   gsph_mpi_run(lattice2d_godunov "${glattice}" 2 --max-halo 0.6)
   gsph_mpi_run(lattice2d_godunov "${glattice}" 3)
   gsph_mpi_run(lattice2d_godunov_shallow_deep "${glattice}" 2 --expect-difference -- --deep-halo --halo-depth 1)
+  # JobSpec.ranks through gsphd: bit identity, a restart, a killed rank and its resume, cancel, refusals.
+  foreach(case identity interrupt cancel refuse)
+    add_test(NAME mpi.service.${case}
+             COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/service_ranks.sh ${CMAKE_BINARY_DIR} ${MPIEXEC_EXECUTABLE} ${case})
+    set_tests_properties(mpi.service.${case} PROPERTIES LABELS mpi TIMEOUT 180 RUN_SERIAL TRUE)
+  endforeach()
 endif()
