@@ -199,6 +199,8 @@ int runOn(SimulationSetup<D> setup, const RunSpec& spec, const WorkerOptions& o,
   MPI_Allreduce(&c.evaluationCpuSeconds, &evalSum, 1, MPI_DOUBLE, MPI_SUM, MPI_COMM_WORLD);
   const double exchangeWallMax = mpi::maxOverRanks(MPI_COMM_WORLD, c.exchangeWallSeconds);
   const double exchangeCpuMax = mpi::maxOverRanks(MPI_COMM_WORLD, c.exchangeCpuSeconds);
+  const double stepWallMax = mpi::maxOverRanks(MPI_COMM_WORLD, c.stepWallSeconds);
+  const double stepExchangeMax = mpi::maxOverRanks(MPI_COMM_WORLD, c.stepExchangeWallSeconds);
   const int rc = r.status == RunStatus::Completed ? 0 : (r.status == RunStatus::Stopped ? 5 : 4);
   if (sim.rank() != 0) return rc;
   const std::int64_t steps = sim.step() - step0;
@@ -210,6 +212,8 @@ int runOn(SimulationSetup<D> setup, const RunSpec& spec, const WorkerOptions& o,
      << ", \"per_pass_halo\": " << (sim.perPassHalo() ? "true" : "false")
      << ", \"exchange_wall_seconds_max_rank\": " << exchangeWallMax
      << ", \"exchange_cpu_seconds_max_rank\": " << exchangeCpuMax
+     << ", \"steps_wall_seconds_max_rank\": " << stepWallMax
+     << ", \"steps_exchange_wall_seconds_max_rank\": " << stepExchangeMax
      << ", \"step_cpu_seconds_max_rank\": " << evalMax << ", \"step_cpu_seconds_all_ranks\": " << evalSum
      << ", \"bytes_sent\": " << bytes << ", \"bytes_per_step\": " << (steps ? double(bytes) / double(steps) : 0.0)
      << "}";

@@ -22,9 +22,10 @@ if(GSPH_BUILD_SERVICE)
   gsph_mpi_run(plate2d_n6 "${plate}" 3)
   gsph_mpi_run(strip3d_n4 "${strip}" 2 --max-halo 0.95)
   gsph_mpi_run(lattice3d_crossing "${lattice}" 2 --min-migrated 1 --max-halo 0.95)
-  # Stopped with a checkpoint on 2 ranks after the first output, finished on 3.
+  # Stopped with a checkpoint on 2 ranks after the first output, finished on 3 and on 1.
   set(plate_out "{\"scene\":\"plate\",\"dimension\":2,\"sceneParameters\":{\"n_thickness\":6},\"scheme\":{\"method\":\"godunov\",\"interpolation\":\"auto\"},\"tEnd\":0.0013,\"outputInterval\":0.0005}")
   gsph_mpi_run(plate2d_n6_resume_on_3 "${plate_out}" 2 --resume-on 3 1)
+  gsph_mpi_run(plate2d_n6_resume_on_1 "${plate_out}" 2 --resume-on 1 1)
   # A halo of one cut-off is too shallow for the solid's chained passes: the comparison must fail.
   gsph_mpi_run(plate2d_n6_shallow_halo "${plate}" 2 --expect-difference -- --halo-depth 1)
   # A Godunov fluid (cubic V at P0 < 0, so grad V of the halo is read) with the per-pass halo of

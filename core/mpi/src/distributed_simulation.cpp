@@ -31,6 +31,7 @@ double DistributedSimulation<D>::ownedMaxDivV() const {
 // The step of Simulation<D>::advance on the owned particles; the halo follows its owners.
 template <int D>
 double DistributedSimulation<D>::advance(double maxDt) {
+  const double wall0 = MPI_Wtime(), exchange0 = counters_.exchangeWallSeconds;
   const double dt = std::min(stableTimeStep(), maxDt);
   lastDt_ = dt;
   for (std::size_t i = 0; i < p_.size(); ++i) {
@@ -72,6 +73,8 @@ double DistributedSimulation<D>::advance(double maxDt) {
     if (owned_[i] && !p_.isFixed(i)) p_.v[i] += (0.5 * dt) * p_.a[i];  // kick
   time_ += dt;
   ++step_;
+  counters_.stepWallSeconds += MPI_Wtime() - wall0;
+  counters_.stepExchangeWallSeconds += counters_.exchangeWallSeconds - exchange0;
   return dt;
 }
 

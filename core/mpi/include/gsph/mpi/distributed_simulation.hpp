@@ -49,6 +49,8 @@ struct ExchangeCounters {
   double evaluationCpuSeconds = 0;    // CPU time of this process in the force evaluations
   double exchangeWallSeconds = 0;     // wall time in the halo exchanges (refreshes and rebuilds)
   double exchangeCpuSeconds = 0;      // CPU time of this process in them (MPI progress included)
+  double stepWallSeconds = 0;         // wall time of the steps (advance), exchanges and reductions included
+  double stepExchangeWallSeconds = 0; // the part of it in the halo exchanges
 };
 
 template <int D>
