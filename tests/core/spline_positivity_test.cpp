@@ -8,20 +8,15 @@
 
 #include "gsph/schemes/godunov_pair.hpp"
 #include "gsph/schemes/pair_forces.hpp"
+#include "polynomial_support.hpp"
 
 namespace gsph {
 namespace {
 
-double evalPoly(const AxisPolynomial& a, double s) {
-  double v = 0;
-  for (int k = 5; k >= 0; --k) v = v * s + a[k];
-  return v;
-}
-
 // Smallest V on [-ds/2, ds/2] by sampling 20 001 points, and the spline's scale there.
 double sampledMinimum(const AxisPolynomial& a, double ds) {
   double lowest = INFINITY;
-  for (int q = 0; q <= 20000; ++q) lowest = std::min(lowest, evalPoly(a, -0.5 * ds + ds * q / 20000.0));
+  for (int q = 0; q <= 20000; ++q) lowest = std::min(lowest, evaluatePolynomial(a, -0.5 * ds + ds * q / 20000.0));
   return lowest;
 }
 
@@ -42,7 +37,7 @@ TEST(SplinePositivity, BernsteinCoefficientsAreTheHermiteSplines) {
       std::copy(c.b.begin(), c.b.begin() + c.degree + 1, b);
       for (int r = 1; r <= c.degree; ++r)
         for (int k = 0; k + r <= c.degree; ++k) b[k] = (1 - t) * b[k] + t * b[k + 1];
-      EXPECT_NEAR(b[0], evalPoly(a, -0.5 * ds + t * ds), 1e-12) << "degree " << c.degree << " t " << t;
+      EXPECT_NEAR(b[0], evaluatePolynomial(a, -0.5 * ds + t * ds), 1e-12) << "degree " << c.degree << " t " << t;
     }
   }
 }

@@ -123,7 +123,8 @@ PY
   echo "ok: ranks = 2 through gsphd, $progress progress events, bit-identical to ranks = 1"
   ;;
 interrupt)
-  spec 0.04 0.01 2 > "$out/spec2.json"; spec 0.04 0.01 1 > "$out/spec1.json"
+  # Long enough that the resumed run outlasts several checkpoint intervals on a quiet machine too.
+  spec 0.1 0.025 2 > "$out/spec2.json"; spec 0.1 0.025 1 > "$out/spec1.json"
   reference "$out/spec1.json" "$out/single" &
   ref=$!
   start_gsphd "$mpiexec"

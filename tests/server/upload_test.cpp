@@ -129,9 +129,16 @@ TEST_F(UploadIntegration, TruncatedStreamIsRefused) {
   // A client that cancels mid-stream: the server drops the temporary file once its handler ends.
   const Sent s = upload(*server.stub, "t.h5", bytes, -1, 100, 3);
   EXPECT_EQ(s.status.error_code(), grpc::StatusCode::CANCELLED);
+  // The handler may still be starting when the client has given up (the file can appear after
+  // a first empty look): the directory must be empty and stay empty for 1 s, within 10 s.
   const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(10);
-  while (!filesUnder(inputs()).empty() && std::chrono::steady_clock::now() < until)
+  auto emptySince = std::chrono::steady_clock::now();
+  while (std::chrono::steady_clock::now() < until) {
+    const auto now = std::chrono::steady_clock::now();
+    if (!filesUnder(inputs()).empty()) emptySince = now;
+    else if (now - emptySince >= std::chrono::seconds(1)) break;
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
   EXPECT_EQ(filesUnder(inputs()), std::vector<std::string>{});
   EXPECT_TRUE(listInputs(*server.stub).empty());
 }

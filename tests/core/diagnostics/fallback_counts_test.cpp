@@ -10,15 +10,10 @@
 #include "gsph/diagnostics/run_health.hpp"
 #include "gsph/elastic/corrected_gradient.hpp"
 #include "gsph/engine.hpp"
+#include "polynomial_support.hpp"
 
 namespace gsph {
 namespace {
-
-double evalPoly(const AxisPolynomial& a, double s) {
-  double v = 0;
-  for (int k = 5; k >= 0; --k) v = v * s + a[k];
-  return v;
-}
 
 RunSpec plateSpec(int dimension, int nThickness, double correction, double tEnd) {
   RunSpec spec;
@@ -54,7 +49,7 @@ TEST(FallbackCounts, NegativeVolumePairsEqualABruteForceCount) {
         const AxisState si{a.V, e.dot(a.gradV), e.dot(a.hessV * e)}, sj{b.V, e.dot(b.gradV), e.dot(b.hessV * e)};
         const AxisPolynomial poly = interp == Interpolation::Cubic ? cubicInterpolant(si, sj, ds) : quinticInterpolant(si, sj, ds);
         double lowest = INFINITY;
-        for (int q = 0; q <= 4000; ++q) lowest = std::min(lowest, evalPoly(poly, ds * (q / 4000.0 - 0.5)));
+        for (int q = 0; q <= 4000; ++q) lowest = std::min(lowest, evaluatePolynomial(poly, ds * (q / 4000.0 - 0.5)));
         if (std::abs(lowest) < 1e-9 * a.V) ++undecided;
         if (lowest < 0.0) ++brute;
       }
