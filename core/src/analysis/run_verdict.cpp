@@ -8,6 +8,7 @@
 #include "gsph/analysis/stability_table.hpp"
 #include "gsph/schemes/scheme_registry.hpp"
 #include "gsph/setup/solid_scheme.hpp"
+#include "gsph/format_number.hpp"
 
 namespace gsph {
 
@@ -36,11 +37,6 @@ InterpolationChoice choiceOf(Interpolation i) {
   return InterpolationChoice::Linear;
 }
 
-std::string fmt(const char* f, double v) {
-  char b[64];
-  std::snprintf(b, sizeof b, f, v);
-  return b;
-}
 }  // namespace
 
 PressureSigns initialPressureSigns(const AnySetup& setup) {
@@ -68,10 +64,10 @@ RunVerdict runVerdict(const AnySetup& setup, InterpolationChoice choice, const P
         if (v.eta < DispersionLimits::etaMin || v.eta > DispersionLimits::etaMax ||
             v.kappa < DispersionLimits::kappaMin || v.kappa > DispersionLimits::kappaMax) {
           v.covered = false;
-          v.note = "the stability analysis covers h/dx in [" + fmt("%g", DispersionLimits::etaMin) + ", " +
-                   fmt("%g", DispersionLimits::etaMax) + "] and kappa in [" + fmt("%g", DispersionLimits::kappaMin) +
-                   ", " + fmt("%g", DispersionLimits::kappaMax) + "]; this run has h/dx = " + fmt("%g", v.eta) +
-                   ", kappa = " + fmt("%g", v.kappa);
+          v.note = "the stability analysis covers h/dx in [" + formatNumber("%g", DispersionLimits::etaMin) + ", " +
+                   formatNumber("%g", DispersionLimits::etaMax) + "] and kappa in [" + formatNumber("%g", DispersionLimits::kappaMin) +
+                   ", " + formatNumber("%g", DispersionLimits::kappaMax) + "]; this run has h/dx = " + formatNumber("%g", v.eta) +
+                   ", kappa = " + formatNumber("%g", v.kappa);
           return v;
         }
         const double timeUnit = s.dx / s.eos.Cs;  // Delta x / Cs

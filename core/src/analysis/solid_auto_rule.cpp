@@ -13,16 +13,11 @@
 
 #include "gsph/analysis/dispersion.hpp"
 #include "gsph/analysis/solid_stability_table.hpp"
+#include "gsph/format_number.hpp"
 
 namespace gsph {
 
 namespace {
-
-std::string fmt(const char* f, double v) {
-  char b[64];
-  std::snprintf(b, sizeof b, f, v);
-  return b;
-}
 
 InterpolationChoice choiceOf(Interpolation i) {
   if (i == Interpolation::Cubic) return InterpolationChoice::Cubic;
@@ -136,7 +131,7 @@ std::string SolidRuleResult::explanation() const {
     if (!s->met) continue;
     out += std::string("; ") + (s == &positive ? "P > 0: " : "P <= 0: ") + std::string(toString(s->interpolation)) +
            (s->stable ? " stable" : (s->tolerated ? " weakly unstable" : " unstable"));
-    if (!s->stable) out += ", growth rate " + fmt("%.3g", s->growth) + " Cs/dx on " + s->where;
+    if (!s->stable) out += ", growth rate " + formatNumber("%.3g", s->growth) + " Cs/dx on " + s->where;
   }
   return out;
 }
@@ -147,14 +142,14 @@ std::string solidRuleCoverage(const SolidSchemeKey& key, const SolidPressureRang
            "docs/solid_stability.md)";
   if (key.eta < DispersionLimits::etaMin || key.eta > DispersionLimits::etaMax ||
       key.kappa < DispersionLimits::kappaMin || key.kappa > DispersionLimits::kappaMax)
-    return "the solid analysis covers h/dx in [" + fmt("%g", DispersionLimits::etaMin) + ", " +
-           fmt("%g", DispersionLimits::etaMax) + "] and kappa in [" + fmt("%g", DispersionLimits::kappaMin) + ", " +
-           fmt("%g", DispersionLimits::kappaMax) + "]; this job has h/dx = " + fmt("%g", key.eta) +
-           ", kappa = " + fmt("%g", key.kappa);
+    return "the solid analysis covers h/dx in [" + formatNumber("%g", DispersionLimits::etaMin) + ", " +
+           formatNumber("%g", DispersionLimits::etaMax) + "] and kappa in [" + formatNumber("%g", DispersionLimits::kappaMin) + ", " +
+           formatNumber("%g", DispersionLimits::kappaMax) + "]; this job has h/dx = " + formatNumber("%g", key.eta) +
+           ", kappa = " + formatNumber("%g", key.kappa);
   if (!(key.mu >= SolidDispersionLimits::muMin && key.mu <= SolidDispersionLimits::muMax))
-    return "mu / K = " + fmt("%g", key.mu) + " is outside the solid analysis' [0, 10]";
+    return "mu / K = " + formatNumber("%g", key.mu) + " is outside the solid analysis' [0, 10]";
   if (!(range.low >= -0.9 - 1e-9 && range.high <= 0.9 + 1e-9))
-    return "the pressure range [" + fmt("%.3g", range.low) + ", " + fmt("%.3g", range.high) +
+    return "the pressure range [" + formatNumber("%.3g", range.low) + ", " + formatNumber("%.3g", range.high) +
            "] rho Cs^2 reaches beyond the solid table's |P| <= 0.9 rho Cs^2";
   return "";
 }
@@ -174,11 +169,11 @@ SolidRuleResult judgeSolidRule(const SolidSchemeKey& key, GradientCorrection cor
   r.nonPositive =
       judgeSide(cachedRow(key, rule.nonPositive, correction, r.rowsComputed), rule.nonPositive, false, range);
   r.note = "elastic solid judged by the solid table (" + std::to_string(key.dimension) +
-           "-D, gradient_correction " + gName(correction) + ", mu/K " + fmt("%.3g", key.mu) + ", alpha_s " +
-           fmt("%g", key.shearDamping) + ", P* " + std::string(toString(key.interfacePressure)) +
-           ") over P / (rho Cs^2) in [" + fmt("%.3g", range.low) + ", " + fmt("%.3g", range.high) + "] (" +
+           "-D, gradient_correction " + gName(correction) + ", mu/K " + formatNumber("%.3g", key.mu) + ", alpha_s " +
+           formatNumber("%g", key.shearDamping) + ", P* " + std::string(toString(key.interfacePressure)) +
+           ") over P / (rho Cs^2) in [" + formatNumber("%.3g", range.low) + ", " + formatNumber("%.3g", range.high) + "] (" +
            (range.declared ? "declared pressure_range" : "initial pressures +- c_L max|v| / Cs^2 = " +
-                                                              fmt("%.3g", range.amplitude)) +
+                                                              formatNumber("%.3g", range.amplitude)) +
            ")";
   r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return r;

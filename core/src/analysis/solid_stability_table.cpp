@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "gsph/errors.hpp"
+#include "gsph/format_number.hpp"
 
 namespace gsph {
 
@@ -18,12 +19,6 @@ std::string directionName(const std::array<int, 3>& d, int dim) {
   std::string s = "[";
   for (int a = 0; a < dim; ++a) s += std::to_string(d[a]);
   return s + "]";
-}
-
-std::string fmt(const char* f, double v) {
-  char b[48];
-  std::snprintf(b, sizeof b, f, v);
-  return b;
 }
 
 // The contiguous range of stable P0 from 0 outwards on one side (-1 if P0 = 0 itself grows).
@@ -106,7 +101,7 @@ SolidTableRow computeSolidTableRow(const SolidTableOptions& o, int dimension, In
           if (m.kind == "L") row.growthLongitudinal[q] = std::max(row.growthLongitudinal[q], m.growth);
         if (top.growth > row.growth[q]) {
           row.growth[q] = top.growth;
-          row.where[q] = directionName(dir, dimension) + " k=" + fmt("%.3f", kn) + " " + top.kind;
+          row.where[q] = directionName(dir, dimension) + " k=" + formatNumber("%.3f", kn) + " " + top.kind;
         }
         if (std::abs(row.p0[q] + 0.5) < 1e-12 && top.growth > best) {
           best = top.growth;
@@ -155,16 +150,16 @@ std::string solidStabilityTableText(const SolidStabilityTable& t) {
   s << "| dim | interpolation | G | mu/K | alpha_s | P0 < 0: all / L / weak | P0 > 0: all / L / weak "
        "| growth at P0 = -0.5 (where) | omega^2 there | growth at P0 = +0.5 (where) | wall s |\n"
        "|---|---|---|---|---|---|---|---|---|---|---|\n";
-  auto range = [](double r) { return r < 0 ? std::string("-") : fmt("%.2f", r); };
+  auto range = [](double r) { return r < 0 ? std::string("-") : formatNumber("%.2f", r); };
   for (const SolidTableRow& r : t.rows) {
     const std::size_t im = r.p0.size() / 2 - static_cast<std::size_t>(std::round(0.5 / o.p0Step));
     const std::size_t ip = r.p0.size() / 2 + static_cast<std::size_t>(std::round(0.5 / o.p0Step));
-    s << "| " << r.dimension << " | " << r.interpolation << " | " << r.correction << " | " << fmt("%.3f", r.mu) << " | "
+    s << "| " << r.dimension << " | " << r.interpolation << " | " << r.correction << " | " << formatNumber("%.3f", r.mu) << " | "
       << r.shearDamping << " | " << range(r.stableNegative) << " / " << range(r.longitudinalNegative) << " / "
       << range(r.weakNegative) << " | " << range(r.stablePositive) << " / " << range(r.longitudinalPositive) << " / "
-      << range(r.weakPositive) << " | " << fmt("%.4f", r.growthAtMinusHalf) << " (" << r.where[im] << ") | "
-      << fmt("%.4f", r.omega2AtMinusHalf) << " | " << fmt("%.4f", r.growthAtPlusHalf) << " (" << r.where[ip] << ") | "
-      << fmt("%.1f", r.seconds) << " |\n";
+      << range(r.weakPositive) << " | " << formatNumber("%.4f", r.growthAtMinusHalf) << " (" << r.where[im] << ") | "
+      << formatNumber("%.4f", r.omega2AtMinusHalf) << " | " << formatNumber("%.4f", r.growthAtPlusHalf) << " (" << r.where[ip] << ") | "
+      << formatNumber("%.1f", r.seconds) << " |\n";
   }
   // The rule `auto` resolves to at job start today (the fluid table's, stableSignRule), read off the rows.
   s << "\nauto as resolved from the fluid table (P > 0 / P <= 0): stable |P0| from 0 to (all / L / weak)\n";
@@ -175,12 +170,12 @@ std::string solidStabilityTableText(const SolidStabilityTable& t) {
       if (q.dimension != r.dimension || q.correction != r.correction || q.mu != r.mu || q.interpolation != toString(rule.positive))
         continue;
       s << "| " << r.dimension << "-D | " << q.interpolation << " / " << r.interpolation << " | G " << r.correction
-        << " | mu/K " << fmt("%.3f", r.mu) << " | P0 < 0: " << range(r.stableNegative) << " / " << range(r.longitudinalNegative)
+        << " | mu/K " << formatNumber("%.3f", r.mu) << " | P0 < 0: " << range(r.stableNegative) << " / " << range(r.longitudinalNegative)
         << " / " << range(r.weakNegative) << " | P0 > 0: " << range(q.stablePositive) << " / " << range(q.longitudinalPositive)
         << " / " << range(q.weakPositive) << " |\n";
     }
   }
-  s << "total " << fmt("%.1f", t.seconds) << " s wall, " << fmt("%.1f", t.cpuSeconds) << " s CPU\n";
+  s << "total " << formatNumber("%.1f", t.seconds) << " s wall, " << formatNumber("%.1f", t.cpuSeconds) << " s CPU\n";
   return s.str();
 }
 
@@ -189,9 +184,9 @@ std::string solidStabilityTableCsv(const SolidStabilityTable& t) {
   s << "dimension,interpolation,correction,mu,shear_damping,pstar,p0,growth,growth_longitudinal,where\n";
   for (const SolidTableRow& r : t.rows)
     for (std::size_t q = 0; q < r.p0.size(); ++q)
-      s << r.dimension << "," << r.interpolation << "," << r.correction << "," << fmt("%.6g", r.mu) << ","
-        << r.shearDamping << "," << toString(t.options.interfacePressure) << "," << fmt("%.4f", r.p0[q]) << ","
-        << fmt("%.6g", r.growth[q]) << "," << fmt("%.6g", r.growthLongitudinal[q]) << "," << r.where[q] << "\n";
+      s << r.dimension << "," << r.interpolation << "," << r.correction << "," << formatNumber("%.6g", r.mu) << ","
+        << r.shearDamping << "," << toString(t.options.interfacePressure) << "," << formatNumber("%.4f", r.p0[q]) << ","
+        << formatNumber("%.6g", r.growth[q]) << "," << formatNumber("%.6g", r.growthLongitudinal[q]) << "," << r.where[q] << "\n";
   return s.str();
 }
 

@@ -14,15 +14,14 @@
 #include "gsph/errors.hpp"
 #include "gsph/parameters.hpp"
 #include "gsph/schemes/scheme_registry.hpp"
+#include "gsph/format_number.hpp"
 
 namespace gsph {
 
 namespace {
 
 std::string fmt(double v) {
-  char b[40];
-  std::snprintf(b, sizeof b, "%.10g", v);
-  return b;
+  return formatNumber("%.10g", v);
 }
 
 std::string jsonString(const std::string& s) {

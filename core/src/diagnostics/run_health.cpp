@@ -7,16 +7,12 @@
 
 #include "gsph/diagnostics/density_noise.hpp"
 #include "gsph/errors.hpp"
+#include "gsph/format_number.hpp"
 
 namespace gsph {
 
 namespace {
-std::string fmt(const char* format, double v) {
-  char b[48];
-  std::snprintf(b, sizeof b, format, v);
-  return b;
-}
-std::string g3(double v) { return fmt("%.3g", v); }
+std::string g3(double v) { return formatNumber("%.3g", v); }
 
 void checkIn(const char* field, double v, double lo, double hi, const char* unit) {
   if (!(v >= lo && v <= hi))

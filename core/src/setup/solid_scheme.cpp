@@ -6,14 +6,13 @@
 #include <cstdio>
 
 #include "gsph/errors.hpp"
+#include "gsph/format_number.hpp"
 
 namespace gsph {
 
 namespace {
 std::string fmt(double v) {
-  char b[32];
-  std::snprintf(b, sizeof b, "%.3g", v);
-  return b;
+  return formatNumber("%.3g", v);
 }
 }  // namespace
 
