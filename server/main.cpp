@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "convert.hpp"
+#include "gsph/analysis/run_verdict.hpp"
 #include "gsph/errors.hpp"
 #include "gsph/setup/setup.hpp"
 #include "gsph/simd/godunov_pair_lanes.hpp"
@@ -47,6 +48,8 @@ int runOffline(const std::string& specFile, const std::string& outDir, int threa
   try {
     spec = toRunSpec(specFromJson(ss.str()));
     setup = gsph::buildSetup(spec);  // validate before touching the output directory
+    std::cout << "stability: "
+              << gsph::runVerdict(*setup, spec.interpolation, gsph::initialPressureSigns(*setup)).summary() << "\n";
   } catch (const std::exception& e) {
     std::cerr << "gsphd run: invalid spec: " << e.what() << "\n";
     return 3;

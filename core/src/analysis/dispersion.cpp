@@ -37,22 +37,24 @@ Vec<D> unit(const std::array<int, 3>& v) {
   return u / u.norm();
 }
 
-// Smallest slab length along one axis holding a whole number of periods of cos(k_a x).
-int commensurateCells(double ka, int nMin) {
-  if (ka == 0.0) return nMin;
-  const double q = std::abs(ka) / (2.0 * std::numbers::pi);  // cycles per cell
-  for (int n = 1; n <= DispersionLimits::maxAxisCells; ++n) {
-    const double c = n * q;
-    if (std::abs(c - std::round(c)) < 1e-9 * std::max(1.0, c)) {
-      const int reps = (nMin + n - 1) / n;
-      if (static_cast<long>(reps) * n > DispersionLimits::maxAxisCells) break;
-      return reps * n;
+// Smallest slab length L >= nMin along one axis holding a whole number of periods of cos(k_a x)
+// for every k_a of the set.
+int commensurateCells(const std::vector<double>& kas, int nMin) {
+  for (int n = nMin; n <= DispersionLimits::maxAxisCells; ++n) {
+    bool all = true;
+    for (double ka : kas) {
+      const double c = n * std::abs(ka) / (2.0 * std::numbers::pi);  // periods in n cells
+      all = all && std::abs(c - std::round(c)) < 1e-9 * std::max(1.0, c);
     }
+    if (all) return n;
   }
-  throw InvalidArgument("k", "k_a Delta x = " + std::to_string(ka) +
-                                 " needs a periodic slab longer than " + std::to_string(DispersionLimits::maxAxisCells) +
+  std::string list;
+  for (double ka : kas) list += (list.empty() ? "" : ", ") + std::to_string(ka);
+  throw InvalidArgument("k", "k_a Delta x = " + list + " needs a periodic slab longer than " +
+                                 std::to_string(DispersionLimits::maxAxisCells) +
                                  " cells; use k_a = 2 pi p / (q Delta x) with small q, e.g. the default grid pi j / (M Delta x)");
 }
+int commensurateCells(double ka, int nMin) { return commensurateCells(std::vector<double>{ka}, nMin); }
 
 // -delta a / epsilon for the mode delta x_j = epsilon e cos(k.x_j) (target at the origin), from
 // the engine's accelerations on a periodic slab of the given cells.
@@ -307,15 +309,21 @@ std::array<int, 3> DispersionRelation::slabCells(const Branch& b, double k) cons
 }
 
 std::array<int, 3> DispersionRelation::slabCells(const std::array<double, 3>& k) const {
+  return slabCells(std::vector<std::array<double, 3>>{k});
+}
+
+std::array<int, 3> DispersionRelation::slabCells(const std::vector<std::array<double, 3>>& ks) const {
   const int nMin = static_cast<int>(std::ceil(2.0 * cutoff() + 1e-9));
   std::array<int, 3> cells{1, 1, 1};
   long total = 1;
   for (int a = 0; a < spec_.dimension; ++a) {
-    cells[a] = commensurateCells(k[a], nMin);
+    std::vector<double> kas;
+    for (const std::array<double, 3>& k : ks) kas.push_back(k[a]);
+    cells[a] = commensurateCells(kas, nMin);
     total *= cells[a];
   }
   if (total > DispersionLimits::maxSlabParticles)
-    throw InvalidArgument("k", "the wave vector needs a slab of " + std::to_string(total) + " particles (limit " +
+    throw InvalidArgument("k", "the wave vectors need a slab of " + std::to_string(total) + " particles (limit " +
                                    std::to_string(DispersionLimits::maxSlabParticles) + ")");
   return cells;
 }

@@ -137,3 +137,20 @@ std::string RunVerdict::warning() const {
 }
 
 }  // namespace gsph
+
+namespace gsph {
+
+std::string RunVerdict::summary() const {
+  if (!covered) return "not judged (" + note + ")";
+  std::string out;
+  for (const SignVerdict& s : signs) {
+    out += std::string(out.empty() ? "" : "; ") + (s.sign > 0 ? "P* > 0: " : "P* <= 0: ") +
+           (s.interpolation == "-" ? "the method" : s.interpolation) + (s.chosenByAuto ? " (auto)" : "") + " " +
+           (s.stable ? "stable" : s.tolerated ? "weakly unstable" : "UNSTABLE");
+    if (!s.stable) out += ", growth rate " + formatNumber("%.3g", s.growthRate) + " Cs/dx on " + s.branch;
+    if (!s.met) out += " (not met)";
+  }
+  return note.empty() ? out : out + " -- " + note;
+}
+
+}  // namespace gsph

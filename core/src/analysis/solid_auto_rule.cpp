@@ -9,8 +9,6 @@
 #include <mutex>
 #include <tuple>
 
-#include <omp.h>
-
 #include "gsph/analysis/dispersion.hpp"
 #include "gsph/analysis/solid_stability_table.hpp"
 #include "gsph/format_number.hpp"
@@ -29,7 +27,7 @@ SolidTableOptions rowOptions(const SolidSchemeKey& key) {
   SolidTableOptions o;
   o.eta = key.eta;
   o.kappa = key.kappa;
-  o.nk = kSolidRuleNk;
+  o.nk = key.dimension == 3 ? solidRuleNk3d(key.eta, key.kappa) : kSolidRuleNk;
   o.dimensions = {key.dimension};
   o.shearDamping = key.shearDamping;
   o.interfacePressure = key.interfacePressure;
@@ -54,18 +52,10 @@ const SolidTableRow& cachedRow(const SolidSchemeKey& key, Interpolation interp, 
     std::lock_guard<std::mutex> lock(mutex);
     if (auto it = cache.find(k); it != cache.end()) return it->second;
   }
-  // One thread for the row: its slabs are small (hundreds to a few thousand particles), whose passes' parallel loops
-  // only wait on each other (a server's request thread met 25 s instead of 1 s on a loaded
-  // machine). The thread count does not change the results (schemes/force_evaluator.cpp).
-  struct OneThread {  // this thread's setting only, restored on every exit
-    int before = omp_get_max_threads();
-    OneThread() { omp_set_num_threads(1); }
-    ~OneThread() { omp_set_num_threads(before); }
-  };
-  SolidTableRow row = [&] {
-    const OneThread serial;
-    return computeSolidTableRow(rowOptions(key), key.dimension, choiceOf(interp), g, std::get<3>(k));
-  }();
+  // The row's Bloch columns run on this thread's OpenMP team, each column's passes on one thread
+  // (solid_dispersion.cpp): coarse tasks that do not wait on each other under load, and results
+  // that do not depend on the thread count.
+  SolidTableRow row = computeSolidTableRow(rowOptions(key), key.dimension, choiceOf(interp), g, std::get<3>(k));
   ++computed;
   std::lock_guard<std::mutex> lock(mutex);
   return cache.emplace(k, std::move(row)).first->second;  // std::map: references stay valid
@@ -73,12 +63,14 @@ const SolidTableRow& cachedRow(const SolidSchemeKey& key, Interpolation interp, 
 
 // The largest growth of a row over one side of the range, on the row's P0 grid widened outwards
 // to the next grid point (P0 step 0.01).
-SolidSideJudgement judgeSide(const SolidTableRow& row, Interpolation interp, bool positiveSide,
-                             const SolidPressureRange& r) {
+// The row is computed only for a side the range meets.
+SolidSideJudgement judgeSide(const SolidSchemeKey& key, GradientCorrection g, Interpolation interp, bool positiveSide,
+                             const SolidPressureRange& r, int& computed) {
   SolidSideJudgement j;
   j.interpolation = interp;
   j.met = positiveSide ? r.high > 0 : r.low <= 0;
   if (!j.met) return j;
+  const SolidTableRow& row = cachedRow(key, interp, g, computed);
   const double lo = positiveSide ? std::max(r.low, 0.0) : r.low, hi = positiveSide ? r.high : std::min(r.high, 0.0);
   const double qlo = std::floor(lo / 0.01 + 1e-9) * 0.01, qhi = std::ceil(hi / 0.01 - 1e-9) * 0.01;
   j.growth = -1e300;
@@ -102,7 +94,7 @@ SolidSideJudgement pickSide(const SolidSchemeKey& key, GradientCorrection g, Int
   SolidSideJudgement best;
   bool have = false;
   for (Interpolation i : order) {
-    const SolidSideJudgement j = judgeSide(cachedRow(key, i, g, computed), i, positiveSide, r);
+    const SolidSideJudgement j = judgeSide(key, g, i, positiveSide, r, computed);
     if (!j.met || j.stable) return j;
     if (!have || j.growth < best.growth) best = j, have = true;
   }
@@ -116,6 +108,16 @@ bool allStable(const SolidRuleResult& r) {
 std::string gName(GradientCorrection g) { return std::to_string(static_cast<int>(g)); }
 
 }  // namespace
+
+int solidRuleNk3d(double eta, double kappa) {
+  DispersionSpec d;
+  d.dimension = 3;
+  d.method = Method::GodunovSPH;
+  d.eta = eta;
+  d.kappa = kappa;
+  const int nMin = static_cast<int>(std::ceil(2.0 * DispersionRelation(d).cutoff() + 1e-9));
+  return (nMin + 1) / 2;  // k = pi j / nk per axis: the slab of 2 nk >= nMin cells
+}
 
 bool SolidRuleResult::acceptable() const {
   if (!covered) return true;
@@ -137,9 +139,6 @@ std::string SolidRuleResult::explanation() const {
 }
 
 std::string solidRuleCoverage(const SolidSchemeKey& key, const SolidPressureRange& range) {
-  if (key.dimension == 3)
-    return "3-D solids are not judged at job start (one 3-D Bloch matrix costs 5-15 CPU s; the 3-D rows are in "
-           "docs/solid_stability.md)";
   if (key.eta < DispersionLimits::etaMin || key.eta > DispersionLimits::etaMax ||
       key.kappa < DispersionLimits::kappaMin || key.kappa > DispersionLimits::kappaMax)
     return "the solid analysis covers h/dx in [" + formatNumber("%g", DispersionLimits::etaMin) + ", " +
@@ -165,9 +164,8 @@ SolidRuleResult judgeSolidRule(const SolidSchemeKey& key, GradientCorrection cor
     r.note = why;
     return r;
   }
-  r.positive = judgeSide(cachedRow(key, rule.positive, correction, r.rowsComputed), rule.positive, true, range);
-  r.nonPositive =
-      judgeSide(cachedRow(key, rule.nonPositive, correction, r.rowsComputed), rule.nonPositive, false, range);
+  r.positive = judgeSide(key, correction, rule.positive, true, range, r.rowsComputed);
+  r.nonPositive = judgeSide(key, correction, rule.nonPositive, false, range, r.rowsComputed);
   r.note = "elastic solid judged by the solid table (" + std::to_string(key.dimension) +
            "-D, gradient_correction " + gName(correction) + ", mu/K " + formatNumber("%.3g", key.mu) + ", alpha_s " +
            formatNumber("%g", key.shearDamping) + ", P* " + std::string(toString(key.interfacePressure)) +

@@ -7,6 +7,8 @@
 #include <cmath>
 #include <complex>
 
+#include <omp.h>
+
 #include "gsph/analysis/dispersion.hpp"
 #include "gsph/errors.hpp"
 #include "gsph/parameters.hpp"
@@ -51,9 +53,17 @@ Mat<D> uniaxialDeviator(double s0) {
   return S;
 }
 
+// J(k) for every k of `ks` (each commensurate with the periodic slab `cells`) from the impulse
+// response of the slab: particle 0's state component col is moved by +-eps and every particle's
+// rates are differenced. The linearised rates are invariant under lattice translations, so the
+// response R(q) of particle q to particle 0 is the coupling of any pair at separation x_q, and a
+// Bloch mode y_j = Y exp(i k.x_j) has rates (sum_q R(q) exp(-i k.x_q)) Y exp(i k.x_j): one set of
+// 2n evaluations serves every k commensurate with the slab (images of particle 0 add terms with
+// exp(-i k.L) = 1).
 template <int D>
-Eigen::MatrixXcd blochNumeric(const SolidDispersionSpec& s, double rhoBar, double kappa, const std::array<double, 3>& k,
-                              const std::array<int, 3>& cells) {
+std::vector<Eigen::MatrixXcd> blochNumeric(const SolidDispersionSpec& s, double rhoBar, double kappa,
+                                           const std::vector<std::array<double, 3>>& ks,
+                                           const std::array<int, 3>& cells) {
   Box<D> box;
   std::size_t N = 1;
   for (int a = 0; a < D; ++a) {
@@ -63,20 +73,12 @@ Eigen::MatrixXcd blochNumeric(const SolidDispersionSpec& s, double rhoBar, doubl
     N *= static_cast<std::size_t>(cells[a]);
   }
   std::vector<Vec<D>> site(N);
-  std::vector<double> c(N), sn(N);
-  double cc = 0, ss = 0;
   for (std::size_t q = 0; q < N; ++q) {
     std::size_t r = q;
-    double phase = 0;
     for (int a = 0; a < D; ++a) {
       site[q][a] = static_cast<double>(r % cells[a]);
-      phase += k[a] * site[q][a];
       r /= cells[a];
     }
-    c[q] = std::cos(phase);
-    sn[q] = std::sin(phase);
-    cc += c[q] * c[q];
-    ss += sn[q] * sn[q];
   }
   SchemeOptions o;
   o.method = Method::GodunovSPH;
@@ -84,46 +86,53 @@ Eigen::MatrixXcd blochNumeric(const SolidDispersionSpec& s, double rhoBar, doubl
   o.interfacePressure = s.interfacePressure;
   o.shearDamping = s.shearDamping;
   o.initialSpacing = 1.0;
-  // The material of (5.1)-(5.2) in these units: Cs = 1, rho0_eos = rho_bar (1 - p0), mu absolute.
-  ForceEvaluator<D> f(box, {s.eta, kappa}, {1.0, rhoBar * (1.0 - s.p0)}, o, s.mu * rhoBar, s.gradientCorrection);
   const std::vector<Mat<D>> basis = stressBasis<D>();
   const int nS = static_cast<int>(basis.size()), n = 2 * D + nS + 1;
   const Mat<D> S0 = uniaxialDeviator<D>(s.s0 * rhoBar);
-  ParticleSet<D> p;
-  p.m.assign(N, 1.0);
-  // Rates of every particle for the state perturbed by amp cos(k.x_j) in component col.
-  auto rates = [&](int col, double amp) {
-    p.x = site;
-    p.v.assign(N, Vec<D>::Zero());
-    p.S.assign(N, S0);
-    p.rhoEvolved.assign(N, rhoBar);
-    for (std::size_t q = 0; q < N; ++q) {
-      const double d = amp * c[q];
-      if (col < D) p.x[q][col] += d;
-      else if (col < 2 * D) p.v[q][col - D] = d;
-      else if (col < 2 * D + nS) p.S[q] += d * basis[col - 2 * D];
-      else p.rhoEvolved[q] += d;
-    }
-    f.evaluate(p);
-    Eigen::MatrixXd r(n, N);
-    for (std::size_t q = 0; q < N; ++q) {
-      for (int a = 0; a < D; ++a) r(a, q) = p.v[q][a], r(D + a, q) = p.a[q][a];
-      for (int b = 0; b < nS; ++b) r(2 * D + b, q) = (p.dSdt[q].array() * basis[b].array()).sum();
-      r(n - 1, q) = p.drhodt[q];
-    }
-    return r;
-  };
-  // The response to a cos pattern is Re(J e_col exp(i k.x_j)) = Re(J e_col) cos - Im(J e_col) sin.
-  Eigen::MatrixXcd J(n, n);
   const double eps = s.amplitude;
+  // d(rates of every particle) / d(component col of particle 0), by central differences; the
+  // columns are independent (one evaluator each) and run on the caller's threads, each column's
+  // passes on one thread, so the result does not depend on the thread count.
+  std::vector<Eigen::MatrixXd> response(static_cast<std::size_t>(n));
+#pragma omp parallel for schedule(dynamic, 1)
   for (int col = 0; col < n; ++col) {
-    const Eigen::MatrixXd dr = (rates(col, eps) - rates(col, -eps)) / (2.0 * eps);
-    for (int row = 0; row < n; ++row) {
-      double re = 0, im = 0;
-      for (std::size_t q = 0; q < N; ++q) re += dr(row, q) * c[q], im -= dr(row, q) * sn[q];
-      J(row, col) = {re / cc, ss > 1e-9 * N ? im / ss : 0.0};
-    }
+    omp_set_num_threads(1);  // this column's task only: its passes' loops stay serial
+    // The material of (5.1)-(5.2) in these units: Cs = 1, rho0_eos = rho_bar (1 - p0), mu absolute.
+    ForceEvaluator<D> f(box, {s.eta, kappa}, {1.0, rhoBar * (1.0 - s.p0)}, o, s.mu * rhoBar, s.gradientCorrection);
+    ParticleSet<D> p;
+    p.m.assign(N, 1.0);
+    auto rates = [&](double d) {
+      p.x = site;
+      p.v.assign(N, Vec<D>::Zero());
+      p.S.assign(N, S0);
+      p.rhoEvolved.assign(N, rhoBar);
+      if (col < D) p.x[0][col] += d;
+      else if (col < 2 * D) p.v[0][col - D] = d;
+      else if (col < 2 * D + nS) p.S[0] += d * basis[col - 2 * D];
+      else p.rhoEvolved[0] += d;
+      f.evaluate(p);
+      Eigen::MatrixXd r(n, N);
+      for (std::size_t q = 0; q < N; ++q) {
+        for (int a = 0; a < D; ++a) r(a, q) = p.v[q][a], r(D + a, q) = p.a[q][a];
+        for (int b = 0; b < nS; ++b) r(2 * D + b, q) = (p.dSdt[q].array() * basis[b].array()).sum();
+        r(n - 1, q) = p.drhodt[q];
+      }
+      return r;
+    };
+    response[static_cast<std::size_t>(col)] = (rates(eps) - rates(-eps)) / (2.0 * eps);
   }
+  // exp(-i k.x_q) for each k and particle.
+  std::vector<Eigen::VectorXcd> phase(ks.size(), Eigen::VectorXcd(static_cast<Eigen::Index>(N)));
+  for (std::size_t w = 0; w < ks.size(); ++w)
+    for (std::size_t q = 0; q < N; ++q) {
+      double kx = 0;
+      for (int a = 0; a < D; ++a) kx += ks[w][a] * site[q][a];
+      phase[w][static_cast<Eigen::Index>(q)] = {std::cos(kx), -std::sin(kx)};
+    }
+  std::vector<Eigen::MatrixXcd> J(ks.size(), Eigen::MatrixXcd(n, n));
+  for (int col = 0; col < n; ++col)
+    for (std::size_t w = 0; w < ks.size(); ++w)
+      J[w].col(col) = response[static_cast<std::size_t>(col)].cast<std::complex<double>>() * phase[w];
   return J;
 }
 
@@ -166,14 +175,17 @@ int SolidDispersion::stateSize() const {
   return 2 * d + (d == 1 ? 1 : d == 2 ? 3 : 5) + 1;
 }
 
-Eigen::MatrixXcd SolidDispersion::blochMatrix(const std::array<double, 3>& k) const {
+Eigen::MatrixXcd SolidDispersion::blochMatrix(const std::array<double, 3>& k) const { return blochMatrices({k}).front(); }
+
+std::vector<Eigen::MatrixXcd> SolidDispersion::blochMatrices(const std::vector<std::array<double, 3>>& ks) const {
+  if (ks.empty()) return {};
   const DispersionRelation rel(fluidSpec(spec_));
-  const std::array<int, 3> cells = rel.slabCells(k);
+  const std::array<int, 3> cells = rel.slabCells(ks);
   const double kappa = rel.effectiveKappa();  // lattice shells on the cut-off count, as in the fluid analysis
   switch (spec_.dimension) {
-    case 1: return blochNumeric<1>(spec_, rhoBar_, kappa, k, cells);
-    case 2: return blochNumeric<2>(spec_, rhoBar_, kappa, k, cells);
-    default: return blochNumeric<3>(spec_, rhoBar_, kappa, k, cells);
+    case 1: return blochNumeric<1>(spec_, rhoBar_, kappa, ks, cells);
+    case 2: return blochNumeric<2>(spec_, rhoBar_, kappa, ks, cells);
+    default: return blochNumeric<3>(spec_, rhoBar_, kappa, ks, cells);
   }
 }
 

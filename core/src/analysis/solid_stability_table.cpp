@@ -81,34 +81,46 @@ SolidTableRow computeSolidTableRow(const SolidTableOptions& o, int dimension, In
   const SolidDispersion minus(spec);
   spec.p0 = 0.5;
   const SolidDispersion plus(spec);
-  double best = -1e300;
+  // Every (direction, k) of the row, and J at P0 = -1/2 and +1/2 for all of them from one impulse
+  // response each (solid_dispersion.cpp).
+  struct Wave {
+    std::string direction;
+    double kn;
+    std::array<double, 3> k;
+  };
+  std::vector<Wave> waves;
   for (const std::array<int, 3>& dir : solidTableDirections(dimension, o.diagonals)) {
     int nz = 0;
     for (int c : dir) nz += c != 0;
     if (nz > o.maxNonZero) continue;
     const double zone = std::numbers::pi * std::sqrt(static_cast<double>(nz));
-    for (int j = 1; j <= o.nk; ++j) {
-      const double kn = zone * j / o.nk;
-      const std::array<double, 3> k = waveVector(dir, kn);
-      const Eigen::MatrixXcd Jm = minus.blochMatrix(k), Jp = plus.blochMatrix(k);
-      row.blochMatrices += 2;
-      for (std::size_t q = 0; q < row.p0.size(); ++q) {
-        // J affine in P0 (header): J(P0) = J(-1/2) + (P0 + 1/2) (J(1/2) - J(-1/2)).
-        const Eigen::MatrixXcd J = Jm + (row.p0[q] + 0.5) * (Jp - Jm);
-        const std::vector<SolidMode> modes = solidModes(J, k, dimension);
-        const SolidMode& top = modes.front();
-        for (const SolidMode& m : modes)
-          if (m.kind == "L") row.growthLongitudinal[q] = std::max(row.growthLongitudinal[q], m.growth);
-        if (top.growth > row.growth[q]) {
-          row.growth[q] = top.growth;
-          row.where[q] = directionName(dir, dimension) + " k=" + formatNumber("%.3f", kn) + " " + top.kind;
-        }
-        if (std::abs(row.p0[q] + 0.5) < 1e-12 && top.growth > best) {
-          best = top.growth;
-          row.omega2AtMinusHalf = top.omega2;
-          row.kAtMinusHalf = kn;
-          row.kindAtMinusHalf = directionName(dir, dimension) + " " + top.kind;
-        }
+    for (int j = 1; j <= o.nk; ++j) waves.push_back({directionName(dir, dimension), zone * j / o.nk, waveVector(dir, zone * j / o.nk)});
+  }
+  std::vector<std::array<double, 3>> ks;
+  for (const Wave& w : waves) ks.push_back(w.k);
+  const std::vector<Eigen::MatrixXcd> Jminus = minus.blochMatrices(ks), Jplus = plus.blochMatrices(ks);
+  row.blochMatrices = 2 * static_cast<int>(ks.size());
+  double best = -1e300;
+  for (std::size_t w = 0; w < waves.size(); ++w) {
+    const Eigen::MatrixXcd& Jm = Jminus[w];
+    const Eigen::MatrixXcd& Jp = Jplus[w];
+    const double kn = waves[w].kn;
+    for (std::size_t q = 0; q < row.p0.size(); ++q) {
+      // J affine in P0 (header): J(P0) = J(-1/2) + (P0 + 1/2) (J(1/2) - J(-1/2)).
+      const Eigen::MatrixXcd J = Jm + (row.p0[q] + 0.5) * (Jp - Jm);
+      const std::vector<SolidMode> modes = solidModes(J, ks[w], dimension);
+      const SolidMode& top = modes.front();
+      for (const SolidMode& m : modes)
+        if (m.kind == "L") row.growthLongitudinal[q] = std::max(row.growthLongitudinal[q], m.growth);
+      if (top.growth > row.growth[q]) {
+        row.growth[q] = top.growth;
+        row.where[q] = waves[w].direction + " k=" + formatNumber("%.3f", kn) + " " + top.kind;
+      }
+      if (std::abs(row.p0[q] + 0.5) < 1e-12 && top.growth > best) {
+        best = top.growth;
+        row.omega2AtMinusHalf = top.omega2;
+        row.kAtMinusHalf = kn;
+        row.kindAtMinusHalf = waves[w].direction + " " + top.kind;
       }
     }
   }

@@ -75,7 +75,7 @@ SolidRuleResult resolveSolidScheme(SimulationSetup<D>& s, const RunSpec& spec, c
   const SolidSchemeKey key = solidSchemeKeyOf(s);
   SolidRuleResult r;
   if (const std::string why = solidRuleCoverage(key, SolidPressureRange{}); !why.empty()) {
-    r.covered = false;  // not judged (3-D, h/dx or kappa outside the analysis): the fluid rule stays
+    r.covered = false;  // not judged (h/dx or kappa outside the analysis): the fluid rule stays
     r.note = why;
     return r;
   }

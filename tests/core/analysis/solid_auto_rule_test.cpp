@@ -41,34 +41,37 @@ struct File {
   }
 };
 
-// A periodic 2-D solid lattice (Delta x = h = Cs = rho = 1) under the isotropic pre-stress P0 rho Cs^2
-// (rho0_eos = 1 - P0, so P = Cs^2 (rho - rho0_eos) = P0), mu / K = the plate's, at rest.
-std::string writePreStressedBlock(int n, double p0) {
+// A periodic 2-D or 3-D solid lattice (Delta x = h = Cs = rho = 1) under the isotropic pre-stress
+// P0 rho Cs^2 (rho0_eos = 1 - P0, so P = Cs^2 (rho - rho0_eos) = P0), mu / K = the plate's, at rest.
+std::string writePreStressedBlock(int n, double p0, int d = 2) {
   const std::string path =
       (std::filesystem::temp_directory_path() / ("gsph_solid_auto_" + std::to_string(::getpid()) + ".h5")).string();
   File f(path);
   std::vector<double> x, m, S, rho;
+  const int nz = d == 3 ? n : 1;
   for (int a = 0; a < n; ++a)
-    for (int b = 0; b < n; ++b) {
-      x.push_back(a + 0.5), x.push_back(b + 0.5);
-      m.push_back(1.0);
-      rho.push_back(1.0);
-      for (int c = 0; c < 4; ++c) S.push_back(0.0);
-    }
-  const hsize_t N = static_cast<hsize_t>(n * n);
-  f.attr("dimension", {2});
-  f.dataset("position", {N, 2}, x);
+    for (int b = 0; b < n; ++b)
+      for (int c = 0; c < nz; ++c) {
+        x.push_back(a + 0.5), x.push_back(b + 0.5);
+        if (d == 3) x.push_back(c + 0.5);
+        m.push_back(1.0);
+        rho.push_back(1.0);
+        for (int e = 0; e < d * d; ++e) S.push_back(0.0);
+      }
+  const hsize_t N = static_cast<hsize_t>(n * n * nz), D = static_cast<hsize_t>(d);
+  f.attr("dimension", {double(d)});
+  f.dataset("position", {N, D}, x);
   f.dataset("mass", {N}, m);
   f.dataset("density", {N}, rho);
-  f.dataset("stress_deviatoric", {N, 2, 2}, S);
+  f.dataset("stress_deviatoric", {N, D, D}, S);
   f.attr("h", {1.0});
   f.attr("cs", {1.0});
   f.attr("rho0_eos", {1.0 - p0});
   f.attr("rho0", {1.0 - p0});
   f.attr("dx", {1.0});
-  f.attr("box_lower", {0.0, 0.0});
-  f.attr("box_length", {double(n), double(n)});
-  f.attr("box_periodic", {1.0, 1.0});
+  f.attr("box_lower", std::vector<double>(D, 0.0));
+  f.attr("box_length", std::vector<double>(D, double(n)));
+  f.attr("box_periodic", std::vector<double>(D, 1.0));
   const double nu = 0.3975;
   f.attr("youngs_modulus", {2.0 * kPlateShearRatio * (1.0 + nu)});  // mu = E / (2 (1 + nu)) = 0.22 rho Cs^2
   f.attr("poisson_ratio", {nu});
@@ -152,6 +155,38 @@ TEST(SolidAutoRuleIntegration, PreStressedBlockIsStableWithAutoAndGrowsWithTheFl
   EXPECT_GT(fluidRule.predictedRate, 0.05);
   EXPECT_TRUE(fluidRule.pass) << "predicted " << fluidRule.predictedRate << " measured " << fluidRule.measuredRate;
   EXPECT_NEAR(fluidRule.measuredRate / fluidRule.predictedRate, 1.0, 0.1);
+}
+
+// 3-D: the solid table's rows (5 k along [100], [110], [111] at kappa = 3.5) at job start. Under
+// P0 = -0.3 no interpolation is stable at order 4 (cubic to |P0| = 0.11, quintic to 0.23, linear
+// at no tension; docs/solid_stability.md), so auto takes order 1 with the quintic (stable to 0.74),
+// as in 2-D at -0.5. A fixed cubic at order 4 is tolerated at -0.3 (growth below 0.05 Cs/dx to 0.39)
+// and refused at -0.6.
+TEST(SolidAutoRuleIntegration, PreStressedBlockIn3dTakesTheQuintic) {
+  const std::string path = writePreStressedBlock(10, -0.3, 3);
+  RunSpec spec = blockSpec(path);
+  spec.kappa = 3.5;  // no lattice shell on the cut-off (sqrt(2) kappa h = 4.95: a box of 10)
+  const AnySetup setup = buildSetup(spec);
+  const auto& s = std::get<SimulationSetup<3>>(setup);
+  ASSERT_TRUE(s.solidPressureRange.has_value());
+  EXPECT_NEAR(s.solidPressureRange->low, -0.3, 1e-9);
+  EXPECT_EQ(s.velocityGradientCorrection, GradientCorrection::Linear);
+  EXPECT_EQ(s.scheme.interpolation.nonPositive, Interpolation::Quintic);
+  const RunVerdict v = runVerdict(setup, InterpolationChoice::Auto, {true, true});
+  EXPECT_FALSE(v.warns()) << v.warning();
+  EXPECT_NE(v.note.find("3-D"), std::string::npos) << v.note;
+  spec.interpolation = InterpolationChoice::Cubic;
+  EXPECT_TRUE(runVerdict(buildSetup(spec), InterpolationChoice::Cubic, {true, true}).signs[1].tolerated);
+  std::filesystem::remove(path);
+  spec.inputFile = writePreStressedBlock(10, -0.6, 3);
+  try {
+    buildSetup(spec);
+    ADD_FAILURE() << "cubic at order 4 under P0 = -0.6 in 3-D must be refused";
+  } catch (const InvalidArgument& e) {
+    EXPECT_EQ(e.field(), "interpolation");
+    EXPECT_NE(std::string(e.what()).find("cubic"), std::string::npos) << e.what();
+  }
+  std::filesystem::remove(spec.inputFile);
 }
 
 // A fixed interpolation predicted unstable over the job's range is refused, naming the field,

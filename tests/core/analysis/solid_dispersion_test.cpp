@@ -116,6 +116,28 @@ TEST(SolidDispersion, BlochMatrixIsAffineInThePreStress) {
   }
 }
 
+// J(k) is a property of the infinite lattice: computed from the impulse response of its own
+// minimal slab or of a longer slab shared with other wave vectors (k = pi/4 on 8 cells alone, on
+// 24 cells with pi/3 and pi/4 (1, 1) in 2-D), the matrices agree. A wrong Bloch phase, a missed
+// periodic image or an impulse reaching its own image would make them differ.
+TEST(SolidDispersion, BlochMatrixDoesNotDependOnTheSlab) {
+  for (int d : {1, 2}) {
+    SolidDispersionSpec s = solid(d, InterpolationChoice::Cubic, GradientCorrection::Bilinear, kPlateShearRatio, -0.3);
+    s.shearDamping = 5.0;
+    s.interfacePressure = InterfacePressure::Riemann;
+    s.kappa = 3.0;
+    const SolidDispersion sd(s);
+    const std::array<double, 3> k{pi / 4, d == 2 ? pi / 4 : 0.0, 0.0};
+    const std::array<double, 3> other{pi / 3, 0.0, 0.0};
+    const Eigen::MatrixXcd alone = sd.blochMatrix(k);
+    const std::vector<Eigen::MatrixXcd> shared = sd.blochMatrices({other, k});
+    ASSERT_EQ(shared.size(), 2u);
+    EXPECT_LT((shared[1] - alone).cwiseAbs().maxCoeff(), 1e-7 * alone.cwiseAbs().maxCoeff()) << d << "-D";
+    EXPECT_LT((shared[0] - sd.blochMatrix(other)).cwiseAbs().maxCoeff(), 1e-7 * alone.cwiseAbs().maxCoeff()) << d << "-D";
+    EXPECT_GT(alone.imag().cwiseAbs().maxCoeff(), 1e-3);  // the phases matter: J is not real here
+  }
+}
+
 // Mean P*, no damping, P0 = 0: a conservative linear system (the force is the adjoint of the
 // corrected gradient, docs/elastic.md), so no mode grows or decays. The shear damping and the
 // Riemann P* are dissipative (a force against the relative velocity): no mode grows, some decay.

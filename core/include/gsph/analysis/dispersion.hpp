@@ -77,6 +77,8 @@ class DispersionRelation {
   // Cells of the periodic slab per axis for (b, k); InvalidArgument("k") if none fits.
   std::array<int, 3> slabCells(const Branch& b, double k) const;
   std::array<int, 3> slabCells(const std::array<double, 3>& kVector) const;
+  // The smallest slab commensurate with every wave vector of the set.
+  std::array<int, 3> slabCells(const std::vector<std::array<double, 3>>& kVectors) const;
   // The full d x d dynamical matrix Omega_ab = -d a_a / d(epsilon e_b) for the wave vector k
   // (row-major), from the same engine linearisation: its eigenvalues are omega^2 of every branch
   // at k, also off the symmetry lines (where it need not be symmetric).

@@ -48,6 +48,8 @@ struct RunVerdict {
   bool warns() const;
   // One line for the user, without the field ("" when warns() is false).
   std::string warning() const;
+  // One line: each sign's interpolation and judgement, then the note (gsphd run prints it).
+  std::string summary() const;
 };
 
 // The verdict of a built setup (buildSetup) for the spec's interpolation choice.

@@ -36,7 +36,7 @@ struct SolidSideJudgement {
 };
 
 struct SolidRuleResult {
-  bool covered = true;  // false: not judged (3-D, or h/dx, kappa, mu, range outside the analysis)
+  bool covered = true;  // false: not judged (h/dx, kappa, mu, range outside the analysis)
   std::string note;     // why not covered, or what the judgement used
   GradientCorrection correction = GradientCorrection::Bilinear;
   bool correctionChanged = false;
@@ -49,6 +49,10 @@ struct SolidRuleResult {
 };
 
 inline constexpr int kSolidRuleNk = 8;  // k per direction of the rows (peak near k = 1.96 lies on the grid)
+// 3-D rows: k = pi j / nk per axis (j = 1..nk along [100], [110], [111]) with 2 nk the smallest even
+// slab that holds two cut-offs, so that one impulse response on 1000 (kappa = 3) to 1728 (kappa = 4)
+// particles gives every k: nk = 5 at kappa = 3 and 3.5, 6 at kappa = 4.
+int solidRuleNk3d(double eta, double kappa);
 
 // `auto` for a solid (the job's order first, then, unless orderFixed (the spec names the order),
 // 1, 3, 2, 4, 0 where the job's has no stable choice; 0 only if plainAllowed: no damping, no clamp

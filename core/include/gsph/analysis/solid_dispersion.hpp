@@ -5,7 +5,8 @@
 // (v, a, dS/dt, drho/dt). Linearised about a periodic lattice under a uniform pre-stress
 // sigma0 = -P0 I + S0, a Bloch mode exp(i k.x_j) of this state obeys d(y)/dt = J(k) y with a
 // complex matrix J(k) of size 2d + n_S + 1 (n_S = 1, 3, 5 stress components in 1-, 2-, 3-D).
-// J(k) is found by central differences of the engine's own rates on a periodic slab; its
+// J(k) is found by central differences of the engine's own rates on a periodic slab (the
+// response of every particle to one particle's state, summed with Bloch phases); its
 // eigenvalues lambda give the growth rate Re lambda and the frequency |Im lambda| of every mode,
 // velocity-dependent terms (Riemann P*, shear damping) included. For a conservative scheme
 // lambda = +-i omega, and omega^2 = Re(-lambda^2) is the fluid table's omega^2.
@@ -64,6 +65,9 @@ class SolidDispersion {
 
   // J(k) for a wave vector commensurate with a periodic slab (as DispersionRelation::slabCells).
   Eigen::MatrixXcd blochMatrix(const std::array<double, 3>& k) const;
+  // J(k) for each wave vector, all from one impulse response on the smallest slab commensurate
+  // with all of them (the cost of one J on that slab).
+  std::vector<Eigen::MatrixXcd> blochMatrices(const std::vector<std::array<double, 3>>& kVectors) const;
   // Eigenmodes of J, sorted by growth rate (largest first).
   std::vector<SolidMode> modes(const Eigen::MatrixXcd& J, const std::array<double, 3>& k) const;
   std::vector<SolidMode> modes(const std::array<double, 3>& k) const { return modes(blochMatrix(k), k); }
