@@ -135,12 +135,17 @@ SolidGrowthMeasurement measureSolidGrowth(const SolidGrowthSpec& g) {
     for (int b = a + 1; b < d; ++b) mm[b] = cubic ? mm[a] : 0;
     return true;
   };
-  out.predictedRate = -std::numeric_limits<double>::infinity();
+  std::vector<std::array<double, 3>> box;
   while (next()) {
     std::array<double, 3> kv{0, 0, 0};
     for (int a = 0; a < d; ++a) kv[a] = 2.0 * std::numbers::pi * mm[a] / g.n;
-    const SolidMode top = rel.modes(kv).front();
-    if (top.growth > out.predictedRate) out.predictedRate = top.growth, out.predictedK = kv, out.predictedKind = top.kind;
+    box.push_back(kv);
+  }
+  const std::vector<Eigen::MatrixXcd> J = rel.blochMatrices(box);  // one impulse response on the box's slab
+  out.predictedRate = -std::numeric_limits<double>::infinity();
+  for (std::size_t w = 0; w < box.size(); ++w) {
+    const SolidMode top = rel.modes(J[w], box[w]).front();
+    if (top.growth > out.predictedRate) out.predictedRate = top.growth, out.predictedK = box[w], out.predictedKind = top.kind;
   }
   std::vector<double> t;
   std::vector<std::vector<double>> modes;
