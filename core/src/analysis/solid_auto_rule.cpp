@@ -214,6 +214,9 @@ SolidRuleResult solidAutoRule(const SolidSchemeKey& key, GradientCorrection jobC
   if (first.positive.met && !first.positive.stable) keep.positive = fluidRule.positive;
   if (first.nonPositive.met && !first.nonPositive.stable) keep.nonPositive = fluidRule.nonPositive;
   SolidRuleResult out = judgeSolidRule(key, jobCorrection, keep, range);
+  std::string tried;
+  for (GradientCorrection g : orders) tried += (tried.empty() ? "" : ", ") + gName(g);
+  out.note += "; auto found no interpolation stable over the range at gradient_correction " + tried;
   out.rowsComputed = computed;
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return out;
