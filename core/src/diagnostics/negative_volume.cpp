@@ -1,6 +1,8 @@
 // Count of the pairs with a negative spline V (see diagnostics/negative_volume.hpp).
 #include "gsph/diagnostics/negative_volume.hpp"
 
+#include <cmath>
+
 namespace gsph {
 
 template <int D>
@@ -12,6 +14,26 @@ std::uint64_t countNegativeVolumePairs(const std::vector<PairParticle<D>>& state
                         scheme.interpolation.nonPositive != Interpolation::Linear);
   if (!splines || states.size() != x.size()) return 0;
   const double rc2 = cutoff * cutoff;
+  const bool quintic = scheme.interpolation.positive == Interpolation::Quintic ||
+                       scheme.interpolation.nonPositive == Interpolation::Quintic;
+  // Whether the spline of either sign's interpolation goes negative on the pair, with the axis
+  // states godunovPairV2 forms: where neither does, the pair cannot fall back whatever the sign of
+  // P*, and its Riemann solve is skipped (the count is that of the full pair state).
+  auto eitherSplineGoesNegative = [&](const PairParticle<D>& a, const PairParticle<D>& b, const Vec<D>& xij, double r2) {
+    const double ds = std::sqrt(r2);
+    const Vec<D> e = xij * (1.0 / ds);
+    AxisState si{a.V, e.dot(a.gradV), 0.0}, sj{b.V, e.dot(b.gradV), 0.0};
+    if (quintic) {
+      si.d2V = e.dot(a.hessV * e);
+      sj.d2V = e.dot(b.hessV * e);
+    }
+    for (const Interpolation interp : {scheme.interpolation.positive, scheme.interpolation.nonPositive}) {
+      AxisState ai = si, aj = sj;
+      if (interp != Interpolation::Quintic) ai.d2V = aj.d2V = 0.0;
+      if (splineVolumeGoesNegative(interp, ai, aj, ds)) return true;
+    }
+    return false;
+  };
   std::uint64_t count = 0;
 #pragma omp parallel for schedule(static) reduction(+ : count)
   for (std::size_t i = 0; i < x.size(); ++i) {
@@ -21,6 +43,7 @@ std::uint64_t countNegativeVolumePairs(const std::vector<PairParticle<D>>& state
       const Vec<D> xij = box.minimumImage(Vec<D>(x[i] - x[j]));
       const double r2 = xij.squaredNorm();
       if (r2 > rc2 || r2 == 0.0) continue;
+      if (!eitherSplineGoesNegative(states[i], states[j], xij, r2)) continue;
       if (godunovPairState<D>(states[i], states[j], xij, r2, h, scheme, eos).negativeVolume) ++count;
     }
   }
