@@ -120,7 +120,7 @@ Grid<D> sortIntoCells(std::span<const Vec<D>> x, const Box<D>& box, double radiu
 }  // namespace
 
 template <int D>
-void NeighborList<D>::build(std::span<const Vec<D>> x, const Box<D>& box, double radius) {
+void NeighborList<D>::build(std::span<const Vec<D>> x, const Box<D>& box, double radius, const std::uint8_t* rows) {
   const std::size_t N = x.size();
   radius_ = radius;
   ++builds_;
@@ -139,6 +139,10 @@ void NeighborList<D>::build(std::span<const Vec<D>> x, const Box<D>& box, double
 #pragma omp for schedule(static)
     for (std::size_t i = 0; i < N; ++i) {
       const std::size_t start = buf.size();
+      if (rows && !rows[i]) {
+        offsets_[i + 1] = 0;
+        continue;
+      }
       const Vec<D> xi = x[i];
       forEachCandidate<D>(g, g.coords(xi), cellStart_, cellParticles_, [&](std::uint32_t j) {
         if (j != i && box.minimumImage(xi - x[j]).squaredNorm() <= rc2) buf.push_back(j);
@@ -152,7 +156,8 @@ void NeighborList<D>::build(std::span<const Vec<D>> x, const Box<D>& box, double
   indices_.reserve(offsets_[N]);
   for (const auto& b : blocks) indices_.insert(indices_.end(), b.begin(), b.end());
   // Mirror entries by binary search in the sorted lists. The pair test above is symmetric
-  // (minimumImage(-d) = -minimumImage(d) exactly), so every entry has its mirror.
+  // (minimumImage(-d) = -minimumImage(d) exactly), so every entry between two listed rows has its
+  // mirror.
   mirror_.resize(indices_.size());
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < N; ++i)
@@ -165,15 +170,17 @@ void NeighborList<D>::build(std::span<const Vec<D>> x, const Box<D>& box, double
 }
 
 template <int D>
-bool NeighborList<D>::update(std::span<const Vec<D>> x, const Box<D>& box, double cutoff, double skin) {
-  bool rebuild = x.size() != xBuilt_.size() || cutoff != cutoffBuilt_ || skin != skinBuilt_;
+bool NeighborList<D>::update(std::span<const Vec<D>> x, const Box<D>& box, double cutoff, double skin,
+                             const std::uint8_t* rows) {
+  bool rebuild = x.size() != xBuilt_.size() || cutoff != cutoffBuilt_ || skin != skinBuilt_ || rows != rowsBuilt_;
   const double limit2 = 0.25 * skin * skin;
   for (std::size_t i = 0; !rebuild && i < x.size(); ++i)
     rebuild = box.minimumImage(x[i] - xBuilt_[i]).squaredNorm() > limit2;
   if (!rebuild) return false;
   cutoffBuilt_ = cutoff;
   skinBuilt_ = skin;
-  build(x, box, cutoff + skin);
+  rowsBuilt_ = rows;
+  build(x, box, cutoff + skin, rows);
   return true;
 }
 

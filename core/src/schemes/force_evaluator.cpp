@@ -74,7 +74,7 @@ void ForceEvaluator<D>::prepare(ParticleSet<D>& p) {
   if (p.rho.size() != p.size() || p.a.size() != p.size() || p.dSdt.size() != p.S.size() ||
       p.gradVel.size() != p.S.size() || p.drhodt.size() != p.rhoEvolved.size())
     p.resizeDerived();
-  neighbors_.update(p.x, box_, cutoff(), skin());
+  neighbors_.update(p.x, box_, cutoff(), skin(), rows_);  // with needed rows: lists of those rows only
   computeDensity(p, context(), {needsGradient(), needsHessian()}, kernelValues_,
                  secondOrderStates() && !p.isSolid() ? &velocityGradient_ : nullptr);
 }

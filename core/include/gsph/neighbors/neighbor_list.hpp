@@ -15,8 +15,10 @@ namespace gsph {
 template <int D>
 class NeighborList {
  public:
-  // Unconditional build with radius `radius`.
-  void build(std::span<const Vec<D>> x, const Box<D>& box, double radius);
+  // Unconditional build with radius `radius`. With `rows` (a distributed run's owned particles),
+  // only the rows with rows[i] != 0 get lists; the others stay empty, and entries towards them
+  // have no mirror.
+  void build(std::span<const Vec<D>> x, const Box<D>& box, double radius, const std::uint8_t* rows = nullptr);
 
   // Lists of the given rows only (every other row empty; no mirrors), radius `radius`: each is
   // the list build() gives that row (same test, sorted by j), found in a local frame around the
@@ -25,7 +27,8 @@ class NeighborList {
   void buildRows(std::span<const Vec<D>> x, const Box<D>& box, double radius, std::span<const std::uint32_t> rows);
 
   // Verlet update: rebuilds with radius cutoff + skin when needed; returns true if rebuilt.
-  bool update(std::span<const Vec<D>> x, const Box<D>& box, double cutoff, double skin);
+  bool update(std::span<const Vec<D>> x, const Box<D>& box, double cutoff, double skin,
+              const std::uint8_t* rows = nullptr);
 
   std::span<const std::uint32_t> of(std::size_t i) const {
     return {indices_.data() + offsets_[i], indices_.data() + offsets_[i + 1]};
@@ -55,6 +58,7 @@ class NeighborList {
   std::vector<std::uint32_t> cellStart_, cellParticles_, cellOf_;
   std::vector<Vec<D>> xBuilt_;  // positions at the last build (Verlet criterion)
   double radius_ = 0, cutoffBuilt_ = -1, skinBuilt_ = -1;
+  const std::uint8_t* rowsBuilt_ = nullptr;
   std::size_t builds_ = 0;
 };
 
