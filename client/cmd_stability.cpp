@@ -1,5 +1,8 @@
 // gsph stability: the server's linear stability table (and curves with --json).
+#include <algorithm>
 #include <iomanip>
+#include <string>
+#include <vector>
 
 #include "commands.hpp"
 
@@ -11,7 +14,11 @@ Command addStability(CLI::App& app, Context& ctx) {
     double p0 = 0.5, eta = 1.0;
     bool curves = false, all = false;
     unsigned samples = 64;
-    std::string method, interpolation;
+    std::string method, interpolation, pstar;
+    bool solid = false;
+    std::vector<double> mus;
+    std::vector<unsigned> corrections;
+    double shearDamping = -1, kappa = 0;
   };
   auto a = std::make_shared<Args>();
   CLI::App* s = app.add_subcommand("stability", "linear stability of the schemes for given parameters");
@@ -23,6 +30,14 @@ Command addStability(CLI::App& app, Context& ctx) {
   s->add_option("--samples", a->samples, "wavenumbers per curve")->capture_default_str();
   s->add_option("--method", a->method, "only this method");
   s->add_option("--interpolation", a->interpolation, "only this interpolation");
+  s->add_flag("--solid", a->solid,
+              "the elastic-solid table (docs/solid_stability.md): stable |P0| per interpolation, "
+              "gradient_correction and mu; --dim 0 gives 1-D and 2-D, a 3-D row costs 5-20 CPU s");
+  s->add_option("--mu", a->mus, "solid: mu / (rho Cs^2) values (default 0 and the plate's 0.22)");
+  s->add_option("--correction", a->corrections, "solid: gradient_correction orders (default 0 and 4)");
+  s->add_option("--shear-damping", a->shearDamping, "solid: alpha_s where G > 0 and mu > 0 (default 5)");
+  s->add_option("--pstar", a->pstar, "interface pressure: mean (default) or riemann");
+  s->add_option("--kappa", a->kappa, "kernel truncation in h (default 4)");
   addJsonFlag(s, ctx);
   return {s, [a, &ctx] {
             v1::AnalyzeStabilityRequest req;
@@ -34,10 +49,40 @@ Command addStability(CLI::App& app, Context& ctx) {
             req.set_all_branches(a->all);
             req.mutable_scheme()->set_method(a->method);
             req.mutable_scheme()->set_interpolation(a->interpolation);
-            Connection conn(ctx.conn);
+            if (!a->pstar.empty()) req.mutable_scheme()->set_interface_pressure(a->pstar);
+            if (a->kappa > 0) req.mutable_scheme()->set_kappa(a->kappa);
+            ConnectionOptions opts = ctx.conn;
+            if (a->solid) {
+              req.set_solid(true);
+              if (a->samples == 64) req.set_samples(0);  // the solid table's default (8 k per direction)
+              for (double mu : a->mus) req.add_solid_mu(mu);
+              for (unsigned g : a->corrections) req.add_solid_corrections(g);
+              if (a->shearDamping >= 0) req.set_shear_damping(a->shearDamping);
+              opts.timeoutS = std::max(opts.timeoutS, 900.0);  // the rows take seconds to minutes
+            }
+            Connection conn(opts);
             const auto r = conn.analyzeStability(req);
             if (ctx.json) {
               *ctx.out << toJson(r) << "\n";
+              return kOk;
+            }
+            if (a->solid) {
+              auto range = [](double v) { return v < 0 ? std::string("-") : std::to_string(v).substr(0, 4); };
+              *ctx.out << "stable |P0| / (rho Cs^2) from 0 (all modes / longitudinal / growth < 0.05), "
+                          "growth rate at P0 = -0.5 [Cs/dx]\n";
+              *ctx.out << std::left << std::setw(4) << "D" << std::setw(9) << "interp" << std::setw(3) << "G"
+                       << std::setw(7) << "mu/K" << std::setw(9) << "alpha_s" << std::setw(20) << "P0 < 0"
+                       << std::setw(20) << "P0 > 0" << "growth at -0.5\n";
+              for (const auto& row : r.solid_table())
+                *ctx.out << std::setw(4) << row.dimension() << std::setw(9) << row.interpolation() << std::setw(3)
+                         << row.gradient_correction() << std::setw(7) << std::to_string(row.mu()).substr(0, 5)
+                         << std::setw(9) << row.shear_damping() << std::setw(20)
+                         << (range(row.stable_negative()) + " / " + range(row.longitudinal_negative()) + " / " +
+                             range(row.weak_negative()))
+                         << std::setw(20)
+                         << (range(row.stable_positive()) + " / " + range(row.longitudinal_positive()) + " / " +
+                             range(row.weak_positive()))
+                         << row.growth_at_minus_half() << " (" << row.where_at_minus_half() << ")\n";
               return kOk;
             }
             *ctx.out << std::left << std::setw(17) << "method" << std::setw(4) << "D" << std::setw(6) << "P0"

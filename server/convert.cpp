@@ -6,8 +6,11 @@
 #include <algorithm>
 #include <cmath>
 
+#include "gsph/analysis/solid_dispersion.hpp"
+#include "gsph/analysis/solid_stability_table.hpp"
 #include "gsph/analysis/stability_table.hpp"
 #include "gsph/errors.hpp"
+#include "gsph/parameters.hpp"
 #include "gsph/scenes/scene.hpp"
 #include "gsph/scenes/solid_options.hpp"
 #include "gsph/schemes/scheme_registry.hpp"
@@ -234,7 +237,63 @@ void addOptions(const Table& table, google::protobuf::RepeatedPtrField<v1::Named
 }
 }  // namespace
 
+// The solid table through the service (AnalyzeStabilityRequest.solid).
+static void analyzeSolidStability(const v1::AnalyzeStabilityRequest& req, v1::AnalyzeStabilityResponse* out) {
+  SolidTableOptions o;
+  if (req.eta() != 0) o.eta = req.eta();
+  if (!std::isfinite(req.eta())) throw InvalidArgument("eta", "must be finite");
+  if (req.scheme().has_kappa()) o.kappa = req.scheme().kappa();
+  if (req.samples() != 0) o.nk = static_cast<int>(req.samples());
+  if (req.samples() > 64) throw InvalidArgument("samples", "got " + std::to_string(req.samples()) + ", allowed range [1, 64] with solid");
+  if (req.dimension() > 3) throw InvalidArgument("dimension", "got " + std::to_string(req.dimension()) + ", allowed 0 (1 and 2), 1, 2, 3");
+  o.dimensions = req.dimension() == 0 ? std::vector<int>{1, 2} : std::vector<int>{static_cast<int>(req.dimension())};
+  if (!req.solid_mu().empty()) {
+    o.mus.clear();
+    for (double mu : req.solid_mu()) {
+      checkRange("solid_mu", mu, SolidDispersionLimits::muMin, SolidDispersionLimits::muMax);
+      o.mus.push_back(mu);
+    }
+  }
+  if (!req.solid_corrections().empty()) {
+    o.corrections.clear();
+    for (std::uint32_t g : req.solid_corrections()) {
+      if (g > 4) throw InvalidArgument("solid_corrections", "got " + std::to_string(g) + ", allowed 0-4");
+      o.corrections.push_back(static_cast<GradientCorrection>(g));
+    }
+  }
+  if (req.has_shear_damping()) {
+    checkRange("shear_damping", req.shear_damping(), SolidDispersionLimits::shearDampingMin,
+               SolidDispersionLimits::shearDampingMax);
+    o.shearDamping = req.shear_damping();
+  }
+  if (!req.scheme().interface_pressure().empty())
+    o.interfacePressure = parseInterfacePressure(req.scheme().interface_pressure(), "scheme.interface_pressure");
+  if (!req.scheme().interpolation().empty() && req.scheme().interpolation() != "auto")
+    o.interpolations = {parseInterpolation(req.scheme().interpolation(), "scheme.interpolation")};
+  const SolidStabilityTable t = computeSolidStabilityTable(o);
+  for (const SolidTableRow& r : t.rows) {
+    auto* row = out->add_solid_table();
+    row->set_dimension(static_cast<std::uint32_t>(r.dimension));
+    row->set_interpolation(r.interpolation);
+    row->set_gradient_correction(static_cast<std::uint32_t>(r.correction));
+    row->set_mu(r.mu);
+    row->set_shear_damping(r.shearDamping);
+    row->set_stable_negative(r.stableNegative);
+    row->set_stable_positive(r.stablePositive);
+    row->set_longitudinal_negative(r.longitudinalNegative);
+    row->set_longitudinal_positive(r.longitudinalPositive);
+    row->set_weak_negative(r.weakNegative);
+    row->set_weak_positive(r.weakPositive);
+    row->set_growth_at_minus_half(r.growthAtMinusHalf);
+    for (std::size_t q = 0; q < r.p0.size(); ++q)
+      if (std::abs(r.p0[q] + 0.5) < 1e-12) row->set_where_at_minus_half(r.where[q]);
+    row->set_growth_at_plus_half(r.growthAtPlusHalf);
+  }
+  out->set_seconds(t.seconds);
+}
+
 void analyzeStability(const v1::AnalyzeStabilityRequest& req, v1::AnalyzeStabilityResponse* out) {
+  if (req.solid()) return analyzeSolidStability(req, out);
   TableOptions o;
   if (req.eta() != 0) o.eta = req.eta();
   if (req.p0() != 0) o.p0 = std::abs(req.p0());

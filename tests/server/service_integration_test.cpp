@@ -10,6 +10,7 @@
 #include <cmath>
 #include <thread>
 
+#include "gsph/analysis/solid_stability_table.hpp"
 #include "gsph/analysis/stability_table.hpp"
 #include "gsph/scenes/scene.hpp"
 #include "gsph/schemes/scheme_registry.hpp"
@@ -531,6 +532,46 @@ TEST(ServiceIntegration, FetchSendsLargeFilesInChunksOfAtMostOneMiB) {
   EXPECT_GT(fs::file_size(dir / files[0]), 3u << 20);
   for (const auto& f : files)
     EXPECT_EQ(testing::readBytes(tmp.path() / "fetched" / f), testing::readBytes(dir / f)) << f;
+}
+
+// The solid table through the service equals the engine's (1-D, G = 4, mu = 0: a quick row set);
+// a bad order is refused naming its field.
+TEST(ServiceIntegration, AnalyzeStabilityServesTheSolidTable) {
+  TempDir tmp;
+  Server s(options(tmp.path() / "data"));
+  v1::AnalyzeStabilityRequest req;
+  req.set_solid(true);
+  req.set_dimension(1);
+  req.add_solid_mu(0.0);
+  req.add_solid_corrections(4);
+  v1::AnalyzeStabilityResponse resp;
+  {
+    grpc::ClientContext ctx;
+    const grpc::Status st = s.stub->AnalyzeStability(&ctx, req, &resp);
+    ASSERT_TRUE(st.ok()) << st.error_message();
+  }
+  SolidTableOptions o;
+  o.dimensions = {1};
+  o.mus = {0.0};
+  o.corrections = {GradientCorrection::Bilinear};
+  const SolidStabilityTable ref = computeSolidStabilityTable(o);
+  ASSERT_EQ(static_cast<std::size_t>(resp.solid_table_size()), ref.rows.size());
+  ASSERT_EQ(resp.solid_table_size(), 3);  // linear, cubic, quintic
+  for (int i = 0; i < resp.solid_table_size(); ++i) {
+    const auto& row = resp.solid_table(i);
+    EXPECT_EQ(row.interpolation(), ref.rows[i].interpolation);
+    EXPECT_EQ(row.gradient_correction(), 4u);
+    EXPECT_EQ(row.stable_negative(), ref.rows[i].stableNegative);
+    EXPECT_EQ(row.stable_positive(), ref.rows[i].stablePositive);
+    EXPECT_EQ(row.growth_at_minus_half(), ref.rows[i].growthAtMinusHalf);
+  }
+  EXPECT_EQ(resp.table_size(), 0);
+
+  req.add_solid_corrections(7);
+  grpc::ClientContext ctx;
+  const grpc::Status bad = s.stub->AnalyzeStability(&ctx, req, &resp);
+  EXPECT_EQ(bad.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  EXPECT_EQ(bad.error_message().rfind("solid_corrections:", 0), 0u) << bad.error_message();
 }
 
 }  // namespace
