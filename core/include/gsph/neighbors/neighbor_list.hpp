@@ -17,7 +17,7 @@ class NeighborList {
  public:
   // Unconditional build with radius `radius`. With `rows` (a distributed run's owned particles),
   // only the rows with rows[i] != 0 get lists; the others stay empty, and entries towards them
-  // have no mirror.
+  // have no mirror (so the pair passes write nothing into those rows).
   void build(std::span<const Vec<D>> x, const Box<D>& box, double radius, const std::uint8_t* rows = nullptr);
 
   // Lists of the given rows only (every other row empty; no mirrors), radius `radius`: each is

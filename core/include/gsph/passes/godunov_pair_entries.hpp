@@ -71,7 +71,7 @@ void fillGodunovPairEntries(const PassContext<D>& ctx, const ParticleSet<D>& p, 
         if (r2 > rc2) continue;  // in the Verlet skin
         if (r2 == 0.0) {         // coincident: no pair axis
           out[base + k] = coincident;
-          if (m != NeighborList<D>::kNoMirror && rowNeeded(ctx.rows, j)) out[m] = coincident;
+          if (m != NeighborList<D>::kNoMirror) out[m] = coincident;
           continue;
         }
         const bool lowerFirst = i < j;
@@ -94,7 +94,7 @@ void fillGodunovPairEntries(const PassContext<D>& ctx, const ParticleSet<D>& p, 
           lanes.d2Vb[n] = e.dot(b.hessV * e);
         }
         entry[n] = base + k;
-        mirror[n] = rowNeeded(ctx.rows, j) ? m : NeighborList<D>::kNoMirror;  // a halo row is not read
+        mirror[n] = m;
         if (++n == kPairLanes) flush();
       }
     }

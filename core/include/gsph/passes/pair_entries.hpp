@@ -40,7 +40,7 @@ inline bool rowNeeded(const std::uint8_t* rows, std::size_t i) { return rows == 
 // out[e] = value(i, j, x_ij, r2) for every entry e = (i, j) with r2 = |x_ij|^2 <= rc2 (entries in
 // the Verlet skin are left as they are). value is called once per pair, from row i. With `rows`,
 // only the entries of the needed rows are written: a pair is computed from the lower index's row
-// if that row is needed, else from the other's, and the mirror entry only in a needed row.
+// if that row is needed, else from the other's.
 template <int D, class T, class Value>
 void fillPairEntries(const NeighborList<D>& nl, const Box<D>& box, const ParticleSet<D>& p, double rc2,
                      std::vector<T>& out, Value&& value, const std::uint8_t* rows = nullptr) {
@@ -60,7 +60,7 @@ void fillPairEntries(const NeighborList<D>& nl, const Box<D>& box, const Particl
       if (r2 > rc2) continue;  // in the Verlet skin (the same test from both sides)
       const T c = value(i, j, xij, r2);
       out[base + k] = c;
-      if (mirror != NeighborList<D>::kNoMirror && rowNeeded(rows, j)) out[mirror] = c;  // a halo row is not read
+      if (mirror != NeighborList<D>::kNoMirror) out[mirror] = c;
     }
   }
 }
