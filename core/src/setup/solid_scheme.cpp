@@ -32,15 +32,23 @@ SolidPressureRange solidPressureRangeOf(const SimulationSetup<D>& s, const std::
     r.declared = true;
     return r;
   }
-  const Simulation<D> sim(s);  // the density pass gives P_i = Cs^2 (rho_i - rho0_eos) (§3, §5)
-  const ParticleSet<D>& p = sim.particles();
   const double cs2 = s.eos.Cs * s.eos.Cs;
   double lo = 1e300, hi = -1e300, vmax = 0;
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    const double q = p.P[i] / (p.rho[i] * cs2);
+  auto widen = [&](double rho, double P, const Vec<D>& v) {
+    const double q = P / (rho * cs2);
     lo = std::min(lo, q);
     hi = std::max(hi, q);
-    vmax = std::max(vmax, p.v[i].norm());
+    vmax = std::max(vmax, v.norm());
+  };
+  if (s.particles.evolvesDensity()) {
+    // The continuity density is the state: rho_i and P_i = Cs^2 (rho_i - rho0_eos) as the density
+    // pass sets them (§3, §5), without building neighbour lists (a 3-D job's start).
+    const ParticleSet<D>& p = s.particles;
+    for (std::size_t i = 0; i < p.size(); ++i) widen(p.rhoEvolved[i], s.eos.pressure(p.rhoEvolved[i]), p.v[i]);
+  } else {
+    const Simulation<D> sim(s);  // the density pass gives P_i from the kernel sum (§3)
+    const ParticleSet<D>& p = sim.particles();
+    for (std::size_t i = 0; i < p.size(); ++i) widen(p.rho[i], p.P[i], p.v[i]);
   }
   const double cL = s.signalSpeed > 0 ? s.signalSpeed : s.eos.Cs;
   r.initialLow = lo;

@@ -16,6 +16,7 @@
 #include "gsph/errors.hpp"
 #include "gsph/setup/setup.hpp"
 #include "gsph/setup/solid_scheme.hpp"
+#include "gsph/simulation.hpp"
 
 namespace gsph {
 namespace {
@@ -112,6 +113,35 @@ TEST(SolidAutoRule, PlateKeepsItsSchemeOverItsDerivedRange) {
   const RunVerdict v = runVerdict(setup, InterpolationChoice::Auto, {true, true});
   EXPECT_FALSE(v.warns()) << v.warning();
   EXPECT_NE(v.note.find("solid table"), std::string::npos) << v.note;
+}
+
+// The range is read from the continuity density without building the engine; it equals what the
+// engine's first evaluation leaves in rho and P (density pass, §5), to the last bit.
+TEST(SolidAutoRule, DerivedRangeIsTheEnginesStartingState) {
+  const std::string path = writePreStressedBlock(12, -0.4);
+  RunSpec spec = blockSpec(path);
+  spec.interpolation = InterpolationChoice::Linear;
+  spec.allowUnstable = true;
+  AnySetup setup = buildSetup(spec);
+  auto& s = std::get<SimulationSetup<2>>(setup);
+  for (std::size_t i = 0; i < s.particles.size(); ++i) {
+    s.particles.rhoEvolved[i] *= 1.0 + 0.01 * std::sin(1.7 * double(i));
+    s.particles.v[i] = Vec<2>(0.02 * std::cos(0.9 * double(i)), 0.0);
+  }
+  const SolidPressureRange r = solidPressureRangeOf(s, {});
+  const Simulation<2> sim(s);
+  const ParticleSet<2>& p = sim.particles();
+  double lo = 1e300, hi = -1e300, vmax = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    lo = std::min(lo, p.P[i] / p.rho[i]);  // Cs = 1
+    hi = std::max(hi, p.P[i] / p.rho[i]);
+    vmax = std::max(vmax, p.v[i].norm());
+  }
+  EXPECT_LT(lo, -0.405);
+  EXPECT_EQ(r.initialLow, lo);
+  EXPECT_EQ(r.initialHigh, hi);
+  EXPECT_EQ(r.amplitude, (s.signalSpeed > 0 ? s.signalSpeed : 1.0) * vmax);
+  std::filesystem::remove(path);
 }
 
 // Under P0 = -0.5 no interpolation is stable at the default order 4 (docs/solid_stability.md), so
