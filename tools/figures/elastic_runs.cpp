@@ -33,8 +33,8 @@ struct Args {
   double num(const std::string& k, double d) const { return kv.count(k) ? std::stod(kv.at(k)) : d; }
 };
 
-const char* kSpecKeys[] = {"interpolation", "method", "interface_pressure", "artificial_viscosity", "kappa", "cfl",
-                           "t_end", "out", "dimension", "profiles", "sample", "tag"};
+const char* kSpecKeys[] = {"interpolation", "method", "interface_pressure", "reconstruction", "artificial_viscosity",
+                           "kappa", "cfl", "t_end", "out", "dimension", "profiles", "sample", "tag"};
 
 RunSpec specFrom(const Args& a, const std::string& scene) {
   RunSpec s;
@@ -42,6 +42,7 @@ RunSpec specFrom(const Args& a, const std::string& scene) {
   s.interpolation = parseInterpolation(a.get("interpolation", "auto"));
   s.method = parseMethod(a.get("method", "godunov"));
   s.interfacePressure = parseInterfacePressure(a.get("interface_pressure", "riemann"));
+  s.reconstruction = parseReconstruction(a.get("reconstruction", "first"));
   s.artificialViscosity = a.num("artificial_viscosity", 0) != 0;
   s.kappa = a.num("kappa", 3.0);
   s.cfl = a.num("cfl", 0.0);  // 0: the scene's default

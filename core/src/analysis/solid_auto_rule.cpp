@@ -31,13 +31,14 @@ SolidTableOptions rowOptions(const SolidSchemeKey& key) {
   o.dimensions = {key.dimension};
   o.shearDamping = key.shearDamping;
   o.interfacePressure = key.interfacePressure;
+  o.reconstruction = key.reconstruction;
   return o;  // directions: the axis and the diagonals; P0 in [-0.9, 0.9] by 0.01
 }
 
 // Memo of a pure function of its key (not case state): a row of the solid table, computed once
 // per process. `computed` counts the rows this call computed.
 const SolidTableRow& cachedRow(const SolidSchemeKey& key, Interpolation interp, GradientCorrection g, int& computed) {
-  using Key = std::tuple<int, double, double, double, double, int, int, int>;
+  using Key = std::tuple<int, double, double, double, double, int, int, int, int>;
   static std::mutex mutex;
   static std::map<Key, SolidTableRow> cache;
   const Key k{key.dimension,
@@ -46,6 +47,7 @@ const SolidTableRow& cachedRow(const SolidSchemeKey& key, Interpolation interp, 
               std::round(key.mu * 1e9) / 1e9,
               key.shearDamping,
               static_cast<int>(key.interfacePressure),
+              static_cast<int>(key.reconstruction),
               static_cast<int>(interp),
               static_cast<int>(g)};
   {
@@ -169,6 +171,8 @@ SolidRuleResult judgeSolidRule(const SolidSchemeKey& key, GradientCorrection cor
   r.note = "elastic solid judged by the solid table (" + std::to_string(key.dimension) +
            "-D, gradient_correction " + gName(correction) + ", mu/K " + formatNumber("%.3g", key.mu) + ", alpha_s " +
            formatNumber("%g", key.shearDamping) + ", P* " + std::string(toString(key.interfacePressure)) +
+           (key.reconstruction != Reconstruction::First ? ", " + std::string(toString(key.reconstruction)) + "-order states"
+                                                        : std::string()) +
            ") over P / (rho Cs^2) in [" + formatNumber("%.3g", range.low) + ", " + formatNumber("%.3g", range.high) + "] (" +
            (range.declared ? "declared pressure_range" : "initial pressures +- c_L max|v| / Cs^2 = " +
                                                               formatNumber("%.3g", range.amplitude)) +

@@ -84,6 +84,7 @@ std::vector<Eigen::MatrixXcd> blochNumeric(const SolidDispersionSpec& s, double 
   o.method = Method::GodunovSPH;
   o.interpolation = interpolationRule(s.interpolation, s.autoRule);
   o.interfacePressure = s.interfacePressure;
+  o.reconstruction = s.reconstruction;
   o.shearDamping = s.shearDamping;
   o.initialSpacing = 1.0;
   const std::vector<Mat<D>> basis = stressBasis<D>();

@@ -74,6 +74,7 @@ void runSolidLattice(const SolidGrowthSpec& g, double rhoBar, std::vector<double
   s.scheme.method = Method::GodunovSPH;
   s.scheme.interpolation = interpolationRule(sc.interpolation, sc.autoRule);
   s.scheme.interfacePressure = sc.interfacePressure;
+  s.scheme.reconstruction = sc.reconstruction;
   s.scheme.shearDamping = sc.shearDamping;
   s.scheme.initialSpacing = 1.0;
   // mu = E / (2 (1 + nu)); only the shear modulus enters the forces (the EoS gives the bulk part).

@@ -72,6 +72,7 @@ SolidTableRow computeSolidTableRow(const SolidTableOptions& o, int dimension, In
   spec.dimension = dimension;
   spec.interpolation = interpolation;
   spec.interfacePressure = o.interfacePressure;
+  spec.reconstruction = o.reconstruction;
   spec.gradientCorrection = correction;
   spec.shearDamping = row.shearDamping;
   spec.mu = mu;

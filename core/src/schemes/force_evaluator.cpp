@@ -15,15 +15,23 @@
 
 namespace gsph {
 
+namespace {
+SchemeOptions firstOrder(SchemeOptions o) {
+  o.reconstruction = Reconstruction::First;
+  return o;
+}
+}  // namespace
+
 template <int D>
 ForceEvaluator<D>::ForceEvaluator(const Box<D>& box, KernelParams kernel, LinearEos eos, SchemeOptions scheme)
-    : box_(box), kernel_(kernel), eos_(eos), scheme_(scheme), kernels_(&schemeKernels(scheme.method)) {}
+    : box_(box), kernel_(kernel), eos_(eos), scheme_(scheme), firstOrderScheme_(firstOrder(scheme)),
+      kernels_(&schemeKernels(scheme.method)) {}
 
 template <int D>
 ForceEvaluator<D>::ForceEvaluator(const Box<D>& box, KernelParams kernel, LinearEos eos, SchemeOptions scheme,
                                   double shearModulus, GradientCorrection gradientCorrection)
-    : box_(box), kernel_(kernel), eos_(eos), scheme_(scheme), kernels_(&schemeKernels(scheme.method)),
-      shearModulus_(shearModulus),
+    : box_(box), kernel_(kernel), eos_(eos), scheme_(scheme), firstOrderScheme_(firstOrder(scheme)),
+      kernels_(&schemeKernels(scheme.method)), shearModulus_(shearModulus),
       gradientCorrection_(gradientCorrection) {}
 
 template <int D>
@@ -101,19 +109,24 @@ ForceStats ForceEvaluator<D>::evaluate(ParticleSet<D>& p) {
 }
 
 // The pair states and the artificial stress of the current rho, P, S; the Godunov pair scalars.
+// secondOrder: P* from second-order states (4.10) with the velocity slopes of the corrected
+// velocity gradient L of the rates pass (§5), copied so that the states own what they point to.
 template <int D>
-void ForceEvaluator<D>::prepareSolidPairs(const ParticleSet<D>& p) {
-  fillPairStates(p, states_);
+void ForceEvaluator<D>::prepareSolidPairs(const ParticleSet<D>& p, bool secondOrder) {
+  if (secondOrder) velocityGradient_ = p.gradVel;
+  fillPairStates(p, states_, secondOrder ? &velocityGradient_ : nullptr);
   fillArtificialStress(p, scheme_, artificialStress_);
   if (scheme_.method == Method::GodunovSPH)
-    computeSolidPairState(p, context(), solidInputs(), solidPairCache_);
+    computeSolidPairState(p, context(!secondOrder), solidInputs(), solidPairCache_);
 }
 
+// The rates pass computes L itself, so its pair weights take the interpolation from the sign of
+// the first-order P* (docs/equations.md §5); the acceleration pass uses the scheme's states.
 template <int D>
 ForceStats ForceEvaluator<D>::evaluateSolidRates(ParticleSet<D>& p) {
   prepare(p);
   ghosts_.update(p, neighbors_, box_, kernel_.h);
-  prepareSolidPairs(p);
+  prepareSolidPairs(p, false);
   return computeSolidRates(p, context(), solidInputs(), solidPairCache_, correctionQ_);
 }
 
@@ -125,7 +138,7 @@ ForceStats ForceEvaluator<D>::evaluateSolidForces(ParticleSet<D>& p) {
     p.rho[i] = p.rhoEvolved[i];
     p.P[i] = eos_.pressure(p.rhoEvolved[i]);
   }
-  prepareSolidPairs(p);
+  prepareSolidPairs(p, secondOrderStates());
   return computeSolidAccelerations(p, context(), solidInputs(), solidPairCache_, correctionQ_);
 }
 

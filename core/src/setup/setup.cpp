@@ -78,16 +78,13 @@ InterpolationRule resolveInterpolationRule(const SimulationSetup<D>& s, const Ru
   return interpolationRule(InterpolationChoice::Auto, rule);
 }
 
-// Second-order states (docs/equations.md (4.10)) are those of the Godunov fluids' Riemann P*.
-template <int D>
-void checkReconstruction(const SimulationSetup<D>& s, const RunSpec& spec) {
+// Second-order states (docs/equations.md (4.10)) are those of the Godunov Riemann P* (fluids and
+// solids; a solid's rates pass keeps first-order states, schemes/force_evaluator.cpp).
+void checkReconstruction(const RunSpec& spec) {
   if (spec.reconstruction == Reconstruction::First) return;
   if (spec.method != Method::GodunovSPH || spec.interfacePressure != InterfacePressure::Riemann)
     throw InvalidArgument("scheme.reconstruction", "second-order states apply to method godunov with interface_pressure "
                                                    "riemann only; allowed here: first");
-  if (s.particles.isSolid())
-    throw InvalidArgument("scheme.reconstruction", "second-order states are not available for elastic solids; "
-                                                   "allowed here: first");
 }
 
 ParameterValues sceneParameters(const SceneEntry& scene, const RunSpec& spec) {
@@ -117,7 +114,7 @@ AnySetup buildSetup(const RunSpec& given) {
   checkNumerics(spec);
   AnySetup setup = scene.build(spec, sceneParameters(scene, spec), d);
   std::visit([](const auto& s) { checkBox(s); }, setup);
-  std::visit([&](const auto& s) { checkReconstruction(s, spec); }, setup);
+  checkReconstruction(spec);
   std::visit(
       [&](auto& s) {
         s.scheme.interpolation = resolveInterpolationRule(s, spec);

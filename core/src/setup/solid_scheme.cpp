@@ -75,6 +75,7 @@ SolidSchemeKey solidSchemeKeyOf(const SimulationSetup<D>& s) {
   k.mu = s.material ? s.material->shearModulus() / (rho * s.eos.Cs * s.eos.Cs) : 0.0;
   k.shearDamping = s.scheme.shearDamping;
   k.interfacePressure = s.scheme.interfacePressure;
+  k.reconstruction = s.scheme.reconstruction;
   return k;
 }
 

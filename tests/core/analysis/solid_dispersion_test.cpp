@@ -3,6 +3,8 @@
 // dissipative terms, and input validation.
 #include <gtest/gtest.h>
 
+#include <cstdio>
+
 #include <cmath>
 #include <numbers>
 
@@ -226,6 +228,26 @@ TEST(SolidGrowthIntegration, PerturbedSolidLatticeGrowsAsPredicted) {
   const SolidGrowthMeasurement s = measureSolidGrowth(g);
   EXPECT_LT(s.predictedRate, kSolidUnstableRate);
   EXPECT_TRUE(s.pass) << "late ln growth " << s.lnLateGrowth;
+}
+
+// Second-order Riemann states (4.10) for solids: their Bloch matrix (the acceleration pass's states
+// from the rates pass's L) against the engine's time integration, at a growing case.
+TEST(SolidGrowthIntegration, SecondOrderStatesGrowAsPredicted) {
+  SolidGrowthSpec g;
+  g.scheme = solid(2, InterpolationChoice::Cubic, GradientCorrection::Bilinear, 0.0, -0.5);
+  g.scheme.interfacePressure = InterfacePressure::Riemann;
+  g.scheme.reconstruction = Reconstruction::Second;
+  g.scheme.kappa = 4.05;
+  g.n = 16;
+  g.tMax = 40;
+  const SolidGrowthMeasurement m = measureSolidGrowth(g);
+  std::printf("second-order states: predicted %.4f measured %.4f\n", m.predictedRate, m.measuredRate);
+  EXPECT_GT(m.predictedRate, 0.05);
+  EXPECT_TRUE(m.pass) << "predicted " << m.predictedRate << " measured " << m.measuredRate;
+  g.scheme.reconstruction = Reconstruction::First;
+  const SolidGrowthMeasurement f = measureSolidGrowth(g);
+  std::printf("first-order states: predicted %.4f measured %.4f\n", f.predictedRate, f.measuredRate);
+  EXPECT_TRUE(f.pass) << "predicted " << f.predictedRate << " measured " << f.measuredRate;
 }
 
 }  // namespace

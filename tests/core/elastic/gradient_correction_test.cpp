@@ -149,6 +149,43 @@ void forceIsAdjoint(int n) {
       }
 }
 
+// Second-order Riemann states (4.10) on a solid: the acceleration pass's P* uses the rates pass's L
+// as velocity slopes; each pair's P* is computed once and shared, so the total force still
+// vanishes, and the states differ from first order (the slopes are used).
+TEST(GradientCorrection, SecondOrderStatesConserveMomentum) {
+  const ElasticMaterial mat{1.0, 1.0, 0.3};
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (int correction : {0, 4}) {
+    auto s = testing::elasticBlock<2>(8, mat, InterpolationChoice::Auto);
+    s.scheme.interfacePressure = InterfacePressure::Riemann;
+    ParticleSet<2> p = s.particles;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      for (int k = 0; k < 2; ++k) {
+        p.x[i][k] += 0.1 * u(rng);
+        p.v[i][k] = 1e-2 * u(rng);
+      }
+      p.rhoEvolved[i] = mat.rho0 * (1.0 + 0.02 * u(rng));
+    }
+    ParticleSet<2> q = p;
+    ForceEvaluator<2> first(s.box, s.kernel, s.eos, s.scheme, mat.shearModulus(), static_cast<GradientCorrection>(correction));
+    first.evaluate(q);
+    s.scheme.reconstruction = Reconstruction::Second;
+    ForceEvaluator<2> second(s.box, s.kernel, s.eos, s.scheme, mat.shearModulus(), static_cast<GradientCorrection>(correction));
+    second.evaluate(p);
+    Vec<2> momentum = Vec<2>::Zero();
+    double forceScale = 0, change = 0;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      momentum += p.m[i] * p.a[i];
+      forceScale += p.m[i] * p.a[i].norm();
+      change = std::max(change, (p.a[i] - q.a[i]).norm() / q.a[i].norm());
+      EXPECT_EQ(p.gradVel[i], q.gradVel[i]);  // the rates pass keeps first-order states
+    }
+    EXPECT_LT(momentum.norm(), 1e-12 * forceScale) << "correction " << correction;
+    EXPECT_GT(change, 1e-6) << "correction " << correction;
+  }
+}
+
 // Two particles at the same point (a user's initial conditions can have them) have no pair axis:
 // they get no weight, and every rate and force stays finite, for Godunov with the Riemann P*.
 TEST(GradientCorrection, CoincidentParticlesGiveFiniteRatesAndForces) {

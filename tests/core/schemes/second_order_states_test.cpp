@@ -111,8 +111,8 @@ TEST(SecondOrderStatesIntegration, DefaultSoundWaveKeepsItsAmplitude) {
   EXPECT_LE(second, 1.01);  // and no spurious growth
 }
 
-// Second-order states belong to the Godunov fluids' Riemann P*: other schemes, the mean P* and
-// solids are refused naming scheme.reconstruction; names parse, unknown ones list the allowed.
+// Second-order states belong to the Godunov Riemann P* (fluids and solids): other schemes and the
+// mean P* are refused naming scheme.reconstruction; names parse, unknown ones list the allowed.
 TEST(SecondOrderStates, RefusedWhereTheyDoNotApply) {
   auto expectRefused = [](RunSpec spec) {
     spec.reconstruction = Reconstruction::Second;
@@ -128,7 +128,13 @@ TEST(SecondOrderStates, RefusedWhereTheyDoNotApply) {
   RunSpec standard = mean;
   standard.method = Method::StandardSPH;
   expectRefused(standard);
-  expectRefused(testing::smallPlateSpec(0.2, 0.02));
+  RunSpec plate = testing::smallPlateSpec(0.2, 0.02);
+  plate.method = Method::StandardSPH;
+  expectRefused(plate);
+  plate.method = Method::GodunovSPH;
+  plate.reconstruction = Reconstruction::Second;
+  const AnySetup solid = buildSetup(withSceneDefaults(plate));
+  EXPECT_EQ(std::get<SimulationSetup<2>>(solid).scheme.reconstruction, Reconstruction::Second);
   EXPECT_EQ(parseReconstruction("second_centred"), Reconstruction::SecondCentred);
   try {
     parseReconstruction("third", "scheme.reconstruction");

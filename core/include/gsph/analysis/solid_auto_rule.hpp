@@ -23,6 +23,7 @@ struct SolidSchemeKey {
   double mu = 0;            // mu / (rho Cs^2)
   double shearDamping = 0;  // alpha_s (applied by the engine where the gradient is corrected and mu > 0)
   InterfacePressure interfacePressure = InterfacePressure::Riemann;
+  Reconstruction reconstruction = Reconstruction::First;  // of the Riemann P* (4.10)
 };
 
 // One sign of P* judged over its side of the range.

@@ -30,6 +30,7 @@ struct SolidDispersionSpec {
   InterpolationChoice interpolation = InterpolationChoice::Cubic;
   SignRule autoRule{};  // used when interpolation == Auto (per pair from the sign of P*)
   InterfacePressure interfacePressure = InterfacePressure::Mean;
+  Reconstruction reconstruction = Reconstruction::First;  // of the Riemann P* (4.10)
   GradientCorrection gradientCorrection = GradientCorrection::Bilinear;
   double shearDamping = 0.0;  // alpha_s (needs a corrected gradient, as in the scenes)
   double mu = 0.0;            // shear modulus / (rho_bar Cs^2)

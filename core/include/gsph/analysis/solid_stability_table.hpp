@@ -30,6 +30,7 @@ struct SolidTableOptions {
   std::vector<double> mus{0.0, kPlateShearRatio};  // mu / (rho_bar Cs^2)
   double shearDamping = 5.0;  // alpha_s where the gradient is corrected and mu > 0 (the solids' default)
   InterfacePressure interfacePressure = InterfacePressure::Mean;
+  Reconstruction reconstruction = Reconstruction::First;  // of the Riemann P* (4.10)
   bool diagonals = true;      // also [11] (2-D), [110] and [111] (3-D); false: the axis only
   int maxNonZero = 3;         // skip directions with more non-zero components (2: no [111])
   double p0Max = 0.9, p0Step = 0.01;

@@ -85,19 +85,21 @@ class ForceEvaluator {
   void evaluateTargets(ParticleSet<D>& p, std::span<const std::uint32_t> targets) const;
 
  private:
-  PassContext<D> context() const {
-    return {box_, kernel_, eos_, scheme_, neighbors_, cutoff(), kernelValues_, rows_};
+  // firstOrderStates: the scheme with first-order Riemann states (the solid rates pass, below).
+  PassContext<D> context(bool firstOrderStates = false) const {
+    return {box_, kernel_, eos_, firstOrderStates ? firstOrderScheme_ : scheme_, neighbors_, cutoff(), kernelValues_, rows_};
   }
   SolidPassInputs<D> solidInputs() {
     return {states_, artificialStress_, shearModulus_, gradientCorrection_, ghosts_, kernels_->of<D>().solidPairTerm};
   }
   void prepare(ParticleSet<D>& p);  // derived arrays sized, neighbour lists, densities
-  void prepareSolidPairs(const ParticleSet<D>& p);
+  void prepareSolidPairs(const ParticleSet<D>& p, bool secondOrder);
 
   Box<D> box_;
   KernelParams kernel_;
   LinearEos eos_;
   SchemeOptions scheme_;
+  SchemeOptions firstOrderScheme_;  // scheme_ with reconstruction = first
   const SchemeKernels* kernels_;  // the scheme's pair functions (registry row)
   NeighborList<D> neighbors_;
   double shearModulus_ = 0.0;
@@ -107,7 +109,7 @@ class ForceEvaluator {
   std::vector<PairParticle<D>> states_;
   std::vector<Mat<D>> artificialStress_;
   std::vector<double> kernelValues_;             // per neighbour entry: W(x_ij, h) of the density pass
-  std::vector<Mat<D>> velocityGradient_;         // per particle (fluids, second-order states)
+  std::vector<Mat<D>> velocityGradient_;         // per particle (second-order states)
   std::vector<double> fluidPairScalar_;          // per neighbour entry (fluids)
   std::vector<SolidPairCache> solidPairCache_;   // per neighbour entry (Godunov solids)
   std::vector<typename CorrectedGradient<D>::Weights> correctionQ_;  // Q_i of the last rates pass
