@@ -48,8 +48,12 @@ RunSpec toRunSpec(const v1::JobSpec& in) {
   s.interpolation = parseInterpolation(sc.interpolation().empty() ? "auto" : sc.interpolation(), "scheme.interpolation");
   s.interfacePressure = parseInterfacePressure(sc.interface_pressure().empty() ? "riemann" : sc.interface_pressure(),
                                                "scheme.interface_pressure");
-  s.reconstruction = parseReconstruction(sc.reconstruction().empty() ? "first" : sc.reconstruction(),
-                                         "scheme.reconstruction");
+  // Empty: second-order states where they apply (Godunov SPH with the Riemann P*; first for elastic
+  // solids, setup.cpp), first elsewhere (docs/equations.md (4.10)).
+  const bool secondApplies = s.method == Method::GodunovSPH && s.interfacePressure == InterfacePressure::Riemann;
+  s.reconstructionGiven = !sc.reconstruction().empty();
+  s.reconstruction = parseReconstruction(
+      s.reconstructionGiven ? sc.reconstruction() : (secondApplies ? "second" : "first"), "scheme.reconstruction");
   s.artificialViscosity = sc.artificial_viscosity();
   s.allowUnstable = sc.allow_unstable();
   if (sc.has_kappa()) s.kappa = sc.kappa();

@@ -35,7 +35,18 @@ CASES = {
 }
 
 
+def knows_reconstruction(build):
+    """Whether the build's gsphd parses scheme.reconstruction (its names are in the binary)."""
+    with open(os.path.join(build, "server", "gsphd"), "rb") as f:
+        return b"second_centred" in f.read()
+
+
 def run(build, spec, threads, workdir):
+    # The cases are timed with first-order states, the options of the baseline 210b552 (which
+    # predates scheme.reconstruction); builds that know the field are told so, whatever their default.
+    if knows_reconstruction(build) and spec["scheme"]["method"] == "godunov":
+        spec = json.loads(json.dumps(spec))
+        spec["scheme"].setdefault("reconstruction", "first")
     path = os.path.join(workdir, "spec.json")
     with open(path, "w") as f:
         json.dump(spec, f)

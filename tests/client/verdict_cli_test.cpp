@@ -75,10 +75,12 @@ TEST_F(VerdictCliIntegration, DryRunPrintsTheEstimateAndQueuesNothing) {
 }
 
 // gsph watch shows the run health on each progress line and the final verdict; gsph status the
-// verdict. The cubic wave at P0 = -0.5 grows its noise past 100x before t = 2 (docs/service.md).
+// verdict. The cubic wave at P0 = -0.5 with first-order states grows its noise past 100x before
+// t = 2 (docs/service.md).
 TEST_F(VerdictCliIntegration, WatchShowsRunHealthAndStatusTheFinalVerdict) {
-  const Cli stopped = run({"--server", addr, "submit", "--scene", "sound_wave", "--interpolation", "cubic", "--t-end",
-                           "10", "--output-interval", "0.5", "--stop-on-instability", "--watch"});
+  const Cli stopped = run({"--server", addr, "submit", "--scene", "sound_wave", "--interpolation", "cubic",
+                           "--reconstruction", "first", "--t-end", "10", "--output-interval", "0.5",
+                           "--stop-on-instability", "--watch"});
   EXPECT_EQ(stopped.code, kJobFailed) << stopped.err << stopped.out;
   EXPECT_NE(stopped.out.find("  noise "), std::string::npos) << stopped.out;
   EXPECT_NE(stopped.out.find("x  min pair "), std::string::npos) << stopped.out;

@@ -33,28 +33,32 @@ out="${out:-$(mktemp -d /tmp/gsph-golden.XXXXXX)}"
 mkdir -p "$out/specs"
 
 # name|scene|dimension|scene parameters (JSON)|scheme (JSON)|t_end
+# Godunov specs name reconstruction "first": the baseline's states whichever default a build has;
+# the *_second specs run the second-order states (docs/equations.md (4.10)).
 specs_short=(
-  "wave_auto_riemann|sound_wave|1|{\"n\":100}|{\"method\":\"godunov\",\"interpolation\":\"auto\",\"interfacePressure\":\"riemann\"}|0.2"
-  "wave_auto_mean|sound_wave|1|{\"n\":100}|{\"method\":\"godunov\",\"interpolation\":\"auto\",\"interfacePressure\":\"mean\"}|0.2"
-  "wave_linear_riemann|sound_wave|1|{\"n\":100}|{\"method\":\"godunov\",\"interpolation\":\"linear\",\"interfacePressure\":\"riemann\"}|0.2"
-  "wave_linear_mean|sound_wave|1|{\"n\":100}|{\"method\":\"godunov\",\"interpolation\":\"linear\",\"interfacePressure\":\"mean\"}|0.2"
-  "wave_cubic_riemann|sound_wave|1|{\"n\":100}|{\"method\":\"godunov\",\"interpolation\":\"cubic\",\"interfacePressure\":\"riemann\"}|0.2"
-  "wave_cubic_mean|sound_wave|1|{\"n\":100}|{\"method\":\"godunov\",\"interpolation\":\"cubic\",\"interfacePressure\":\"mean\"}|0.2"
-  "wave_quintic_riemann|sound_wave|1|{\"n\":100}|{\"method\":\"godunov\",\"interpolation\":\"quintic\",\"interfacePressure\":\"riemann\"}|0.2"
-  "wave_quintic_mean|sound_wave|1|{\"n\":100}|{\"method\":\"godunov\",\"interpolation\":\"quintic\",\"interfacePressure\":\"mean\"}|0.2"
+  "wave_auto_riemann|sound_wave|1|{\"n\":100}|{\"method\":\"godunov\",\"reconstruction\":\"first\",\"interpolation\":\"auto\",\"interfacePressure\":\"riemann\"}|0.2"
+  "wave_auto_mean|sound_wave|1|{\"n\":100}|{\"method\":\"godunov\",\"reconstruction\":\"first\",\"interpolation\":\"auto\",\"interfacePressure\":\"mean\"}|0.2"
+  "wave_linear_riemann|sound_wave|1|{\"n\":100}|{\"method\":\"godunov\",\"reconstruction\":\"first\",\"interpolation\":\"linear\",\"interfacePressure\":\"riemann\"}|0.2"
+  "wave_linear_mean|sound_wave|1|{\"n\":100}|{\"method\":\"godunov\",\"reconstruction\":\"first\",\"interpolation\":\"linear\",\"interfacePressure\":\"mean\"}|0.2"
+  "wave_cubic_riemann|sound_wave|1|{\"n\":100}|{\"method\":\"godunov\",\"reconstruction\":\"first\",\"interpolation\":\"cubic\",\"interfacePressure\":\"riemann\"}|0.2"
+  "wave_cubic_mean|sound_wave|1|{\"n\":100}|{\"method\":\"godunov\",\"reconstruction\":\"first\",\"interpolation\":\"cubic\",\"interfacePressure\":\"mean\"}|0.2"
+  "wave_quintic_riemann|sound_wave|1|{\"n\":100}|{\"method\":\"godunov\",\"reconstruction\":\"first\",\"interpolation\":\"quintic\",\"interfacePressure\":\"riemann\"}|0.2"
+  "wave_quintic_mean|sound_wave|1|{\"n\":100}|{\"method\":\"godunov\",\"reconstruction\":\"first\",\"interpolation\":\"quintic\",\"interfacePressure\":\"mean\"}|0.2"
   "wave_standard_visc|sound_wave|1|{\"n\":100,\"p0\":0.5}|{\"method\":\"standard\",\"artificialViscosity\":true}|0.2"
   "wave_standard_as|sound_wave|1|{\"n\":100}|{\"method\":\"standard_as\"}|0.2"
-  "plate2d_n6|plate|2|{\"n_thickness\":6}|{\"method\":\"godunov\",\"interpolation\":\"auto\"}|0.0013"
+  "plate2d_n6|plate|2|{\"n_thickness\":6}|{\"method\":\"godunov\",\"reconstruction\":\"first\",\"interpolation\":\"auto\"}|0.0013"
   "plate2d_n6_standard_as|plate|2|{\"n_thickness\":6}|{\"method\":\"standard_as\"}|0.0013"
-  "strip3d_n4|plate|3|{\"n_thickness\":4}|{\"method\":\"godunov\",\"interpolation\":\"auto\"}|0.0019"
-  "lattice1d|perturbed_lattice|1|{\"n\":64}|{\"method\":\"godunov\",\"interpolation\":\"auto\"}|10"
-  "lattice2d|perturbed_lattice|2|{\"n\":16}|{\"method\":\"godunov\",\"interpolation\":\"auto\"}|10"
-  "lattice3d|perturbed_lattice|3|{\"n\":10}|{\"method\":\"godunov\",\"interpolation\":\"auto\"}|5"
+  "strip3d_n4|plate|3|{\"n_thickness\":4}|{\"method\":\"godunov\",\"reconstruction\":\"first\",\"interpolation\":\"auto\"}|0.0019"
+  "lattice1d|perturbed_lattice|1|{\"n\":64}|{\"method\":\"godunov\",\"reconstruction\":\"first\",\"interpolation\":\"auto\"}|10"
+  "lattice2d|perturbed_lattice|2|{\"n\":16}|{\"method\":\"godunov\",\"reconstruction\":\"first\",\"interpolation\":\"auto\"}|10"
+  "lattice3d|perturbed_lattice|3|{\"n\":10}|{\"method\":\"godunov\",\"reconstruction\":\"first\",\"interpolation\":\"auto\"}|5"
+  "wave_auto_riemann_second|sound_wave|1|{\"n\":100}|{\"method\":\"godunov\",\"reconstruction\":\"second\",\"interpolation\":\"auto\",\"interfacePressure\":\"riemann\"}|0.2"
+  "lattice2d_second|perturbed_lattice|2|{\"n\":16}|{\"method\":\"godunov\",\"reconstruction\":\"second\",\"interpolation\":\"auto\"}|10"
 )
 specs_long=(
-  "wave1600_auto_riemann|sound_wave|1|{\"n\":1600}|{\"method\":\"godunov\",\"interpolation\":\"auto\",\"interfacePressure\":\"riemann\"}|0.13"
-  "plate2d_n10_vf005|plate|2|{\"n_thickness\":10,\"vf\":0.05}|{\"method\":\"godunov\",\"interpolation\":\"auto\",\"interfacePressure\":\"riemann\"}|0.0024"
-  "strip3d_n10|plate|3|{\"n_thickness\":10}|{\"method\":\"godunov\",\"interpolation\":\"auto\",\"interfacePressure\":\"riemann\"}|0.0024"
+  "wave1600_auto_riemann|sound_wave|1|{\"n\":1600}|{\"method\":\"godunov\",\"reconstruction\":\"first\",\"interpolation\":\"auto\",\"interfacePressure\":\"riemann\"}|0.13"
+  "plate2d_n10_vf005|plate|2|{\"n_thickness\":10,\"vf\":0.05}|{\"method\":\"godunov\",\"reconstruction\":\"first\",\"interpolation\":\"auto\",\"interfacePressure\":\"riemann\"}|0.0024"
+  "strip3d_n10|plate|3|{\"n_thickness\":10}|{\"method\":\"godunov\",\"reconstruction\":\"first\",\"interpolation\":\"auto\",\"interfacePressure\":\"riemann\"}|0.0024"
 )
 if [ "$set" = long ]; then specs=("${specs_long[@]}"); else specs=("${specs_short[@]}"); fi
 

@@ -28,12 +28,15 @@ if(GSPH_BUILD_SERVICE)
   gsph_mpi_run(plate2d_n6_resume_on_1 "${plate_out}" 2 --resume-on 1 1)
   # A halo of one cut-off is too shallow for the solid's chained passes: the comparison must fail.
   gsph_mpi_run(plate2d_n6_shallow_halo "${plate}" 2 --expect-difference -- --halo-depth 1)
-  # A Godunov fluid (cubic V at P0 < 0, so grad V of the halo is read) with the per-pass halo of
-  # one cut-off: the same bits on 2 and 3 ranks; the deep halo's code with one cut-off must differ.
-  set(glattice "{\"scene\":\"perturbed_lattice\",\"dimension\":2,\"sceneParameters\":{\"n\":64,\"displacement\":0.05},\"scheme\":{\"method\":\"godunov\",\"interpolation\":\"auto\"},\"tEnd\":3}")
+  # A Godunov fluid (cubic V at P0 < 0, so grad V of the halo is read) with first-order states and
+  # the per-pass halo of one cut-off: the same bits on 2 and 3 ranks; the deep halo's code with one
+  # cut-off must differ. With second-order states (the default) the deep halo: 2 ranks.
+  set(glattice "{\"scene\":\"perturbed_lattice\",\"dimension\":2,\"sceneParameters\":{\"n\":64,\"displacement\":0.05},\"scheme\":{\"method\":\"godunov\",\"interpolation\":\"auto\",\"reconstruction\":\"first\"},\"tEnd\":3}")
   gsph_mpi_run(lattice2d_godunov "${glattice}" 2 --max-halo 0.6)
   gsph_mpi_run(lattice2d_godunov "${glattice}" 3)
   gsph_mpi_run(lattice2d_godunov_shallow_deep "${glattice}" 2 --expect-difference -- --deep-halo --halo-depth 1)
+  set(glattice2 "{\"scene\":\"perturbed_lattice\",\"dimension\":2,\"sceneParameters\":{\"n\":64,\"displacement\":0.05},\"scheme\":{\"method\":\"godunov\",\"interpolation\":\"auto\",\"reconstruction\":\"second\"},\"tEnd\":3}")
+  gsph_mpi_run(lattice2d_godunov_second "${glattice2}" 2)
   # JobSpec.ranks through gsphd: bit identity, a restart, a killed rank and its resume, cancel, refusals.
   foreach(case identity interrupt cancel refuse)
     add_test(NAME mpi.service.${case}

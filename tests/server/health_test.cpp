@@ -15,10 +15,13 @@ namespace gsph::server {
 namespace {
 using namespace svctest;
 
-// The unstable wave: cubic at P0 = -0.5 (the scene's default), allowed to run.
+// The unstable wave: cubic at P0 = -0.5 (the scene's default), allowed to run, with first-order
+// states (the seed's scheme; with second-order states this wave does not clump by t = 10,
+// docs/equations.md (4.10)).
 v1::JobSpec cubicWave(double tEnd, double outputInterval) {
   v1::JobSpec s = soundSpec(100, tEnd, outputInterval);
   s.mutable_scheme()->set_interpolation("cubic");
+  s.mutable_scheme()->set_reconstruction("first");
   s.mutable_scheme()->set_allow_unstable(true);
   return s;
 }

@@ -157,7 +157,14 @@ TEST(SceneOptionsSpec, SpecJsonTakesNames) {
 // scheme.reconstruction (docs/equations.md (4.10)) from spec JSON; unset is first; a bad name is
 // refused naming the field.
 TEST(SceneOptionsSpec, ReconstructionFromTheSpec) {
-  EXPECT_EQ(toRunSpec(specFromJson(R"({"scene": "sound_wave"})")).reconstruction, Reconstruction::First);
+  // Empty: second-order states where they apply (Godunov SPH, Riemann P*), first elsewhere.
+  EXPECT_EQ(toRunSpec(specFromJson(R"({"scene": "sound_wave"})")).reconstruction, Reconstruction::Second);
+  EXPECT_EQ(toRunSpec(specFromJson(R"({"scene": "sound_wave", "scheme": {"interfacePressure": "mean"}})")).reconstruction,
+            Reconstruction::First);
+  EXPECT_EQ(toRunSpec(specFromJson(R"({"scene": "sound_wave", "scheme": {"method": "standard"}})")).reconstruction,
+            Reconstruction::First);
+  EXPECT_EQ(toRunSpec(specFromJson(R"({"scene": "sound_wave", "scheme": {"reconstruction": "first"}})")).reconstruction,
+            Reconstruction::First);
   EXPECT_EQ(toRunSpec(specFromJson(R"({"scene": "sound_wave", "scheme": {"reconstruction": "second"}})")).reconstruction,
             Reconstruction::Second);
   const grpc::Status st = guarded([] {

@@ -18,6 +18,9 @@ struct RunSpec {
   InterpolationChoice interpolation = InterpolationChoice::Auto;
   InterfacePressure interfacePressure = InterfacePressure::Riemann;
   Reconstruction reconstruction = Reconstruction::First;  // Riemann P* states (docs/equations.md (4.10))
+  // false: `reconstruction` is the service's default for an empty scheme.reconstruction (second
+  // for Godunov SPH with the Riemann P*), which buildSetup takes back to first for elastic solids.
+  bool reconstructionGiven = true;
   bool artificialViscosity = false;
   // Kernel truncation in h; 0: the scene's default (SceneInfo::defaultKappa).
   double kappa = 0.0;

@@ -239,8 +239,8 @@ void writeRunAttributes(hid_t file, const SnapshotState<D>& sim, const RunSpec& 
   writeStringAttr(run, "interface_pressure", std::string(toString(spec.interfacePressure)));
   // Written where second-order states are on; absent means first (the files of first-order runs
   // stay those of the earlier schema).
-  if (spec.reconstruction != Reconstruction::First)
-    writeStringAttr(run, "reconstruction", std::string(toString(spec.reconstruction)));
+  if (sim.setup.scheme.reconstruction != Reconstruction::First)  // as run (the default resolved)
+    writeStringAttr(run, "reconstruction", std::string(toString(sim.setup.scheme.reconstruction)));
   writeAttr<std::int64_t>(run, "artificial_viscosity", spec.artificialViscosity ? 1 : 0);
   writeAttr<std::int64_t>(run, "allow_unstable", spec.allowUnstable ? 1 : 0);
   writeAttr(run, "kappa", sim.setup.kernel.kappa);  // effective (spec 0 = scene default)

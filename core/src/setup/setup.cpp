@@ -79,12 +79,23 @@ InterpolationRule resolveInterpolationRule(const SimulationSetup<D>& s, const Ru
 }
 
 // Second-order states (docs/equations.md (4.10)) are those of the Godunov Riemann P* (fluids and
-// solids; a solid's rates pass keeps first-order states, schemes/force_evaluator.cpp).
-void checkReconstruction(const RunSpec& spec) {
-  if (spec.reconstruction == Reconstruction::First) return;
+// solids; a solid's rates pass keeps first-order states, schemes/force_evaluator.cpp). The default
+// (not given) is first for solids; given for a solid body with a free surface, they are refused
+// unless allow_unstable: the 2-D plate's energy grows with them (docs/equations.md (4.10)),
+// which the solid table's periodic lattice does not show.
+template <int D>
+void resolveReconstruction(SimulationSetup<D>& s, const RunSpec& spec) {
+  if (!spec.reconstructionGiven && s.particles.isSolid()) s.scheme.reconstruction = Reconstruction::First;
+  if (s.scheme.reconstruction == Reconstruction::First) return;
   if (spec.method != Method::GodunovSPH || spec.interfacePressure != InterfacePressure::Riemann)
     throw InvalidArgument("scheme.reconstruction", "second-order states apply to method godunov with interface_pressure "
                                                    "riemann only; allowed here: first");
+  bool periodic = true;
+  for (int k = 0; k < D; ++k) periodic = periodic && s.box.periodic[k];
+  if (s.particles.isSolid() && !periodic && !spec.allowUnstable)
+    throw InvalidArgument("scheme.reconstruction",
+                          "second-order states on an elastic solid with a free surface grow its energy (the 2-D "
+                          "plate: x8 by t = 0.05 at n = 10); allowed: first, or set allow_unstable to run anyway");
 }
 
 ParameterValues sceneParameters(const SceneEntry& scene, const RunSpec& spec) {
@@ -114,9 +125,9 @@ AnySetup buildSetup(const RunSpec& given) {
   checkNumerics(spec);
   AnySetup setup = scene.build(spec, sceneParameters(scene, spec), d);
   std::visit([](const auto& s) { checkBox(s); }, setup);
-  checkReconstruction(spec);
   std::visit(
       [&](auto& s) {
+        resolveReconstruction(s, spec);
         s.scheme.interpolation = resolveInterpolationRule(s, spec);
         // Godunov solids: the solid table over the job's pressure range (setup/solid_scheme.hpp).
         if (isJudgedSolid(s))
