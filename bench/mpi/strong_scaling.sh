@@ -6,13 +6,15 @@
 #   bench/mpi/strong_scaling.sh BUILD OUT [N] [T_END] [REPS]
 # N: lattice points per axis of the 3-D perturbed lattice (59: 205 379 particles), T_END its end
 # time (0.9: 4 steps), REPS repetitions of each configuration (the median is what to report).
+# RECONSTRUCTION=first|second in the environment names the Riemann states (unset: the default).
 set -euo pipefail
 build="$1" out="$2" n="${3:-59}" tend="${4:-0.9}" reps="${5:-1}"
 here="$(cd "$(dirname "$0")/../.." && pwd)"
 mkdir -p "$out"
 spec="$out/lattice.json"
-printf '{"scene":"perturbed_lattice","dimension":3,"sceneParameters":{"n":%s},"scheme":{"method":"godunov","interpolation":"auto"},"tEnd":%s}\n' \
-  "$n" "$tend" > "$spec"
+states="${RECONSTRUCTION:+,\"reconstruction\":\"$RECONSTRUCTION\"}"
+printf '{"scene":"perturbed_lattice","dimension":3,"sceneParameters":{"n":%s},"scheme":{"method":"godunov","interpolation":"auto"%s},"tEnd":%s}\n' \
+  "$n" "$states" "$tend" > "$spec"
 mpiexec="$(command -v mpiexec)"
 run() {  # name ranks threads worker-args...
   local name="$1" ranks="$2" threads="$3"; shift 3

@@ -30,13 +30,16 @@ if(GSPH_BUILD_SERVICE)
   gsph_mpi_run(plate2d_n6_shallow_halo "${plate}" 2 --expect-difference -- --halo-depth 1)
   # A Godunov fluid (cubic V at P0 < 0, so grad V of the halo is read) with first-order states and
   # the per-pass halo of one cut-off: the same bits on 2 and 3 ranks; the deep halo's code with one
-  # cut-off must differ. With second-order states (the default) the deep halo: 2 ranks.
+  # cut-off must differ. The same with second-order states (the default), whose velocity gradient
+  # the per-pass refresh also brings.
   set(glattice "{\"scene\":\"perturbed_lattice\",\"dimension\":2,\"sceneParameters\":{\"n\":64,\"displacement\":0.05},\"scheme\":{\"method\":\"godunov\",\"interpolation\":\"auto\",\"reconstruction\":\"first\"},\"tEnd\":3}")
   gsph_mpi_run(lattice2d_godunov "${glattice}" 2 --max-halo 0.6)
   gsph_mpi_run(lattice2d_godunov "${glattice}" 3)
   gsph_mpi_run(lattice2d_godunov_shallow_deep "${glattice}" 2 --expect-difference -- --deep-halo --halo-depth 1)
   set(glattice2 "{\"scene\":\"perturbed_lattice\",\"dimension\":2,\"sceneParameters\":{\"n\":64,\"displacement\":0.05},\"scheme\":{\"method\":\"godunov\",\"interpolation\":\"auto\",\"reconstruction\":\"second\"},\"tEnd\":3}")
-  gsph_mpi_run(lattice2d_godunov_second "${glattice2}" 2)
+  gsph_mpi_run(lattice2d_godunov_second "${glattice2}" 2 --max-halo 0.6)
+  gsph_mpi_run(lattice2d_godunov_second "${glattice2}" 3)
+  gsph_mpi_run(lattice2d_godunov_second_shallow_deep "${glattice2}" 2 --expect-difference -- --deep-halo --halo-depth 1)
   # JobSpec.ranks through gsphd: bit identity, a restart, a killed rank and its resume, cancel, refusals.
   foreach(case identity interrupt cancel refuse)
     add_test(NAME mpi.service.${case}

@@ -1,6 +1,7 @@
 // Decomposition, migration and halo of the distributed run (see mpi/distributed_simulation.hpp).
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <optional>
 #include <stdexcept>
@@ -32,15 +33,13 @@ struct ExchangeTimer {
 // Solids add the corrected gradient's weights Q_j to the force (three); clamp ghosts add the
 // mirrored view, interpolated from the free particles around the mirror point, whose force goes
 // back to those particles (four).
-// With the per-pass halo (fluids with the summation density and first-order states), the
-// density-pass results of the halo come from their owners between the passes, so a particle's
-// force needs only its neighbours' positions and velocities: one cut-off.
+// With the per-pass halo (fluids with the summation density), the density-pass results of the
+// halo (with the velocity gradient of second-order states) come from their owners between the
+// passes, so a particle's force needs only its neighbours' positions and velocities: one cut-off.
 template <int D>
 bool coveredByPerPassHalo(const SimulationSetup<D>& s) {
   const ParticleSet<D>& p = s.particles;
-  return p.S.empty() && p.rhoEvolved.empty() &&
-         !(s.scheme.method == Method::GodunovSPH && s.scheme.interfacePressure == InterfacePressure::Riemann &&
-           s.scheme.reconstruction != Reconstruction::First);
+  return p.S.empty() && p.rhoEvolved.empty();
 }
 
 template <int D>
@@ -203,20 +202,34 @@ void DistributedSimulation<D>::assemble(const Received& owned, const Received& h
 }
 
 template <int D>
-void DistributedSimulation<D>::refreshHalo(Fields which) {
+void DistributedSimulation<D>::refreshHalo(Fields which, std::vector<Mat<D>>* extra) {
   if (ranks_ == 1) return;
   const ExchangeTimer timer(counters_);
+  constexpr std::size_t extraBytes = sizeof(Mat<D>);  // one matrix per record after its fields
   std::vector<std::vector<char>> out(ranks_);
   for (int q = 0; q < ranks_; ++q)
-    for (std::uint32_t i : sendIdx_[q]) appendRecord(p_, i, which, out[q]);
+    for (std::uint32_t i : sendIdx_[q]) {
+      appendRecord(p_, i, which, out[q]);
+      if (extra) {
+        const std::size_t at = out[q].size();
+        out[q].resize(at + extraBytes);
+        std::memcpy(out[q].data() + at, (*extra)[i].data(), extraBytes);
+      }
+    }
   for (int q = 0; q < ranks_; ++q) counters_.bytesSent += out[q].size();
   const Received in = allToAll(comm_, out);
-  const std::size_t stride = recordBytes(shape_, which);
+  const std::size_t stride = recordBytes(shape_, which) + (extra ? extraBytes : 0);
   for (int q = 0; q < ranks_; ++q) {
     if (in.offset[q + 1] - in.offset[q] != stride * recvSlot_[q].size())
       throw std::logic_error("distributed run: halo refresh from rank " + std::to_string(q) + " has the wrong size");
     const char* at = in.bytes.data() + in.offset[q];
-    for (std::uint32_t i : recvSlot_[q]) at = readRecord(p_, i, which, at);
+    for (std::uint32_t i : recvSlot_[q]) {
+      at = readRecord(p_, i, which, at);
+      if (extra) {
+        std::memcpy((*extra)[i].data(), at, extraBytes);
+        at += extraBytes;
+      }
+    }
   }
   ++counters_.refreshes;
 }
@@ -269,7 +282,10 @@ void DistributedSimulation<D>::makeEvaluator() {
     ghosts.mirrorPoint.push_back(s.clampGhosts.mirrorPoint[q]);
   }
   if (!s.clampGhosts.empty()) forces_->setClampGhosts(std::move(ghosts));
-  if (perPass_) forces_->setNeededRows(owned_.data(), [this](ParticleSet<D>&) { refreshHalo(Fields::DensityPass); });
+  if (perPass_)
+    forces_->setNeededRows(owned_.data(), [this](ParticleSet<D>&, std::vector<Mat<D>>* velocityGradient) {
+      refreshHalo(Fields::DensityPass, velocityGradient);
+    });
 }
 
 template class DistributedSimulation<1>;

@@ -97,9 +97,9 @@ ForceStats ForceEvaluator<D>::evaluate(ParticleSet<D>& p) {
     return st;
   }
   if (rows_ && !perPassHaloCovers(p))
-    throw std::logic_error("needed rows: only for fluids with the summation density and first-order states");
+    throw std::logic_error("needed rows: only for fluids with the summation density");
   prepare(p);
-  if (afterDensity_) afterDensity_(p);
+  if (afterDensity_) afterDensity_(p, secondOrderStates() ? &velocityGradient_ : nullptr);
   const PassContext<D> ctx = context();
   fillPairStates(p, states_, secondOrderStates() ? &velocityGradient_ : nullptr);
   kernels_->of<D>().fluidPairScalars(p, ctx, states_, fluidPairScalar_);
@@ -143,7 +143,7 @@ ForceStats ForceEvaluator<D>::evaluateSolidForces(ParticleSet<D>& p) {
 }
 
 template <int D>
-void ForceEvaluator<D>::setNeededRows(const std::uint8_t* rows, std::function<void(ParticleSet<D>&)> afterDensity) {
+void ForceEvaluator<D>::setNeededRows(const std::uint8_t* rows, AfterDensity afterDensity) {
   rows_ = rows;
   afterDensity_ = std::move(afterDensity);
 }

@@ -70,11 +70,13 @@ class ForceEvaluator {
 
   // A distributed run's fluid evaluation (docs/scaling.md, "Per-pass halo"): the passes produce
   // the outputs of the rows with rows[i] != 0 only (rows: one flag per particle, kept alive by
-  // the caller), and afterDensity(p) runs between the density pass and the pair passes, where it
-  // brings rho, P, grad V, grad grad V of the other rows from their owners. Fluids with the
-  // summation density and first-order states only (perPassHaloCovers); null rows: every row.
-  void setNeededRows(const std::uint8_t* rows, std::function<void(ParticleSet<D>&)> afterDensity);
-  bool perPassHaloCovers(const ParticleSet<D>& p) const { return !p.isSolid() && !p.evolvesDensity() && !secondOrderStates(); }
+  // the caller), and afterDensity(p, L) runs between the density pass and the pair passes, where it
+  // brings rho, P, grad V, grad grad V of the other rows from their owners, and the velocity
+  // gradient L of second-order states (4.10) where L is not null. Fluids with the summation
+  // density only (perPassHaloCovers); null rows: every row.
+  using AfterDensity = std::function<void(ParticleSet<D>&, std::vector<Mat<D>>* velocityGradient)>;
+  void setNeededRows(const std::uint8_t* rows, AfterDensity afterDensity);
+  bool perPassHaloCovers(const ParticleSet<D>& p) const { return !p.isSolid() && !p.evolvesDensity(); }
 
   // Pairs of the last evaluation whose spline V went negative, so linear V was used (§3;
   // diagnostics/negative_volume.hpp): one sweep over the pairs, for the health cadence.
@@ -114,7 +116,7 @@ class ForceEvaluator {
   std::vector<SolidPairCache> solidPairCache_;   // per neighbour entry (Godunov solids)
   std::vector<typename CorrectedGradient<D>::Weights> correctionQ_;  // Q_i of the last rates pass
   const std::uint8_t* rows_ = nullptr;                  // setNeededRows
-  std::function<void(ParticleSet<D>&)> afterDensity_;
+  AfterDensity afterDensity_;
 };
 
 }  // namespace gsph
