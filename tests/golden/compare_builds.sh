@@ -54,6 +54,7 @@ specs_short=(
   "lattice3d|perturbed_lattice|3|{\"n\":10}|{\"method\":\"godunov\",\"reconstruction\":\"first\",\"interpolation\":\"auto\"}|5"
   "wave_auto_riemann_second|sound_wave|1|{\"n\":100}|{\"method\":\"godunov\",\"reconstruction\":\"second\",\"interpolation\":\"auto\",\"interfacePressure\":\"riemann\"}|0.2"
   "lattice2d_second|perturbed_lattice|2|{\"n\":16}|{\"method\":\"godunov\",\"reconstruction\":\"second\",\"interpolation\":\"auto\"}|10"
+  "lattice3d_second|perturbed_lattice|3|{\"n\":10}|{\"method\":\"godunov\",\"reconstruction\":\"second\",\"interpolation\":\"auto\"}|5"
 )
 specs_long=(
   "wave1600_auto_riemann|sound_wave|1|{\"n\":1600}|{\"method\":\"godunov\",\"reconstruction\":\"first\",\"interpolation\":\"auto\",\"interfacePressure\":\"riemann\"}|0.13"

@@ -163,9 +163,12 @@ void ComputeGodunovPairLanes(GodunovPairLanes& L, std::size_t n, const GodunovPa
     const V64 rhoA = hn::Load(d, L.rhoA + at), logA = hn::Load(d, L.logRhoA + at);
     V64 Pstar;
     if (c.riemann) {
-      // Left state b, right state a: riemannLogDensity(y_b, v_b.e, y_a, v_a.e, Cs).
-      const V64 yL = hn::Load(d, L.logRhoB + at), yR = logA;
-      const V64 du = hn::Mul(hn::Sub(dotAt(d, L.vb, e, dim, at), dotAt(d, L.va, e, dim, at)), invCs);
+      // Left state b, right state a: riemannLogDensity(y_b, v_b.e, y_a, v_a.e, Cs), or of the
+      // second-order states (reconstructedInterfacePressure).
+      const bool so = c.secondOrder;
+      const V64 yL = so ? hn::Load(d, L.yL + at) : hn::Load(d, L.logRhoB + at), yR = so ? hn::Load(d, L.yR + at) : logA;
+      const V64 du = so ? hn::Mul(hn::Sub(hn::Load(d, L.uL + at), hn::Load(d, L.uR + at)), invCs)
+                        : hn::Mul(hn::Sub(dotAt(d, L.vb, e, dim, at), dotAt(d, L.va, e, dim, at)), invCs);
       V64 y = hn::Mul(hn::Set(d, 0.5), hn::Add(hn::Add(yL, yR), du));
       auto active = hn::Gt(y, hn::Min(yL, yR));
       auto libm = hn::FirstN(d, 0);
@@ -188,6 +191,10 @@ void ComputeGodunovPairLanes(GodunovPairLanes& L, std::size_t n, const GodunovPa
         for (std::size_t k = 0; k < N; ++k)
           if (flag[k] != 0.0) {
             const std::size_t q = at + k;
+            if (so) {
+              yLane[k] = riemannLogDensity(L.yL[q], L.uL[q], L.yR[q], L.uR[q], c.Cs);
+              continue;
+            }
             const double inv = 1.0 / std::sqrt(L.r2[q]);
             double ua = L.va[0][q] * (L.x[0][q] * inv), ub = L.vb[0][q] * (L.x[0][q] * inv);
             for (int m = 1; m < dim; ++m) {
@@ -286,10 +293,7 @@ namespace gsph {
 HWY_EXPORT(ComputeGodunovPairLanes);
 HWY_EXPORT(CurrentSimdTarget);
 
-bool godunovPairLanesCover(const SchemeOptions& o) {
-  return o.method == Method::GodunovSPH &&
-         (o.interfacePressure == InterfacePressure::Mean || o.reconstruction == Reconstruction::First);
-}
+bool godunovPairLanesCover(const SchemeOptions& o) { return o.method == Method::GodunovSPH; }
 
 void computeGodunovPairLanes(GodunovPairLanes& lanes, std::size_t n, const GodunovPairConstants& c) {
   // Padding: lanes [n, kPairLanes) repeat lane 0, so every vector sees finite, valid states.
@@ -308,6 +312,7 @@ void computeGodunovPairLanes(GodunovPairLanes& lanes, std::size_t n, const Godun
     lanes.logRhoA[q] = lanes.logRhoA[0], lanes.logRhoB[q] = lanes.logRhoB[0];
     lanes.Va[q] = lanes.Va[0], lanes.Vb[q] = lanes.Vb[0];
     lanes.d2Va[q] = lanes.d2Va[0], lanes.d2Vb[q] = lanes.d2Vb[0];
+    lanes.yL[q] = lanes.yL[0], lanes.uL[q] = lanes.uL[0], lanes.yR[q] = lanes.yR[0], lanes.uR[q] = lanes.uR[0];
   }
   HWY_DYNAMIC_DISPATCH(ComputeGodunovPairLanes)(lanes, padded, c);
 }

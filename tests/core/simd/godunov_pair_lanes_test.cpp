@@ -1,7 +1,8 @@
 // The SIMD Godunov pair state equals the scalar pair functions bit for bit, on every instruction
 // set this CPU supports (each forced through the dispatcher, the portable baseline included),
 // for random pairs from weak to extreme states, every interpolation: Newton's budget exceeded, expm1 and the shock
-// curve beyond their Taylor ranges, the safeguard, the positivity fallback (3.11), both signs of P*.
+// curve beyond their Taylor ranges, the safeguard, the positivity fallback (3.11), both signs of P*,
+// first- and second-order states (4.10).
 #include <gtest/gtest.h>
 
 #include <cstring>
@@ -20,6 +21,7 @@ template <int D>
 struct RandomPairs {
   std::vector<PairParticle<D>> a, b;
   std::vector<Vec<D>> x;
+  std::vector<Mat<D>> gradVelA, gradVelB;  // velocity gradients the states point to (second order)
 };
 
 // Pairs within the cut-off kappa sqrt2 h; `spread` scales velocity and log-density contrasts.
@@ -46,7 +48,13 @@ RandomPairs<D> randomPairs(std::size_t n, double spread, const LinearEos& eos, d
     out.x.push_back(x);
     out.a.push_back(state());
     out.b.push_back(state());
+    Mat<D> La, Lb;
+    for (int k = 0; k < D; ++k)
+      for (int l = 0; l < D; ++l) La(k, l) = spread * eos.Cs * u(rng) / h, Lb(k, l) = spread * eos.Cs * u(rng) / h;
+    out.gradVelA.push_back(La);
+    out.gradVelB.push_back(Lb);
   }
+  for (std::size_t q = 0; q < n; ++q) out.a[q].gradVel = &out.gradVelA[q], out.b[q].gradVel = &out.gradVelB[q];
   return out;
 }
 
@@ -66,6 +74,7 @@ std::size_t expectLanesEqualScalar(const SchemeOptions& o, double spread, std::u
   c.Cs = eos.Cs;
   c.rho0 = eos.rho0;
   c.riemann = o.interfacePressure == InterfacePressure::Riemann;
+  c.secondOrder = c.riemann && o.reconstruction != Reconstruction::First;
   c.positive = o.interpolation.positive;
   c.nonPositive = o.interpolation.nonPositive;
   c.safeguard = o.interpolation.safeguard;
@@ -93,6 +102,11 @@ std::size_t expectLanesEqualScalar(const SchemeOptions& o, double spread, std::u
         const Vec<D> e = pairs.x[at + q] * (1.0 / std::sqrt(L.r2[q]));
         L.d2Va[q] = e.dot(a.hessV * e);
         L.d2Vb[q] = e.dot(b.hessV * e);
+        if (c.secondOrder) {  // as the gather forms them (passes/godunov_pair_entries.hpp)
+          const double ds = std::sqrt(L.r2[q]);
+          const RiemannStates st = reconstructedRiemannStates<D>(a, b, Vec<D>(pairs.x[at + q] * (1.0 / ds)), ds, h, o, eos.Cs);
+          L.yL[q] = st.yL, L.uL[q] = st.uL, L.yR[q] = st.yR, L.uR[q] = st.uR;
+        }
       }
       computeGodunovPairLanes(L, m, c);
       for (std::size_t q = 0; q < m; ++q) {
@@ -122,12 +136,12 @@ SchemeOptions godunov(InterfacePressure p, Interpolation positive, Interpolation
   return o;
 }
 
-TEST(GodunovPairLanes, CoversFirstOrderStatesOnly) {
+TEST(GodunovPairLanes, CoversEveryGodunovScheme) {
   EXPECT_TRUE(godunovPairLanesCover(godunov(InterfacePressure::Riemann, Interpolation::Linear, Interpolation::Cubic, true)));
   EXPECT_TRUE(godunovPairLanesCover(godunov(InterfacePressure::Riemann, Interpolation::Linear, Interpolation::Quintic, true)));
   SchemeOptions second = godunov(InterfacePressure::Riemann, Interpolation::Linear, Interpolation::Cubic, true);
   second.reconstruction = Reconstruction::Second;
-  EXPECT_FALSE(godunovPairLanesCover(second));
+  EXPECT_TRUE(godunovPairLanesCover(second));
   second.interfacePressure = InterfacePressure::Mean;  // second order only changes the Riemann P*
   EXPECT_TRUE(godunovPairLanesCover(second));
   SchemeOptions standard;
@@ -155,7 +169,11 @@ TEST_P(GodunovPairLanesBits, EqualScalarOnEveryTarget) {
       const SchemeOptions linear = godunov(p, Interpolation::Linear, Interpolation::Linear, safeguard);
       const SchemeOptions quintic1d = godunov(p, Interpolation::Linear, Interpolation::Quintic, safeguard);
       const SchemeOptions mixed = godunov(p, Interpolation::Quintic, Interpolation::Cubic, safeguard);
-      for (const SchemeOptions& o : {autoRule, cubic, linear, quintic1d, mixed}) {
+      SchemeOptions second = quintic1d, centred = autoRule;
+      second.reconstruction = Reconstruction::Second;
+      centred.reconstruction = Reconstruction::SecondCentred;
+      centred.reconstructionDt = 0.05;
+      for (const SchemeOptions& o : {autoRule, cubic, linear, quintic1d, mixed, second, centred}) {
         const std::size_t negative = expectLanesEqualScalar<1>(o, spread, seed) +
                                      expectLanesEqualScalar<2>(o, spread, seed + 1) +
                                      expectLanesEqualScalar<3>(o, spread, seed + 2);

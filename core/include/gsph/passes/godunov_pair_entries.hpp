@@ -26,6 +26,7 @@ GodunovPairConstants godunovPairConstants(const PassContext<D>& ctx) {
   c.Cs = ctx.eos.Cs;
   c.rho0 = ctx.eos.rho0;
   c.riemann = ctx.scheme.interfacePressure == InterfacePressure::Riemann;
+  c.secondOrder = c.riemann && ctx.scheme.reconstruction != Reconstruction::First;
   c.positive = ctx.scheme.interpolation.positive;
   c.nonPositive = ctx.scheme.interpolation.nonPositive;
   c.safeguard = ctx.scheme.interpolation.safeguard;
@@ -42,6 +43,7 @@ void fillGodunovPairEntries(const PassContext<D>& ctx, const ParticleSet<D>& p, 
   const GodunovPairConstants c = godunovPairConstants(ctx);
   const std::size_t N = p.size();
   const bool withHessian = c.quintic();
+  const double h = ctx.kernel.h;
   out.resize(nl.totalPairs());
 #pragma omp parallel
   {
@@ -87,11 +89,18 @@ void fillGodunovPairEntries(const PassContext<D>& ctx, const ParticleSet<D>& p, 
         lanes.r2[n] = r2;
         lanes.rhoA[n] = a.rho, lanes.rhoB[n] = b.rho, lanes.Pa[n] = a.P, lanes.Pb[n] = b.P;
         lanes.logRhoA[n] = a.logRho, lanes.logRhoB[n] = b.logRho, lanes.Va[n] = a.V, lanes.Vb[n] = b.V;
-        if (withHessian) {  // e.(grad grad V) e as godunovPairV2 forms it
+        if (withHessian || c.secondOrder) {  // e and ds as godunovPairState forms them
           const Vec<D> xab = lowerFirst ? xij : Vec<D>(-xij);
-          const Vec<D> e = xab * (1.0 / std::sqrt(r2));
-          lanes.d2Va[n] = e.dot(a.hessV * e);
-          lanes.d2Vb[n] = e.dot(b.hessV * e);
+          const double ds = std::sqrt(r2);
+          const Vec<D> e = xab * (1.0 / ds);
+          if (withHessian) {  // e.(grad grad V) e as godunovPairV2 forms it
+            lanes.d2Va[n] = e.dot(a.hessV * e);
+            lanes.d2Vb[n] = e.dot(b.hessV * e);
+          }
+          if (c.secondOrder) {  // the states of reconstructedInterfacePressure (4.10)
+            const RiemannStates st = reconstructedRiemannStates<D>(a, b, e, ds, h, ctx.scheme, c.Cs);
+            lanes.yL[n] = st.yL, lanes.uL[n] = st.uL, lanes.yR[n] = st.yR, lanes.uR[n] = st.uR;
+          }
         }
         entry[n] = base + k;
         mirror[n] = m;

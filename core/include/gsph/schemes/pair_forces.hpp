@@ -47,17 +47,24 @@ double interfacePressure(InterfacePressure kind, const PairParticle<D>& i, const
   return eos.pressure(i.rho) + eos.Cs * eos.Cs * i.rho * expm1Small(y - i.logRho);
 }
 
-// The Riemann P* from second-order states (4.10): ln rho and u = v . e reconstructed to the
-// interface s* of the linear interpolant, slopes -rho e . grad V (= e . grad ln rho) and
-// e . (grad v) e, time-centred for second_centred only; P* relative to P_i as in (4.5).
+// Second-order states (4.10): ln rho and u = v . e reconstructed to the interface s* of the
+// linear interpolant, slopes -rho e . grad V (= e . grad ln rho) and e . (grad v) e, time-centred
+// for second_centred only. Left = j, right = i.
 template <int D>
-double reconstructedInterfacePressure(const PairParticle<D>& i, const PairParticle<D>& j, const Vec<D>& e, double ds,
-                                      double h, const SchemeOptions& o, const LinearEos& eos) {
+RiemannStates reconstructedRiemannStates(const PairParticle<D>& i, const PairParticle<D>& j, const Vec<D>& e,
+                                         double ds, double h, const SchemeOptions& o, double Cs) {
   const double sStar = linearInterfacePosition(i.V, j.V, ds, h);
   const AxisFlowState si{i.logRho, i.v.dot(e), -i.rho * e.dot(i.gradV), i.gradVel ? e.dot(*i.gradVel * e) : 0.0};
   const AxisFlowState sj{j.logRho, j.v.dot(e), -j.rho * e.dot(j.gradV), j.gradVel ? e.dot(*j.gradVel * e) : 0.0};
   const double dt = o.reconstruction == Reconstruction::SecondCentred ? o.reconstructionDt : 0.0;
-  const RiemannStates st = secondOrderStates(si, sj, ds, sStar, eos.Cs, dt);
+  return secondOrderStates(si, sj, ds, sStar, Cs, dt);
+}
+
+// The Riemann P* from the second-order states; P* relative to P_i as in (4.5).
+template <int D>
+double reconstructedInterfacePressure(const PairParticle<D>& i, const PairParticle<D>& j, const Vec<D>& e, double ds,
+                                      double h, const SchemeOptions& o, const LinearEos& eos) {
+  const RiemannStates st = reconstructedRiemannStates<D>(i, j, e, ds, h, o, eos.Cs);
   const double y = riemannLogDensity(st.yL, st.uL, st.yR, st.uR, eos.Cs);
   return eos.pressure(i.rho) + eos.Cs * eos.Cs * i.rho * expm1Small(y - i.logRho);
 }

@@ -4,8 +4,9 @@
 // scalar pair functions (schemes/pair_forces.hpp) in their order, IEEE add, mul, div and sqrt
 // without contraction into FMA, and takes exp and expm1 from the same libm calls, so each value
 // is bit for bit the scalar one on every instruction set: the batch changes speed, not results.
-// Covered: Riemann or mean P* with first-order states, linear, cubic or quintic V (per sign of
-// P*, with the safeguard); second-order states stay on the scalar path.
+// Covered: Riemann or mean P*, linear, cubic or quintic V (per sign of P*, with the safeguard);
+// with second-order Riemann states (4.10) the gather reconstructs each pair's states by the scalar
+// function (reconstructedRiemannStates) and the lanes solve from them.
 #pragma once
 #include <cstddef>
 #include <cstdint>
@@ -32,6 +33,8 @@ struct GodunovPairLanes {
   alignas(64) double logRhoA[kPairLanes], logRhoB[kPairLanes], Va[kPairLanes], Vb[kPairLanes];
   // e.(grad grad V) e of each side (quintic only; the gather forms them as the scalar code does).
   alignas(64) double d2Va[kPairLanes], d2Vb[kPairLanes];
+  // Second-order states only: the reconstructed ln rho and u = v . e, left = b, right = a.
+  alignas(64) double yL[kPairLanes], uL[kPairLanes], yR[kPairLanes], uR[kPairLanes];
   // Outputs: P*, V2_ij(h) and F_ij of grad_a W(x_ab, sqrt2 h) = F_ij x_ab.
   alignas(64) double Pstar[kPairLanes], V2[kPairLanes], F[kPairLanes];
 };
@@ -45,6 +48,7 @@ struct GodunovPairConstants {
   double normSqrt2 = 1;        // its normalisation
   double Cs = 1, rho0 = 1;
   bool riemann = true;         // Riemann P* (else the mean)
+  bool secondOrder = false;    // Riemann P* from the reconstructed states yL, uL, yR, uR
   Interpolation positive = Interpolation::Linear, nonPositive = Interpolation::Linear;
   bool safeguard = false;
   bool quintic() const { return positive == Interpolation::Quintic || nonPositive == Interpolation::Quintic; }
