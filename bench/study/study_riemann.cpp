@@ -51,6 +51,7 @@ void runRiemann(RunResult& out, const RunSpec& spec, SimulationSetup<1> setup, c
   Simulation<1> sim(std::move(setup));
   double diagCpu = 0;
   double noiseMax = 0;
+  std::stop_source stop;
   Observer<1> obs;
   obs.onStep = [&](const StepReport& rep) {
     out.pairEvaluations += rep.diagnostics.pairEvaluations;
@@ -60,8 +61,14 @@ void runRiemann(RunResult& out, const RunSpec& spec, SimulationSetup<1> setup, c
       if (v.count >= kPlateauMinimum && !(v.noise <= noiseMax)) noiseMax = v.noise;  // NaN counts as growth
       diagCpu += processCpuSeconds() - c0;
     }
+    if (r.cpuBudget > 0 && processCpuSeconds() - cpu0 - diagCpu > r.cpuBudget && out.outcome == "completed") {
+      out.outcome = "budget";
+      out.failTime = rep.t;
+      out.message = "CPU budget exhausted";
+      stop.request_stop();
+    }
   };
-  const RunOutcome o = sim.run(tEnd, 0.0, std::stop_token(), obs);
+  const RunOutcome o = sim.run(tEnd, 0.0, stop.get_token(), obs);
   out.cpuSeconds = processCpuSeconds() - cpu0 - diagCpu;
   out.diagCpuSeconds = diagCpu;
   out.tReached = sim.time();
@@ -73,6 +80,7 @@ void runRiemann(RunResult& out, const RunSpec& spec, SimulationSetup<1> setup, c
     out.failTime = o.time;
     return;
   }
+  if (out.outcome != "completed") return;  // the budget ran out before t_end: no accuracy
   const RiemannMeasures m = measureRiemannProblem(sim.particles(), params, sim.time());
   out.l1Rho = m.l1Rho;
   out.l1U = m.l1U;
