@@ -61,12 +61,7 @@ void runRiemann(RunResult& out, const RunSpec& spec, SimulationSetup<1> setup, c
       if (v.count >= kPlateauMinimum && !(v.noise <= noiseMax)) noiseMax = v.noise;  // NaN counts as growth
       diagCpu += processCpuSeconds() - c0;
     }
-    if (r.cpuBudget > 0 && processCpuSeconds() - cpu0 - diagCpu > r.cpuBudget && out.outcome == "completed") {
-      out.outcome = "budget";
-      out.failTime = rep.t;
-      out.message = "CPU budget exhausted";
-      stop.request_stop();
-    }
+    stopAtBudget(out, r, cpu0, diagCpu, rep.t, stop);
   };
   const RunOutcome o = sim.run(tEnd, 0.0, stop.get_token(), obs);
   out.cpuSeconds = processCpuSeconds() - cpu0 - diagCpu;

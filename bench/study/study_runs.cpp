@@ -145,12 +145,7 @@ void runWave(RunResult& out, const RunSpec& spec, SimulationSetup<1> setup, cons
         stop.request_stop();
       }
     }
-    if (r.cpuBudget > 0 && processCpuSeconds() - cpu0 - diagCpu > r.cpuBudget && out.outcome == "completed") {
-      out.outcome = "budget";
-      out.failTime = rep.t;
-      out.message = "CPU budget exhausted";
-      stop.request_stop();
-    }
+    stopAtBudget(out, r, cpu0, diagCpu, rep.t, stop);
   };
   // The accuracy measure is taken at the fixed time tAcc (steps land on multiples of it); the
   // run goes on to tEnd for its stability outcome.
@@ -208,12 +203,7 @@ void runPlate(RunResult& out, const RunSpec& spec, SimulationSetup<D> setup, con
       }
     }
     diagCpu += processCpuSeconds() - c0;
-    if (r.cpuBudget > 0 && processCpuSeconds() - cpu0 - diagCpu > r.cpuBudget && out.outcome == "completed") {
-      out.outcome = "budget";
-      out.failTime = rep.t;
-      out.message = "CPU budget exhausted";
-      stop.request_stop();
-    }
+    stopAtBudget(out, r, cpu0, diagCpu, rep.t, stop);
   };
   const RunOutcome o = sim.run(tEnd, 0.0, stop.get_token(), obs);
   out.cpuSeconds = processCpuSeconds() - cpu0 - diagCpu;

@@ -6,9 +6,11 @@
 // collision and a pull-apart into tension.
 #pragma once
 #include <cstdint>
+#include <stop_token>
 #include <string>
 #include <vector>
 
+#include "gsph/cpu_time.hpp"
 #include "gsph/run_spec.hpp"
 #include "gsph/simulation.hpp"
 
@@ -95,6 +97,18 @@ RunResult runOne(const RunRequest& r, bool keepTipHistory = false);
 // The riemann_problem spec of a Riemann study scene (study_riemann.cpp) and its run.
 RunSpec riemannSpec(const RunRequest& r, RunSpec base);
 double riemannDefaultEnd(const RunRequest& r);  // tube, collision: 0.1; pull-apart: 100 Delta x / Cs
+// Ends a run with outcome "budget" at time t once it has used more than r.cpuBudget CPU seconds
+// since cpu0, the study's own measurements (diagCpu) excluded; 0: no limit.
+inline void stopAtBudget(RunResult& out, const RunRequest& r, double cpu0, double diagCpu, double t,
+                         std::stop_source& stop) {
+  if (r.cpuBudget > 0 && processCpuSeconds() - cpu0 - diagCpu > r.cpuBudget && out.outcome == "completed") {
+    out.outcome = "budget";
+    out.failTime = t;
+    out.message = "CPU budget exhausted";
+    stop.request_stop();
+  }
+}
+
 void runRiemann(RunResult& out, const RunSpec& spec, SimulationSetup<1> setup, const RunRequest& r, double tEnd);
 
 // Instability criteria (docs/speed_accuracy.md): wave: high-band noise above this fraction of
