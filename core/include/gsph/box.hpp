@@ -12,6 +12,13 @@ struct Box {
   Vec<D> length = Vec<D>::Ones();
   std::array<bool, D> periodic{};
 
+  // Periodic along every axis: a body without a free surface.
+  bool periodicEverywhere() const {
+    for (int k = 0; k < D; ++k)
+      if (!periodic[k]) return false;
+    return true;
+  }
+
   // Minimum-image displacement along periodic axes (requires length >= 2 * cutoff there).
   Vec<D> minimumImage(Vec<D> d) const {
     for (int k = 0; k < D; ++k) {

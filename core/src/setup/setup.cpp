@@ -90,9 +90,7 @@ void resolveReconstruction(SimulationSetup<D>& s, const RunSpec& spec) {
   if (spec.method != Method::GodunovSPH || spec.interfacePressure != InterfacePressure::Riemann)
     throw InvalidArgument("scheme.reconstruction", "second-order states apply to method godunov with interface_pressure "
                                                    "riemann only; allowed here: first");
-  bool periodic = true;
-  for (int k = 0; k < D; ++k) periodic = periodic && s.box.periodic[k];
-  if (s.particles.isSolid() && !periodic && !spec.allowUnstable)
+  if (s.particles.isSolid() && !s.box.periodicEverywhere() && !spec.allowUnstable)
     throw InvalidArgument("scheme.reconstruction",
                           "second-order states on an elastic solid with a free surface grow its energy (the 2-D "
                           "plate: x8 by t = 0.05 at n = 10); allowed: first, or set allow_unstable to run anyway");

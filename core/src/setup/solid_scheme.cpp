@@ -102,9 +102,7 @@ SolidRuleResult resolveSolidScheme(SimulationSetup<D>& s, const RunSpec& spec, c
     // An order the spec names is the user's (scene_parameters.gradient_correction); auto keeps it,
     // and keeps it for bodies with a free surface, which the periodic lattice of the table does not
     // represent (a plate switched to order 3 gained energy, docs/elastic.md).
-    bool periodic = true;
-    for (int k = 0; k < D; ++k) periodic = periodic && s.box.periodic[k];
-    const bool orderFixed = spec.sceneParameters.count("gradient_correction") > 0 || !periodic;
+    const bool orderFixed = spec.sceneParameters.count("gradient_correction") > 0 || !s.box.periodicEverywhere();
     r = solidAutoRule(key, s.velocityGradientCorrection, *s.solidPressureRange, fluidRule, plainAllowed, orderFixed);
     if (r.covered) {
       s.scheme.interpolation = interpolationRule(InterpolationChoice::Auto, r.rule);
