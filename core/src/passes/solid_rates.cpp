@@ -22,7 +22,8 @@ namespace gsph {
 template <int D>
 ForceStats computeSolidRates(ParticleSet<D>& p, const PassContext<D>& ctx, const SolidPassInputs<D>& in,
                              const std::vector<SolidPairCache>& cache,
-                             std::vector<typename CorrectedGradient<D>::Weights>& correctionQ) {
+                             std::vector<typename CorrectedGradient<D>::Weights>& correctionQ,
+                             std::vector<Vec<D>>* logDensityGradient) {
   using CG = CorrectedGradient<D>;
   const GaussianKernel<D> Wh = ctx.kernelH();
   const PairKernels<D> pairKernels(ctx.kernel.h, ctx.kernel.kappa);
@@ -31,6 +32,7 @@ ForceStats computeSolidRates(ParticleSet<D>& p, const PassContext<D>& ctx, const
   const std::size_t N = p.size();
   const double rc2 = ctx.cutoff * ctx.cutoff, h = ctx.kernel.h, invH = 1.0 / h;
   if (corrected) correctionQ.resize(N);
+  if (logDensityGradient) logDensityGradient->resize(N);
   const ClampGhostField<D>& ghosts = in.ghosts;
   const bool withGhosts = !ghosts.empty();
   std::uint64_t pairs = 0, orderDrops = 0;
@@ -40,6 +42,10 @@ ForceStats computeSolidRates(ParticleSet<D>& p, const PassContext<D>& ctx, const
     Mat<D> L = Mat<D>::Zero();
     typename CG::Moments M = CG::Moments::Zero();
     typename CG::Weights Y = CG::Weights::Zero();
+    // The same sums for rho (second-order states): Yrho = sum m_j gamma (rho_j - rho_i) phi^T, or
+    // the plain sum m_j (rho_j - rho_i) g.
+    Eigen::Matrix<double, 1, CG::K> Yrho = Eigen::Matrix<double, 1, CG::K>::Zero();
+    Vec<D> gradRhoPlain = Vec<D>::Zero();
     double div = 0.0, drho = 0.0;
     forEachPairOf<D>(i, ctx.neighbors, ctx.box, p, rc2, [&](std::size_t e, std::uint32_t j, const Vec<D>& xij, double r2) GSPH_ALWAYS_INLINE {
       ++pairs;
@@ -55,8 +61,10 @@ ForceStats computeSolidRates(ParticleSet<D>& p, const PassContext<D>& ctx, const
         const typename CG::Basis phi = CG::basis(Vec<D>(-xij), invH);
         CG::accumulateMoments(M, p.m[j] * gamma, phi, in.correction);
         Y.noalias() += (p.m[j] * gamma) * (dv * phi.transpose());
+        if (logDensityGradient) Yrho += ((p.m[j] * gamma) * (p.rho[j] - p.rho[i])) * phi.transpose();
       } else {
         L += p.m[j] * dv * g.transpose();
+        if (logDensityGradient) gradRhoPlain += (p.m[j] * (p.rho[j] - p.rho[i])) * g;
       }
       if (r2 <= Wh.cutoff2()) {
         const double F = Wh.gradFactorOfW(ctx.kernelValues[e]);
@@ -72,8 +80,10 @@ ForceStats computeSolidRates(ParticleSet<D>& p, const PassContext<D>& ctx, const
       correctionQ[i] = Q;
       p.gradVel[i] = s * (Y * Q.transpose());
       if (cont) drho = -p.rho[i] * p.gradVel[i].trace();  // continuity with the corrected div v
+      if (logDensityGradient) (*logDensityGradient)[i] = (s / p.rho[i]) * (Q * Yrho.transpose());
     } else {
       p.gradVel[i] = godunov ? Mat<D>(p.rho[i] * L) : Mat<D>(L / p.rho[i]);
+      if (logDensityGradient) (*logDensityGradient)[i] = (s / p.rho[i]) * gradRhoPlain;
     }
     p.divV[i] = div;
     p.dSdt[i] = jaumannStressRate<D>(p.gradVel[i], p.S[i], in.shearModulus);
@@ -89,7 +99,8 @@ ForceStats computeSolidRates(ParticleSet<D>& p, const PassContext<D>& ctx, const
 #define GSPH_INSTANTIATE(D)                                                                                     \
   template ForceStats computeSolidRates<D>(ParticleSet<D>&, const PassContext<D>&, const SolidPassInputs<D>&,  \
                                            const std::vector<SolidPairCache>&,                                 \
-                                           std::vector<typename CorrectedGradient<D>::Weights>&);
+                                           std::vector<typename CorrectedGradient<D>::Weights>&,              \
+                                           std::vector<Vec<D>>*);
 GSPH_INSTANTIATE(1)
 GSPH_INSTANTIATE(2)
 GSPH_INSTANTIATE(3)

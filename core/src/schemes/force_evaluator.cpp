@@ -109,12 +109,14 @@ ForceStats ForceEvaluator<D>::evaluate(ParticleSet<D>& p) {
 }
 
 // The pair states and the artificial stress of the current rho, P, S; the Godunov pair scalars.
-// secondOrder: P* from second-order states (4.10) with the velocity slopes of the corrected
-// velocity gradient L of the rates pass (§5), copied so that the states own what they point to.
+// secondOrder: P* from second-order states (4.10) with the slopes of the rates pass (§5): the
+// corrected velocity gradient L, copied so that the states own what they point to, and the
+// corrected gradient of ln rho of the continuity density (the kernel sum's grad V, which the
+// summation density's slope uses, is not the continuity density's gradient at a free surface).
 template <int D>
 void ForceEvaluator<D>::prepareSolidPairs(const ParticleSet<D>& p, bool secondOrder) {
   if (secondOrder) velocityGradient_ = p.gradVel;
-  fillPairStates(p, states_, secondOrder ? &velocityGradient_ : nullptr);
+  fillPairStates(p, states_, secondOrder ? &velocityGradient_ : nullptr, secondOrder ? &logDensityGradient_ : nullptr);
   fillArtificialStress(p, scheme_, artificialStress_);
   if (scheme_.method == Method::GodunovSPH)
     computeSolidPairState(p, context(!secondOrder), solidInputs(), solidPairCache_);
@@ -127,7 +129,8 @@ ForceStats ForceEvaluator<D>::evaluateSolidRates(ParticleSet<D>& p) {
   prepare(p);
   ghosts_.update(p, neighbors_, box_, kernel_.h);
   prepareSolidPairs(p, false);
-  return computeSolidRates(p, context(), solidInputs(), solidPairCache_, correctionQ_);
+  return computeSolidRates(p, context(), solidInputs(), solidPairCache_, correctionQ_,
+                           secondOrderStates() ? &logDensityGradient_ : nullptr);
 }
 
 template <int D>

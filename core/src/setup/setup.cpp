@@ -80,9 +80,8 @@ InterpolationRule resolveInterpolationRule(const SimulationSetup<D>& s, const Ru
 
 // Second-order states (docs/equations.md (4.10)) are those of the Godunov Riemann P* (fluids and
 // solids; a solid's rates pass keeps first-order states, schemes/force_evaluator.cpp). The default
-// (not given) is first for solids; given for a solid body with a free surface, they are refused
-// unless allow_unstable: the 2-D plate's energy grows with them (docs/equations.md (4.10)),
-// which the solid table's periodic lattice does not show.
+// (not given) is first for solids: on the 2-D plate second-order states give the same period and
+// a little more damping at 1.5x the cost (docs/equations.md (4.10)).
 template <int D>
 void resolveReconstruction(SimulationSetup<D>& s, const RunSpec& spec) {
   if (!spec.reconstructionGiven && s.particles.isSolid()) s.scheme.reconstruction = Reconstruction::First;
@@ -90,10 +89,6 @@ void resolveReconstruction(SimulationSetup<D>& s, const RunSpec& spec) {
   if (spec.method != Method::GodunovSPH || spec.interfacePressure != InterfacePressure::Riemann)
     throw InvalidArgument("scheme.reconstruction", "second-order states apply to method godunov with interface_pressure "
                                                    "riemann only; allowed here: first");
-  if (s.particles.isSolid() && !s.box.periodicEverywhere() && !spec.allowUnstable)
-    throw InvalidArgument("scheme.reconstruction",
-                          "second-order states on an elastic solid with a free surface grow its energy (the 2-D "
-                          "plate: x8 by t = 0.05 at n = 10); allowed: first, or set allow_unstable to run anyway");
 }
 
 ParameterValues sceneParameters(const SceneEntry& scene, const RunSpec& spec) {

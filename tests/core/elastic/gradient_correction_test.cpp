@@ -186,6 +186,43 @@ TEST(GradientCorrection, SecondOrderStatesConserveMomentum) {
   }
 }
 
+// The density slope of second-order states on a solid: grad ln rho of the continuity density with
+// the weights of L, exact for a linear density field at every particle of an open block (corners
+// included) for the corrected orders; the kernel sum's -rho grad V, the summation density's slope,
+// is far off at the surface, where the sum loses half its neighbours.
+template <int D>
+void densityGradientIsExact(int n) {
+  const ElasticMaterial mat{1.0, 1.0, 0.3};
+  auto s = testing::elasticBlock<D>(n, mat, InterpolationChoice::Auto);
+  s.scheme.interfacePressure = InterfacePressure::Riemann;
+  s.scheme.reconstruction = Reconstruction::Second;
+  Vec<D> c;
+  for (int k = 0; k < D; ++k) c[k] = 1e-3 * (k + 1);
+  for (std::size_t i = 0; i < s.particles.size(); ++i)
+    s.particles.rhoEvolved[i] = mat.rho0 * (1.0 + c.dot(s.particles.x[i]));
+  for (int correction : {1, 2, 4}) {
+    ForceEvaluator<D> fe(s.box, s.kernel, s.eos, s.scheme, mat.shearModulus(), static_cast<GradientCorrection>(correction));
+    ParticleSet<D> p = s.particles;
+    fe.evaluate(p);
+    ASSERT_EQ(fe.logDensityGradient().size(), p.size());
+    double err = 0, kernelSumErr = 0;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      const Vec<D> exact = (mat.rho0 / p.rho[i]) * c;
+      err = std::max(err, (fe.logDensityGradient()[i] - exact).norm() / c.norm());
+      kernelSumErr = std::max(kernelSumErr, (Vec<D>(-p.rho[i] * p.gradV[i]) - exact).norm() / c.norm());
+    }
+    EXPECT_LT(err, 1e-9) << "correction " << correction;
+    EXPECT_GT(kernelSumErr, 100.0) << "correction " << correction;
+  }
+  s.scheme.reconstruction = Reconstruction::First;  // first-order states need no density slope
+  ForceEvaluator<D> fe(s.box, s.kernel, s.eos, s.scheme, mat.shearModulus(), GradientCorrection::Bilinear);
+  ParticleSet<D> p = s.particles;
+  fe.evaluate(p);
+  EXPECT_TRUE(fe.logDensityGradient().empty());
+}
+TEST(GradientCorrection, SecondOrderDensitySlopeIsExactForLinearDensity2D) { densityGradientIsExact<2>(9); }
+TEST(GradientCorrection, SecondOrderDensitySlopeIsExactForLinearDensity3D) { densityGradientIsExact<3>(6); }
+
 // Two particles at the same point (a user's initial conditions can have them) have no pair axis:
 // they get no weight, and every rate and force stays finite, for Godunov with the Riemann P*.
 TEST(GradientCorrection, CoincidentParticlesGiveFiniteRatesAndForces) {

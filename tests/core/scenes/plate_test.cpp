@@ -271,6 +271,44 @@ TEST(PlateSceneIntegration, ShortPlateRunOscillatesWithTheRightSignAndNoCrack) {
   EXPECT_LT(crossing[4], crossing[0]);  // the corrected gradient is stiffer
 }
 
+// Second-order states (4.10) on the plate (free surfaces, V_f = 0.001, n = 6): the Riemann P* and
+// the shear damping only dissipate and the kick-drift-kick step conserves energy to O(dt^2), so
+// the kinetic plus elastic energy sum m v^2 / 2 + (m / rho) (P^2 / (2 K) + S:S / (4 mu)) (linear
+// elasticity, equations.md §5) must not grow; with the kernel sum's density slope it grew x3.3 per
+// period at this n (docs/equations.md (4.10)); to t = 0.02, a twelfth of the period.
+TEST(PlateSceneIntegration, SecondOrderStatesKeepThePlateEnergy) {
+  const ParameterValues params{{"n_thickness", 6}, {"vf", 0.001}};
+  RunSpec spec = plateSpec(2, params);
+  spec.interfacePressure = InterfacePressure::Riemann;
+  spec.reconstruction = Reconstruction::Second;
+  spec.reconstructionGiven = true;
+  const auto s = std::get<SimulationSetup<2>>(buildSetup(spec));
+  ASSERT_EQ(s.scheme.reconstruction, Reconstruction::Second);
+  Simulation<2> sim(s);
+  PlateProbe<2> probe(sim.particles(), sim.setup().box, sim.setup().dx);
+  const double K = s.eos.rho0 * s.eos.Cs * s.eos.Cs, mu = s.material->shearModulus();
+  auto energy = [&](const ParticleSet<2>& p) {
+    double e = 0;
+    for (std::size_t i = 0; i < p.size(); ++i)
+      e += 0.5 * p.m[i] * p.v[i].squaredNorm() +
+           p.m[i] / p.rho[i] * (p.P[i] * p.P[i] / (2.0 * K) + p.S[i].cwiseProduct(p.S[i]).sum() / (4.0 * mu));
+    return e;
+  };
+  const double e0 = energy(sim.particles());
+  double largest = e0, bond = 1;
+  while (sim.time() < 0.02 - 1e-12) {
+    sim.run(std::min(0.02, sim.time() + 0.002), 0.0, {}, {});
+    largest = std::max(largest, energy(sim.particles()));
+    bond = std::max(bond, probe.bondStretch(sim.particles()));
+  }
+  const double end = energy(sim.particles());
+  std::printf("plate n = 6, second-order states: energy at t = 0.02 / t = 0: %.6f, largest %.6f, bonds %.4f\n",
+              end / e0, largest / e0, bond);
+  EXPECT_LT(largest, e0 * (1.0 + 1e-3));
+  EXPECT_LT(end, e0);
+  EXPECT_LT(bond, 1.05);
+}
+
 // clamp_ghosts = 1: the clamp layers within the Godunov cut-off (plus one spacing) of the free
 // part become ghosts of the mirrored free layers (elastic/clamp_ghosts.hpp), deeper ones stay
 // plain clamped particles.

@@ -131,15 +131,14 @@ TEST(SecondOrderStates, RefusedWhereTheyDoNotApply) {
   RunSpec plate = testing::smallPlateSpec(0.2, 0.02);
   plate.method = Method::StandardSPH;
   expectRefused(plate);
-  // A solid with a free surface: refused unless allow_unstable (the plate's energy grows with them);
-  // the service's default (not given) is first for solids.
+  // A solid with a free surface takes them when asked, without allow_unstable (their density
+  // slope is the continuity density's, GradientCorrection.SecondOrderDensitySlope*); the service's
+  // default (not given) is first for solids.
   plate.method = Method::GodunovSPH;
   plate.reconstruction = Reconstruction::Second;
+  plate.allowUnstable = false;
   const AnySetup solid = buildSetup(withSceneDefaults(plate));
   EXPECT_EQ(std::get<SimulationSetup<2>>(solid).scheme.reconstruction, Reconstruction::Second);
-  plate.allowUnstable = false;
-  expectRefused(plate);
-  plate.allowUnstable = true;
   plate.reconstructionGiven = false;
   const AnySetup byDefault = buildSetup(withSceneDefaults(plate));
   EXPECT_EQ(std::get<SimulationSetup<2>>(byDefault).scheme.reconstruction, Reconstruction::First);

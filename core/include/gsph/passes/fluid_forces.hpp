@@ -10,13 +10,15 @@
 namespace gsph {
 
 // The pair states (v, rho, P, grad V, grad grad V, ln rho, 1/rho) of every particle, and grad v
-// where given (second-order states, (4.10)).
+// and grad ln rho where given (second-order states, (4.10)).
 template <int D>
 void fillPairStates(const ParticleSet<D>& p, std::vector<PairParticle<D>>& out,
-                    const std::vector<Mat<D>>* gradVel = nullptr) {
+                    const std::vector<Mat<D>>* gradVel = nullptr,
+                    const std::vector<Vec<D>>* gradLogRho = nullptr) {
   out.resize(p.size());
   for (std::size_t i = 0; i < p.size(); ++i)
-    out[i] = makePairParticle<D>(p.v[i], p.rho[i], p.P[i], p.gradV[i], p.hessV[i], gradVel ? &(*gradVel)[i] : nullptr);
+    out[i] = makePairParticle<D>(p.v[i], p.rho[i], p.P[i], p.gradV[i], p.hessV[i], gradVel ? &(*gradVel)[i] : nullptr,
+                                 gradLogRho ? &(*gradLogRho)[i] : nullptr);
 }
 
 // a_i = sum_j m_j c_ij x_ij (c_ji x_ji with the opposite sign where j < i: f_ij = -f_ji bit for

@@ -41,11 +41,14 @@ template <int D>
 void computeSolidPairState(const ParticleSet<D>& p, const PassContext<D>& ctx, const SolidPassInputs<D>& in,
                            std::vector<SolidPairCache>& cache);
 
-// Rates for the current x, v, S, rho; with a corrected gradient, Q_i for the force pass.
+// Rates for the current x, v, S, rho; with a corrected gradient, Q_i for the force pass. With
+// logDensityGradient (second-order states), also grad ln rho_i of the continuity density, with
+// the weights of L (§5).
 template <int D>
 ForceStats computeSolidRates(ParticleSet<D>& p, const PassContext<D>& ctx, const SolidPassInputs<D>& in,
                              const std::vector<SolidPairCache>& cache,
-                             std::vector<typename CorrectedGradient<D>::Weights>& correctionQ);
+                             std::vector<typename CorrectedGradient<D>::Weights>& correctionQ,
+                             std::vector<Vec<D>>* logDensityGradient = nullptr);
 
 // Accelerations for the current S and rho, the adjoint of the rates' gradient.
 template <int D>

@@ -67,6 +67,9 @@ class ForceEvaluator {
   // The time step of the characteristic time-centring of second-order states (4.10), before the
   // evaluation of each step (0 before the first).
   void setTimeStep(double dt) { scheme_.reconstructionDt = dt; }
+  // Solids with second-order states: grad ln rho of the continuity density from the last rates
+  // pass (the density slope of the acceleration pass's states, §5); empty otherwise.
+  const std::vector<Vec<D>>& logDensityGradient() const { return logDensityGradient_; }
 
   // A distributed run's fluid evaluation (docs/scaling.md, "Per-pass halo"): the passes produce
   // the outputs of the rows with rows[i] != 0 only (rows: one flag per particle, kept alive by
@@ -115,6 +118,7 @@ class ForceEvaluator {
   std::vector<double> fluidPairScalar_;          // per neighbour entry (fluids)
   std::vector<SolidPairCache> solidPairCache_;   // per neighbour entry (Godunov solids)
   std::vector<typename CorrectedGradient<D>::Weights> correctionQ_;  // Q_i of the last rates pass
+  std::vector<Vec<D>> logDensityGradient_;  // grad ln rho of the last rates pass (second-order solids)
   const std::uint8_t* rows_ = nullptr;                  // setNeededRows
   AfterDensity afterDensity_;
 };

@@ -27,13 +27,16 @@ struct PairParticle {
   // (grad v)^ab = d v^a / d x^b where second-order states (4.10) need it, else null: a pointer
   // into the evaluator's array, so the states the pair loops read stay small.
   const Mat<D>* gradVel = nullptr;
+  // grad ln rho for second-order states where rho is not the kernel sum (solids: the corrected
+  // gradient of the continuity density, §5), else null: the slope is then -rho grad V.
+  const Vec<D>* gradLogRho = nullptr;
 };
 
 // The only way pair states are made, so that logRho and V always match rho.
 template <int D>
 PairParticle<D> makePairParticle(const Vec<D>& v, double rho, double P, const Vec<D>& gradV, const Mat<D>& hessV,
-                                 const Mat<D>* gradVel = nullptr) {
-  return {v, rho, P, gradV, hessV, std::log(rho), 1.0 / rho, gradVel};
+                                 const Mat<D>* gradVel = nullptr, const Vec<D>* gradLogRho = nullptr) {
+  return {v, rho, P, gradV, hessV, std::log(rho), 1.0 / rho, gradVel, gradLogRho};
 }
 
 // P*_ij with left state j and right state i along e_ij (docs/equations.md §4). The Riemann P* is
@@ -48,14 +51,17 @@ double interfacePressure(InterfacePressure kind, const PairParticle<D>& i, const
 }
 
 // Second-order states (4.10): ln rho and u = v . e reconstructed to the interface s* of the
-// linear interpolant, slopes -rho e . grad V (= e . grad ln rho) and e . (grad v) e, time-centred
-// for second_centred only. Left = j, right = i.
+// linear interpolant, slopes e . grad ln rho (-rho e . grad V for the summation density) and
+// e . (grad v) e, time-centred for second_centred only. Left = j, right = i.
 template <int D>
 RiemannStates reconstructedRiemannStates(const PairParticle<D>& i, const PairParticle<D>& j, const Vec<D>& e,
                                          double ds, double h, const SchemeOptions& o, double Cs) {
   const double sStar = linearInterfacePosition(i.V, j.V, ds, h);
-  const AxisFlowState si{i.logRho, i.v.dot(e), -i.rho * e.dot(i.gradV), i.gradVel ? e.dot(*i.gradVel * e) : 0.0};
-  const AxisFlowState sj{j.logRho, j.v.dot(e), -j.rho * e.dot(j.gradV), j.gradVel ? e.dot(*j.gradVel * e) : 0.0};
+  auto logRhoSlope = [&](const PairParticle<D>& q) {
+    return q.gradLogRho ? e.dot(*q.gradLogRho) : -q.rho * e.dot(q.gradV);
+  };
+  const AxisFlowState si{i.logRho, i.v.dot(e), logRhoSlope(i), i.gradVel ? e.dot(*i.gradVel * e) : 0.0};
+  const AxisFlowState sj{j.logRho, j.v.dot(e), logRhoSlope(j), j.gradVel ? e.dot(*j.gradVel * e) : 0.0};
   const double dt = o.reconstruction == Reconstruction::SecondCentred ? o.reconstructionDt : 0.0;
   return secondOrderStates(si, sj, ds, sStar, Cs, dt);
 }
