@@ -70,7 +70,8 @@ Preset makePreset(const std::string& name) {
     p.blocks.push_back({SceneKind::Wave, all, {32}, {3.0}, 0.5, 0, 0});
     p.blocks.push_back({SceneKind::Plate2D, all, {3}, {3.0}, 0.004, 0, 0});
     p.blocks.push_back({SceneKind::Plate3D, {"standard", "godunov_auto_riemann"}, {2}, {3.0}, 0.002, 0, 0});
-    p.blocks.push_back({SceneKind::Tube, {"standard", "godunov_auto_riemann_second"}, {100}, {5.0}, 0.02, 0, 0});
+    // The tube to the scene's end time (t_end 0), as the Riemann presets run it (--resume must match it).
+    p.blocks.push_back({SceneKind::Tube, {"standard", "godunov_auto_riemann_second"}, {100}, {5.0}, 0, 0, 0});
     return p;
   }
   if (name == "riemann_quick") {
@@ -88,8 +89,8 @@ Preset makePreset(const std::string& name) {
     // pull-apart to t = 100 Delta x / Cs.
     std::vector<std::string> methods = all;
     for (const Variant& v : secondOrderVariants()) methods.push_back(v.label);
-    // 60 CPU s per run: the second-order runs take ~10 s at N = 3200, while interpolations that are
-    // unstable at P > 0 (quintic with the mean P* on the tube) shrink their step without bound.
+    // 60 CPU s per run: the second-order runs take about 2 s at N = 3200, while interpolations that
+    // are unstable at P > 0 (quintic with the mean P* on the tube) shrink their step without bound.
     p.blocks.push_back({SceneKind::Tube, methods, {100, 200, 400, 800, 1600, 3200}, {5.0}, 0, 0, 60});
     p.blocks.push_back({SceneKind::Collision, methods, {100, 200, 400, 800, 1600, 3200}, {5.0}, 0, 0, 60});
     p.blocks.push_back({SceneKind::PullApart, methods, {500, 1000}, {5.0}, 0, 0, 60});
@@ -227,7 +228,8 @@ ChildResult runInChild(const std::string& self, const RunRequest& r, bool check)
 }
 
 // Rows of an earlier runs.csv by run, for --resume: the key is the CSV's scene, method, kappa,
-// resolution, threads and t_end columns (numbers compared to 1e-7 relative, the CSV's precision).
+// resolution, threads and t_end columns (numbers compared to 1e-7 relative, the CSV's precision;
+// t_end as the row records it, the scene's where the request leaves it 0).
 struct PreviousRow {
   std::string scene, method, line;
   double kappa = 0, tEnd = 0;
@@ -256,7 +258,7 @@ std::vector<PreviousRow> readPreviousRows(const std::filesystem::path& csvPath) 
 bool sameRun(const PreviousRow& row, const RunRequest& r) {
   auto close = [](double a, double b) { return std::abs(a - b) <= 1e-7 * std::max(std::abs(a), std::abs(b)); };
   return row.scene == sceneName(r.scene) && row.method == r.variant.label && row.resolution == r.resolution &&
-         row.threads == r.threads && close(row.kappa, r.kappa) && close(row.tEnd, r.tEnd);
+         row.threads == r.threads && close(row.kappa, r.kappa) && close(row.tEnd, requestedEndTime(r));
 }
 
 int runPreset(const std::string& name, const std::map<std::string, std::string>& f) {

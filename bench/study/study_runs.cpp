@@ -322,13 +322,18 @@ std::string csvHeader() {
          "noise_growth,message";
 }
 
+double requestedEndTime(const RunRequest& q) {
+  return q.tEnd > 0                   ? q.tEnd
+         : q.scene == SceneKind::Wave ? 5.0
+         : isRiemannScene(q.scene)    ? riemannDefaultEnd(q)
+                                      : 0.0;
+}
+
 std::string csvRow(const RunResult& r) {
   const RunRequest& q = r.request;
   std::ostringstream o;
-  const double tEnd = q.tEnd > 0                 ? q.tEnd
-                      : q.scene == SceneKind::Wave ? 5.0
-                      : isRiemannScene(q.scene)    ? riemannDefaultEnd(q)
-                      : (r.periodAnalytic > 0 ? 1.1 * r.periodAnalytic : 0);
+  const double requested = requestedEndTime(q);
+  const double tEnd = requested > 0 ? requested : (r.periodAnalytic > 0 ? 1.1 * r.periodAnalytic : 0);
   const double pps = r.cpuSeconds > 0 ? double(r.particles) * double(r.steps) / r.cpuSeconds : 0;
   o << sceneName(q.scene) << ',' << q.variant.label << ',' << num(q.kappa) << ',' << q.resolution << ',' << num(r.dx) << ','
     << r.particles << ',' << q.threads << ',' << num(tEnd) << ',' << num(r.tReached) << ',' << r.steps << ','

@@ -118,5 +118,9 @@ inline constexpr double kWaveNoiseLimit = 0.5;
 
 std::string csvHeader();
 std::string csvRow(const RunResult& r);
+// The end time a request runs to, as its CSV row records it: t_end where given, else the scene's
+// (wave 5, the Riemann problems riemannDefaultEnd); 0 for a plate without one (1.1 periods of its
+// analytic period, known after the run).
+double requestedEndTime(const RunRequest& q);
 
 }  // namespace gsph::study
