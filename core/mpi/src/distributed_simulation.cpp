@@ -165,6 +165,13 @@ ParticleSet<D> DistributedSimulation<D>::gather() const {
   return all;
 }
 
+template <int D>
+HealthFallbacks DistributedSimulation<D>::healthFallbacks() const {
+  HealthFallbacks f;
+  f.negativeVolumePairs = sumOverRanks(comm_, forces_->negativeVolumePairs(p_, owned_.data()));
+  return f;
+}
+
 #define GSPH_INSTANTIATE(D)                                                                        \
   template double DistributedSimulation<D>::stableTimeStep() const;                                \
   template double DistributedSimulation<D>::ownedMaxDivV() const;                                  \
@@ -173,7 +180,8 @@ ParticleSet<D> DistributedSimulation<D>::gather() const {
   template RunOutcome DistributedSimulation<D>::run(double, double, const DistributedSimulation<D>::Callback&, \
                                                     const DistributedSimulation<D>::Callback&);                  \
   template Diagnostics DistributedSimulation<D>::diagnostics() const;                              \
-  template ParticleSet<D> DistributedSimulation<D>::gather() const;
+  template ParticleSet<D> DistributedSimulation<D>::gather() const;                                \
+  template HealthFallbacks DistributedSimulation<D>::healthFallbacks() const;
 GSPH_INSTANTIATE(1)
 GSPH_INSTANTIATE(2)
 GSPH_INSTANTIATE(3)

@@ -8,7 +8,7 @@ namespace gsph {
 template <int D>
 std::uint64_t countNegativeVolumePairs(const std::vector<PairParticle<D>>& states, const std::vector<Vec<D>>& x,
                                        const Box<D>& box, const NeighborList<D>& neighbors, double cutoff, double h,
-                                       const SchemeOptions& scheme, const LinearEos& eos) {
+                                       const SchemeOptions& scheme, const LinearEos& eos, const std::uint8_t* rows) {
   const bool splines = scheme.method == Method::GodunovSPH &&
                        (scheme.interpolation.positive != Interpolation::Linear ||
                         scheme.interpolation.nonPositive != Interpolation::Linear);
@@ -37,6 +37,7 @@ std::uint64_t countNegativeVolumePairs(const std::vector<PairParticle<D>>& state
   std::uint64_t count = 0;
 #pragma omp parallel for schedule(static) reduction(+ : count)
   for (std::size_t i = 0; i < x.size(); ++i) {
+    if (rows && !rows[i]) continue;
     const auto nbrs = neighbors.of(i);
     for (const std::uint32_t j : nbrs) {
       if (j <= i) continue;  // each pair once, from the lower index
@@ -54,7 +55,7 @@ std::uint64_t countNegativeVolumePairs(const std::vector<PairParticle<D>>& state
   template std::uint64_t countNegativeVolumePairs<D>(const std::vector<PairParticle<D>>&,                      \
                                                      const std::vector<Vec<D>>&, const Box<D>&,                \
                                                      const NeighborList<D>&, double, double, const SchemeOptions&, \
-                                                     const LinearEos&);
+                                                     const LinearEos&, const std::uint8_t*);
 GSPH_INSTANTIATE(1)
 GSPH_INSTANTIATE(2)
 GSPH_INSTANTIATE(3)

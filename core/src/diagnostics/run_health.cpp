@@ -115,35 +115,54 @@ std::string crossingReason(const HealthSample& s, const HealthThresholds& l) {
 }
 
 template <int D>
-HealthMonitor<D>::HealthMonitor(const Simulation<D>& initial) {
-  initialNoise_ = noiseOf(initial);
+HealthMonitor<D>::HealthMonitor(const Simulation<D>& initial)
+    : box_(initial.forces().box()),
+      noiseRadius_(std::min(kNoiseRadiusInH * initial.forces().kernel().h, initial.forces().cutoff())),
+      cutoff_(initial.forces().cutoff()), dx_(initial.setup().dx) {
   const auto& p = initial.particles();
-  if (p.isSolid()) bonds_ = nearestNeighbourBonds<D>(p.x, initial.forces().box(), initial.forces().neighbors());
+  initialNoise_ = noiseOf(p, initial.forces().neighbors());
+  if (p.isSolid()) bonds_ = nearestNeighbourBonds<D>(p.x, box_, initial.forces().neighbors());
 }
 
 template <int D>
-double HealthMonitor<D>::noiseOf(const Simulation<D>& sim) const {
-  const auto& f = sim.forces();
-  const double radius = std::min(kNoiseRadiusInH * f.kernel().h, f.cutoff());
-  return densityNoise<D>(sim.particles().x, sim.particles().rho, f.box(), f.neighbors(), radius).rms;
+double HealthMonitor<D>::noiseOf(const ParticleSet<D>& p, const NeighborList<D>& neighbors) const {
+  return densityNoise<D>(p.x, p.rho, box_, neighbors, noiseRadius_).rms;
+}
+
+template <int D>
+HealthSample HealthMonitor<D>::indicators(const ParticleSet<D>& p, const NeighborList<D>& neighbors, std::int64_t step,
+                                          double t) const {
+  HealthSample s;
+  s.step = step;
+  s.t = t;
+  s.densityNoise = noiseOf(p, neighbors);
+  s.initialDensityNoise = initialNoise_;
+  s.noiseGrowth = s.densityNoise / std::max(initialNoise_, kNoiseFloor);
+  s.hasBonds = !bonds_.empty();
+  s.maxBondStretch = maxBondStretch<D>(p.x, box_, bonds_);
+  s.minPairDistanceOverDx = minPairDistance<D>(p.x, box_, neighbors) / dx_;
+  s.minPressure = p.P.empty() ? 0.0 : *std::min_element(p.P.begin(), p.P.end());
+  return s;
 }
 
 template <int D>
 HealthSample HealthMonitor<D>::sample(const Simulation<D>& sim) const {
-  const auto& p = sim.particles();
-  const auto& f = sim.forces();
-  HealthSample s;
-  s.step = sim.step();
-  s.t = sim.time();
-  s.densityNoise = noiseOf(sim);
-  s.initialDensityNoise = initialNoise_;
-  s.noiseGrowth = s.densityNoise / std::max(initialNoise_, kNoiseFloor);
-  s.hasBonds = !bonds_.empty();
-  s.maxBondStretch = maxBondStretch<D>(p.x, f.box(), bonds_);
-  s.minPairDistanceOverDx = minPairDistance<D>(p.x, f.box(), f.neighbors()) / sim.setup().dx;
-  s.minPressure = p.P.empty() ? 0.0 : *std::min_element(p.P.begin(), p.P.end());
-  s.negativeVolumePairs = f.negativeVolumePairs(p);
+  HealthSample s = indicators(sim.particles(), sim.forces().neighbors(), sim.step(), sim.time());
+  s.negativeVolumePairs = sim.forces().negativeVolumePairs(sim.particles());
   s.gradientOrderDrops = sim.diagnostics().gradientOrderDrops;
+  return s;
+}
+
+template <int D>
+HealthSample HealthMonitor<D>::sample(const ParticleSet<D>& p, std::int64_t step, double t,
+                                      const HealthFallbacks& fallbacks) const {
+  // Every pair within the cut-off, sorted by j, as the run's own (Verlet) lists hold them: the
+  // noise sums run over the same neighbours in the same order.
+  NeighborList<D> neighbors;
+  neighbors.build(p.x, box_, cutoff_);
+  HealthSample s = indicators(p, neighbors, step, t);
+  s.negativeVolumePairs = fallbacks.negativeVolumePairs;
+  s.gradientOrderDrops = fallbacks.gradientOrderDrops;
   return s;
 }
 

@@ -149,8 +149,8 @@ void ForceEvaluator<D>::setNeededRows(const std::uint8_t* rows, AfterDensity aft
 }
 
 template <int D>
-std::uint64_t ForceEvaluator<D>::negativeVolumePairs(const ParticleSet<D>& p) const {
-  return countNegativeVolumePairs<D>(states_, p.x, box_, neighbors_, cutoff(), kernel_.h, scheme_, eos_);
+std::uint64_t ForceEvaluator<D>::negativeVolumePairs(const ParticleSet<D>& p, const std::uint8_t* rows) const {
+  return countNegativeVolumePairs<D>(states_, p.x, box_, neighbors_, cutoff(), kernel_.h, scheme_, eos_, rows);
 }
 
 template class ForceEvaluator<1>;

@@ -15,9 +15,12 @@
 namespace gsph {
 
 // Each pair once (lower index first, as the passes evaluate it), within `cutoff`, at r > 0.
+// rows: only the pairs whose lower-index particle has rows[i] != 0 (a distributed run's owned
+// particles, so that the ranks' counts add up to the single-process one); nullptr: all.
 template <int D>
 std::uint64_t countNegativeVolumePairs(const std::vector<PairParticle<D>>& states, const std::vector<Vec<D>>& x,
                                        const Box<D>& box, const NeighborList<D>& neighbors, double cutoff, double h,
-                                       const SchemeOptions& scheme, const LinearEos& eos);
+                                       const SchemeOptions& scheme, const LinearEos& eos,
+                                       const std::uint8_t* rows = nullptr);
 
 }  // namespace gsph

@@ -80,6 +80,12 @@ struct HealthSummary {
 // The line of the indicator a sample crossed (for the reason of a stopped run); "" if none.
 std::string crossingReason(const HealthSample& s, const HealthThresholds& limits);
 
+// The fallback counts of a sample, which come from the last force evaluation.
+struct HealthFallbacks {
+  std::uint64_t negativeVolumePairs = 0;
+  std::uint64_t gradientOrderDrops = 0;
+};
+
 // The t = 0 baseline of one run and the sampler of its state.
 template <int D>
 class HealthMonitor {
@@ -87,11 +93,18 @@ class HealthMonitor {
   // From the run's initial state (t = 0; a resumed run passes a freshly built engine).
   explicit HealthMonitor(const Simulation<D>& initial);
   HealthSample sample(const Simulation<D>& sim) const;
+  // The same indicators of a state held as a bare particle set in the run's particle order (a
+  // distributed run's set gathered by global index), from neighbour lists of the cut-off built
+  // here; the fallbacks are the caller's (they need the evaluation's pair states).
+  HealthSample sample(const ParticleSet<D>& p, std::int64_t step, double t, const HealthFallbacks& fallbacks) const;
   double initialDensityNoise() const { return initialNoise_; }
   std::size_t bondCount() const { return bonds_.size(); }
 
  private:
-  double noiseOf(const Simulation<D>& sim) const;
+  HealthSample indicators(const ParticleSet<D>& p, const NeighborList<D>& neighbors, std::int64_t step, double t) const;
+  double noiseOf(const ParticleSet<D>& p, const NeighborList<D>& neighbors) const;
+  Box<D> box_;
+  double noiseRadius_ = 0, cutoff_ = 0, dx_ = 1;
   double initialNoise_ = 0;
   std::vector<Bond> bonds_;
 };

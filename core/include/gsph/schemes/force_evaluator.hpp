@@ -80,7 +80,8 @@ class ForceEvaluator {
 
   // Pairs of the last evaluation whose spline V went negative, so linear V was used (§3;
   // diagnostics/negative_volume.hpp): one sweep over the pairs, for the health cadence.
-  std::uint64_t negativeVolumePairs(const ParticleSet<D>& p) const;
+  // rows: only pairs whose lower-index particle has rows[i] != 0 (countNegativeVolumePairs).
+  std::uint64_t negativeVolumePairs(const ParticleSet<D>& p, const std::uint8_t* rows = nullptr) const;
 
   // Accelerations a of the target particles only, for the linear stability analysis (§6):
   // rho, P, gradV, hessV are filled for the targets and their neighbours, nothing else changes.

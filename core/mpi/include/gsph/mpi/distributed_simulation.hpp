@@ -21,6 +21,7 @@
 #include "gsph/mpi/cell_decomposition.hpp"
 #include "gsph/mpi/exchange.hpp"
 #include "gsph/mpi/particle_records.hpp"
+#include "gsph/diagnostics/run_health.hpp"
 #include "gsph/simulation.hpp"
 
 namespace gsph::mpi {
@@ -76,6 +77,11 @@ class DistributedSimulation {
 
   // Collective: the particles of all ranks by global index at rank 0 (an empty set elsewhere).
   ParticleSet<D> gather() const;
+
+  // Collective: the Godunov pairs of the last evaluation whose spline V went negative, each pair
+  // counted by the owner of its lower-index particle, summed over the ranks (the single-process
+  // count exactly). The gradient-order drops are not counted on ranks (0).
+  HealthFallbacks healthFallbacks() const;
 
   double time() const { return time_; }
   std::int64_t step() const { return step_; }
