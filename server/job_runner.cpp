@@ -10,6 +10,7 @@
 
 #include "gsph/engine.hpp"
 #include "gsph/io/snapshot.hpp"
+#include "health_sampling.hpp"
 
 namespace gsph::server {
 
@@ -71,9 +72,6 @@ std::shared_ptr<const FieldFrameData> newestSnapshotFields(const fs::path& dir, 
 
 namespace {
 
-// Health samples on progress events take at most 1/20 of the run's wall time (5 %).
-constexpr double kHealthBudgetShare = 20;
-
 template <int D>
 std::shared_ptr<const FieldFrameData> captureFields(const Simulation<D>& sim, std::uint32_t stride) {
   auto f = std::make_shared<FieldFrameData>();
@@ -129,8 +127,7 @@ RunResult runSpec(const RunSpec& spec, const fs::path& dir, bool resume, std::st
   std::int64_t checkpointStep = -1;
   const double t0 = engine->time();
   bool wallExceeded = false;
-  std::string unhealthy;  // the reason a stop_on_instability run stopped
-  HealthSummary health = resuming ? hooks.health : HealthSummary{};
+  HealthSampling health(spec, resuming ? hooks.health : HealthSummary{}, start);
   std::stop_source internal;
   std::stop_callback forward(stop, [&] { internal.request_stop(); });
 
@@ -142,21 +139,12 @@ RunResult runSpec(const RunSpec& spec, const fs::path& dir, bool resume, std::st
       });
     else monitor.emplace(sim);
     initial.reset();
-    std::optional<HealthSample> last;  // the newest sample
-    double lastSampleWall = 0, lastSampleCost = 0;  // when it was taken and what it cost (wall seconds)
     auto sampleHealth = [&](const Simulation<D>& s) -> const HealthSample& {
-      if (last && last->step == s.step()) return *last;
-      const auto before = Clock::now();
-      last = monitor->sample(s);
-      lastSampleWall = std::chrono::duration<double>(Clock::now() - start).count();
-      lastSampleCost = std::chrono::duration<double>(Clock::now() - before).count();
-      if (health.add(*last, spec.healthThresholds) && spec.stopOnInstability && unhealthy.empty()) {
-        unhealthy = crossingReason(*last, spec.healthThresholds);
-        internal.request_stop();
-      }
-      return *last;
+      const HealthSample& h = health.at(s.step(), [&] { return monitor->sample(s); });
+      if (!health.unhealthy().empty()) internal.request_stop();
+      return h;
     };
-    sampleHealth(sim);  // t = 0 (growth 1), or where a resumed run goes on: `last` is never empty
+    sampleHealth(sim);  // t = 0 (growth 1), or where a resumed run goes on: last() is never empty
     auto writeCheckpoint = [&](const Simulation<D>& s) {
       io::writeSnapshot(ckpt, s, spec, io::SnapshotKind::Checkpoint, index);
       checkpointStep = s.step();
@@ -175,10 +163,8 @@ RunResult runSpec(const RunSpec& spec, const fs::path& dir, bool resume, std::st
       if (wall - lastProgress >= hooks.progressPeriod.count()) {
         lastProgress = wall;
         progressStep = r.step;
-        // A progress event samples the health unless that would take more than
-        // 1/kHealthBudgetShare of the time since the last sample (large runs whose every step is
-        // a progress step); it then carries the newest sample, whose step says how old it is.
-        p.health = wall - lastSampleWall >= kHealthBudgetShare * lastSampleCost ? sampleHealth(sim) : *last;
+        // The newest sample when a new one is not due (its step says how old it is).
+        p.health = health.dueAt(wall) ? sampleHealth(sim) : *health.last();
         if (hooks.onProgress) hooks.onProgress(p);
       }
       if (hooks.wantFields && hooks.onFields)
@@ -186,7 +172,7 @@ RunResult runSpec(const RunSpec& spec, const fs::path& dir, bool resume, std::st
       if (hooks.checkpointInterval.count() > 0 && now - lastCheckpoint >= hooks.checkpointInterval) {
         writeCheckpoint(sim);
         lastCheckpoint = now;
-        if (hooks.onCheckpoint) hooks.onCheckpoint(p, health);
+        if (hooks.onCheckpoint) hooks.onCheckpoint(p, health.summary());
       }
       if (hooks.maxWallTime.count() > 0 && wall > hooks.maxWallTime.count()) {
         wallExceeded = true;
@@ -202,7 +188,7 @@ RunResult runSpec(const RunSpec& spec, const fs::path& dir, bool resume, std::st
       if (checkpointStep == s.step()) writeCheckpoint(s);
     };
     RunOutcome o = sim.run(spec.tEnd, spec.outputInterval, internal.get_token(), obs);
-    if (o.status == RunStatus::Stopped && !unhealthy.empty()) {
+    if (o.status == RunStatus::Stopped && !health.unhealthy().empty()) {
       // The state at the moment of stopping is kept as a last snapshot; the run never resumes.
       if (snapshotStep != sim.step()) {
         io::writeSnapshot(dir / snapshotName(index), sim, spec, io::SnapshotKind::Snapshot, index);
@@ -214,13 +200,13 @@ RunResult runSpec(const RunSpec& spec, const fs::path& dir, bool resume, std::st
     }
     if (latest && progressStep != latest->step) {  // the last step is always published, with its health
       if (o.status != RunStatus::Failed) latest->health = sampleHealth(sim);  // (a failed state is not finite)
-      else if (last) latest->health = *last;
+      else latest->health = *health.last();
       if (hooks.onProgress) hooks.onProgress(*latest);
     }
     return o;
   });
 
-  RunResult res{RunEnd::Completed, outcome.message, outcome.step, outcome.time, health};
+  RunResult res{RunEnd::Completed, outcome.message, outcome.step, outcome.time, health.summary()};
   switch (outcome.status) {
     case RunStatus::Completed:
       fs::remove(ckpt);
@@ -232,9 +218,9 @@ RunResult runSpec(const RunSpec& spec, const fs::path& dir, bool resume, std::st
       break;
     case RunStatus::Stopped:
       res.end = wallExceeded ? RunEnd::WallTimeExceeded : RunEnd::Stopped;
-      if (!unhealthy.empty()) {
+      if (!health.unhealthy().empty()) {
         res.end = RunEnd::Unhealthy;
-        res.message = "stopped (stop_on_instability) at step " + std::to_string(outcome.step) + ": " + unhealthy;
+        res.message = unhealthyMessage(outcome.step, health.unhealthy());
       } else if (wallExceeded) {
         res.message = "wall time limit of " + std::to_string(hooks.maxWallTime.count()) + " s exceeded at step " +
                       std::to_string(outcome.step);
