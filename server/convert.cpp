@@ -69,8 +69,6 @@ RunSpec toRunSpec(const v1::JobSpec& in) {
       throw InvalidArgument("ranks", "got " + std::to_string(in.ranks()) + ", allowed range [1, " +
                                          std::to_string(kMaxRanks) + "]");
     s.ranks = static_cast<int>(in.ranks());
-    if (s.ranks > 1 && s.stopOnInstability)
-      throw InvalidArgument("stop_on_instability", "needs the run health, which runs on ranks > 1 do not sample; use ranks 1");
   }
   return s;
 }
@@ -188,7 +186,6 @@ void toProto(const ProgressInfo& p, v1::Progress* out) {
   d->set_max_density(g.maxDensity);
   d->set_min_pair_distance_over_dx(g.minPairDistanceOverDx);
   d->set_pair_evaluations(g.pairEvaluations);
-  if (!p.healthSampled) return;  // a multi-rank run (mpi_launch.hpp)
   v1::RunHealth* h = out->mutable_health();
   h->set_step(p.health.step);
   h->set_t(p.health.t);

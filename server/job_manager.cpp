@@ -413,7 +413,7 @@ void JobManager::runOne(const std::shared_ptr<Entry>& e) {
     std::lock_guard lock(mu_);
     e->rec.step = p.step;
     e->rec.t = p.t;
-    if (spec.ranks <= 1) e->rec.health = health;  // multi-rank runs sample no health
+    e->rec.health = health;
     persist(store_, e->rec);
   };
 
@@ -442,7 +442,7 @@ void JobManager::runOne(const std::shared_ptr<Entry>& e) {
   std::lock_guard lock(mu_);
   e->rec.step = r.step;
   e->rec.t = r.time;
-  if (spec.ranks <= 1) e->rec.health = r.health;
+  e->rec.health = r.health;
   switch (r.end) {
     case RunEnd::Completed:
       setState(*e, JobState::Succeeded);

@@ -26,7 +26,6 @@ struct ProgressInfo {
   double eta = 0;       // seconds to t_end, extrapolated from this run's rate
   Diagnostics diagnostics;
   HealthSample health;  // the run health at this step (diagnostics/run_health.hpp); set on onProgress only
-  bool healthSampled = true;  // false: no health at all (multi-rank runs, mpi_launch.hpp)
 };
 
 // Downsampled particle fields, vectors flattened particle-major.

@@ -18,6 +18,7 @@
 #include <regex>
 
 #include "convert.hpp"
+#include "health_sampling.hpp"
 #include "mpi_progress.hpp"
 
 extern char** environ;
@@ -215,6 +216,8 @@ RunResult runSpecOnRanks(const RunSpec& spec, const std::string& specJson, const
       std::to_string(spec.ranks) + " ranks" + (resuming ? ", from " + ckpt.string() : ""));
 
   const auto start = Clock::now();
+  // The worker's samples (gsph-health lines), summed up as runSpec does its own.
+  HealthSampling health(spec, resuming ? hooks.health : HealthSummary{}, start);
   std::optional<ProgressInfo> last;  // the newest progress, snapshot or checkpoint step
   std::optional<double> t0;          // the time of the run's first event (the ETA's rate) ...
   std::optional<Clock::time_point> firstEvent;  // ... and when it came
@@ -233,6 +236,10 @@ RunResult runSpecOnRanks(const RunSpec& spec, const std::string& specJson, const
       say("ranks running, PIDs by rank {" + pids + "}");
       return;
     }
+    if (ev->kind == WorkerEvent::Kind::Health) {
+      health.at(ev->health.step, [&] { return ev->health; });
+      return;
+    }
     ProgressInfo p = ev->progress;
     if (ev->kind != WorkerEvent::Kind::Progress) {  // keep the newest diagnostics with a later step
       ProgressInfo q = last.value_or(ProgressInfo{});
@@ -241,7 +248,7 @@ RunResult runSpecOnRanks(const RunSpec& spec, const std::string& specJson, const
       p = q;
     }
     p.tEnd = spec.tEnd;
-    p.healthSampled = false;
+    if (health.last()) p.health = *health.last();  // the newest sample, whose step says how old it is
     p.wallTime = std::chrono::duration<double>(Clock::now() - start).count();
     if (!t0) t0 = p.t, firstEvent = Clock::now();  // the rate leaves mpirun's start-up out
     const double running = std::chrono::duration<double>(Clock::now() - *firstEvent).count();
@@ -249,6 +256,7 @@ RunResult runSpecOnRanks(const RunSpec& spec, const std::string& specJson, const
     last = p;
     switch (ev->kind) {
       case WorkerEvent::Kind::Ranks:
+      case WorkerEvent::Kind::Health:
         break;
       case WorkerEvent::Kind::Progress:
         if (hooks.onProgress) hooks.onProgress(p);
@@ -262,7 +270,7 @@ RunResult runSpecOnRanks(const RunSpec& spec, const std::string& specJson, const
             }
         break;
       case WorkerEvent::Kind::Checkpoint:
-        if (hooks.onCheckpoint) hooks.onCheckpoint(p, hooks.health);
+        if (hooks.onCheckpoint) hooks.onCheckpoint(p, health.summary());
         break;
     }
   };
@@ -317,11 +325,15 @@ RunResult runSpecOnRanks(const RunSpec& spec, const std::string& specJson, const
   fs::remove(specFile, ec);
 
   RunResult res;
-  res.health = hooks.health;
+  res.health = health.summary();
   if (last) res.step = last->step, res.time = last->t;
   const bool completed = WIFEXITED(status) && WEXITSTATUS(status) == 0;
   if (completed) {
     res.end = RunEnd::Completed;
+    fs::remove(ckpt, ec);
+  } else if (WIFEXITED(status) && WEXITSTATUS(status) == 6 && !health.unhealthy().empty()) {
+    res.end = RunEnd::Unhealthy;  // stop_on_instability: the worker kept the snapshot of the step, no checkpoint
+    res.message = unhealthyMessage(res.step, health.unhealthy());
     fs::remove(ckpt, ec);
   } else if (termSent) {
     res.end = wallExceeded ? RunEnd::WallTimeExceeded : RunEnd::Stopped;

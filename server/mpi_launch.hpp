@@ -42,8 +42,10 @@ std::string workerSpecJson(const std::string& specJson, const RunSpec& spec);
 // Runs the spec on spec.ranks ranks into dir, as runSpec: with resume and a checkpoint in dir it
 // goes on from it, otherwise starts fresh (removing old results). hooks: onProgress (the worker's
 // progress events), onFields (a frame of each new snapshot while wantFields asks), onCheckpoint,
-// checkpointInterval, maxWallTime, progressPeriod, threads (per rank). The health is not sampled
-// (RunResult::health is hooks.health). log: the lines worth an operator's eye.
+// checkpointInterval, maxWallTime, progressPeriod, threads (per rank). The health is the worker's
+// (gsph-health lines, sampled as runSpec samples it): on progress events, in RunResult::health
+// (hooks.health continued), and stop_on_instability ends the run Unhealthy. log: the lines worth
+// an operator's eye.
 RunResult runSpecOnRanks(const RunSpec& spec, const std::string& specJson, const std::filesystem::path& dir,
                          bool resume, std::stop_token stop, const RunHooks& hooks, const MpiLaunch& launch,
                          const std::function<void(const std::string&)>& log = {});

@@ -61,6 +61,14 @@ std::string ranksLine(const std::vector<long long>& pids) {
   return s;
 }
 
+std::string healthLine(const HealthSample& h) {
+  return "gsph-health step=" + std::to_string(h.step) + " t=" + number(h.t) + " noise=" + number(h.densityNoise) +
+         " noise0=" + number(h.initialDensityNoise) + " growth=" + number(h.noiseGrowth) +
+         " bonds=" + (h.hasBonds ? "1" : "0") + " stretch=" + number(h.maxBondStretch) +
+         " min_pair=" + number(h.minPairDistanceOverDx) + " p_min=" + number(h.minPressure) +
+         " neg_vol=" + std::to_string(h.negativeVolumePairs) + " order_drops=" + std::to_string(h.gradientOrderDrops);
+}
+
 std::optional<WorkerEvent> parseWorkerLine(const std::string& line) {
   std::istringstream in(line);
   std::string tag;
@@ -90,6 +98,23 @@ std::optional<WorkerEvent> parseWorkerLine(const std::string& line) {
       e.index = integer("index");
       return e;
     }
+    auto count = [&](const char* k) { return static_cast<std::uint64_t>(std::stoull(f.at(k))); };
+    if (tag == "gsph-health") {
+      e.kind = WorkerEvent::Kind::Health;
+      HealthSample& h = e.health;
+      h.step = e.progress.step;
+      h.t = e.progress.t;
+      h.densityNoise = real("noise");
+      h.initialDensityNoise = real("noise0");
+      h.noiseGrowth = real("growth");
+      h.hasBonds = integer("bonds") != 0;
+      h.maxBondStretch = real("stretch");
+      h.minPairDistanceOverDx = real("min_pair");
+      h.minPressure = real("p_min");
+      h.negativeVolumePairs = count("neg_vol");
+      h.gradientOrderDrops = count("order_drops");
+      return e;
+    }
     if (tag != "gsph-progress") return std::nullopt;
     ProgressInfo& p = e.progress;
     p.dt = real("dt");
@@ -103,7 +128,7 @@ std::optional<WorkerEvent> parseWorkerLine(const std::string& line) {
     d.minDensity = real("rho_min");
     d.maxDensity = real("rho_max");
     d.minPairDistanceOverDx = real("min_pair");
-    d.pairEvaluations = static_cast<std::uint64_t>(std::stoull(f.at("pairs")));
+    d.pairEvaluations = count("pairs");
     return e;
   } catch (const std::exception&) {  // a missing key or a malformed number
     return std::nullopt;

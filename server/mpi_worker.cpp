@@ -12,6 +12,10 @@
 // --progress-period S wall seconds (default 0.1), at the last step and per snapshot / checkpoint.
 // SIGTERM (mpirun forwards it to every rank) stops the run after the current step on all ranks
 // (they agree through one reduction per step): checkpoint.h5 is written and the exit status is 5.
+// With --progress (or the spec's stop_on_instability) the run health is sampled as gsphd samples
+// a single-process run's (health_sampling.hpp): the particles gathered to rank 0 by global index,
+// HealthMonitor there, a gsph-health line per sample. A stop_on_instability run whose health
+// crossed a threshold stops on all ranks with a snapshot of that step, no checkpoint, exit status 6.
 //
 // Open MPI refuses to start as root unless asked (--allow-run-as-root, or the environment
 // OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1); the tests' launcher and gsphd set them.
@@ -27,6 +31,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <optional>
 #include <sstream>
 #include <string>
 
@@ -34,6 +39,7 @@
 #include "gsph/io/snapshot.hpp"
 #include "gsph/mpi/distributed_simulation.hpp"
 #include "gsph/setup/setup.hpp"
+#include "health_sampling.hpp"
 #include "mpi_progress.hpp"
 
 namespace {
@@ -123,11 +129,38 @@ template <int D>
 int runOn(SimulationSetup<D> setup, const RunSpec& spec, const WorkerOptions& o, std::int64_t firstIndex) {
   using Clock = std::chrono::steady_clock;
   const auto start = Clock::now();
+  int rank = 0;
+  MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+  const bool root = rank == 0;
+  const bool sampleHealth = o.progress || spec.stopOnInstability;
+  // The t = 0 baseline, as a single-process run takes it (a resumed one from the spec's setup).
+  std::optional<HealthMonitor<D>> monitor;
+  if (root && sampleHealth)
+    monitor.emplace(Simulation<D>(o.checkpoint.empty() ? setup : std::get<SimulationSetup<D>>(buildSetup(spec))));
   mpi::DistributedSimulation<D> sim(std::move(setup), MPI_COMM_WORLD, {o.rebuildDisplacement, o.haloDepth, !o.deepHalo});
   const fs::path dir = o.out;
   std::int64_t index = firstIndex;
   const fs::path checkpoint = dir / "checkpoint.h5";  // the job runner's name (docs/hdf5_schema.md)
-  const bool root = sim.rank() == 0;
+  server::HealthSampling health(spec, {}, start);
+  bool unhealthy = false;  // every rank: rank 0's samples crossed a threshold of a stop_on_instability run
+  // Collective: the health of this step, once; `gathered`: the set already gathered at rank 0.
+  auto sample = [&](const mpi::DistributedSimulation<D>& s, const ParticleSet<D>* gathered = nullptr) {
+    if (!sampleHealth || (health.last() && health.last()->step == s.step())) return;
+    health.at(s.step(), [&] {
+      const ParticleSet<D> all = gathered ? ParticleSet<D>{} : s.gather();
+      const HealthFallbacks fallbacks = s.healthFallbacks();
+      HealthSample h;
+      if (root) h = monitor->sample(gathered ? *gathered : all, s.step(), s.time(), fallbacks);
+      h.step = s.step();
+      h.t = s.time();
+      return h;
+    });
+    if (root && o.progress) emit(server::healthLine(*health.last()));
+    if (!spec.stopOnInstability) return;
+    int stop = root && !health.unhealthy().empty() ? 1 : 0;
+    MPI_Bcast(&stop, 1, MPI_INT, 0, MPI_COMM_WORLD);
+    unhealthy = stop != 0;
+  };
   {  // the ranks' process ids, for gsphd's log (which rank is which process)
     const long long pid = getpid();
     std::vector<long long> pids(static_cast<std::size_t>(sim.ranks()));
@@ -141,8 +174,11 @@ int runOn(SimulationSetup<D> setup, const RunSpec& spec, const WorkerOptions& o,
     io::writeSnapshot(checkpoint, state, spec, io::SnapshotKind::Checkpoint, index);
     if (o.progress) emit(server::checkpointLine(index, s.step(), s.time()));
   };
+  std::int64_t snapshotStep = -1;
   auto write = [&](const mpi::DistributedSimulation<D>& s) {
     const ParticleSet<D> all = s.gather();
+    sample(s, &all);
+    snapshotStep = s.step();
     const io::SnapshotState<D> state{all, s.setup(), s.time(), s.step(), s.maxDivV()};
     if (root) io::writeSnapshot(dir / snapshotName(index), state, spec, io::SnapshotKind::Snapshot, index);
     if (root && o.progress) emit(server::snapshotLine(index, s.step(), s.time()));
@@ -152,6 +188,7 @@ int runOn(SimulationSetup<D> setup, const RunSpec& spec, const WorkerOptions& o,
     return false;
   };
   if (firstIndex == 0) write(sim);
+  sample(sim);  // t = 0 (done by the write), or where a resumed run goes on
   std::int64_t progressStep = -1;
   auto publish = [&](const mpi::DistributedSimulation<D>& s) {  // collective
     const Diagnostics d = s.diagnostics();
@@ -161,18 +198,27 @@ int runOn(SimulationSetup<D> setup, const RunSpec& spec, const WorkerOptions& o,
     emit(server::progressLine({s.step(), s.time(), spec.tEnd, s.lastDt(), wall, 0.0, d, {}}));
   };
   auto lastProgress = start, lastCheckpoint = start;
-  // Once per step, one reduction: any rank asked to stop; rank 0's clock says progress / checkpoint are due.
+  // A health crossing at the last step ends the run as completed, as on one process (whose run
+  // checks for a stop before each step).
+  const double lastStepTime = spec.tEnd - 1e-12 * std::max(1.0, spec.tEnd);
+  // Once per step, one reduction: any rank asked to stop; rank 0's clock says progress / checkpoint
+  // are due, and whether the progress event takes a health sample (the budget, health_sampling.hpp).
   auto onStep = [&](const mpi::DistributedSimulation<D>& s) {
     const auto now = Clock::now();
-    int flags[3] = {termRequested() ? 1 : 0, 0, 0};
-    if (root && o.progress && now - lastProgress >= std::chrono::duration<double>(o.progressPeriod)) flags[1] = 1;
+    int flags[4] = {termRequested() ? 1 : 0, 0, 0, 0};
+    if (root && o.progress && now - lastProgress >= std::chrono::duration<double>(o.progressPeriod)) {
+      flags[1] = 1;
+      flags[3] = health.dueAt(std::chrono::duration<double>(now - start).count()) ? 1 : 0;
+    }
     if (root && o.checkpointInterval > 0 && now - lastCheckpoint >= std::chrono::duration<double>(o.checkpointInterval))
       flags[2] = 1;
-    MPI_Allreduce(MPI_IN_PLACE, flags, 3, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
+    MPI_Allreduce(MPI_IN_PLACE, flags, 4, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
     if (flags[1]) {
       lastProgress = now;
+      if (flags[3]) sample(s);
       publish(s);
     }
+    if (unhealthy && s.time() < lastStepTime) return false;
     if (flags[0]) {
       writeCheckpoint(s);
       return false;
@@ -185,8 +231,13 @@ int runOn(SimulationSetup<D> setup, const RunSpec& spec, const WorkerOptions& o,
   };
   const std::int64_t step0 = sim.step();
   const RunOutcome r = sim.run(spec.tEnd, spec.outputInterval, write, onStep);
-  if (o.progress && progressStep != sim.step() && r.status != RunStatus::Failed) publish(sim);  // the last step
-  if (sim.rank() == 0 && r.status == RunStatus::Completed) fs::remove(checkpoint);
+  if (o.progress && progressStep != sim.step() && r.status != RunStatus::Failed) {  // the last step, with its health
+    sample(sim);
+    publish(sim);
+  }
+  const bool stoppedUnhealthy = r.status == RunStatus::Stopped && unhealthy;
+  if (stoppedUnhealthy && snapshotStep != sim.step()) write(sim);  // the state it stopped at; it never resumes
+  if (sim.rank() == 0 && (r.status == RunStatus::Completed || stoppedUnhealthy)) fs::remove(checkpoint);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   // Exchange figures over all ranks (docs/scaling.md).
   const auto& c = sim.counters();
@@ -201,7 +252,7 @@ int runOn(SimulationSetup<D> setup, const RunSpec& spec, const WorkerOptions& o,
   const double exchangeCpuMax = mpi::maxOverRanks(MPI_COMM_WORLD, c.exchangeCpuSeconds);
   const double stepWallMax = mpi::maxOverRanks(MPI_COMM_WORLD, c.stepWallSeconds);
   const double stepExchangeMax = mpi::maxOverRanks(MPI_COMM_WORLD, c.stepExchangeWallSeconds);
-  const int rc = r.status == RunStatus::Completed ? 0 : (r.status == RunStatus::Stopped ? 5 : 4);
+  const int rc = r.status == RunStatus::Completed ? 0 : stoppedUnhealthy ? 6 : (r.status == RunStatus::Stopped ? 5 : 4);
   if (sim.rank() != 0) return rc;
   const std::int64_t steps = sim.step() - step0;
   const double haloFraction = owned ? double(halo) / double(owned) : 0.0;
@@ -218,6 +269,10 @@ int runOn(SimulationSetup<D> setup, const RunSpec& spec, const WorkerOptions& o,
      << ", \"bytes_sent\": " << bytes << ", \"bytes_per_step\": " << (steps ? double(bytes) / double(steps) : 0.0)
      << "}";
   if (!o.stats.empty()) std::ofstream(o.stats) << js.str() << "\n";
+  if (stoppedUnhealthy) {
+    std::cout << server::unhealthyMessage(r.step, health.unhealthy()) << "\n";
+    return rc;
+  }
   if (r.status == RunStatus::Stopped) {
     std::cout << "stopped at step " << r.step << ", t = " << r.time << "; checkpoint " << checkpoint.string() << "\n";
     return rc;

@@ -5,6 +5,7 @@
 #include <sys/wait.h>
 
 #include <cmath>
+#include <limits>
 
 #include "convert.hpp"
 #include "gsph/errors.hpp"
@@ -67,6 +68,39 @@ TEST(WorkerLines, SnapshotsCheckpointsAndRanks) {
   EXPECT_EQ(r->pids, (std::vector<long long>{4242, 4243, 17}));
 }
 
+TEST(WorkerLines, HealthRoundTripsEveryField) {
+  HealthSample h;
+  h.step = 1234;
+  h.t = 1.1000000000000001;
+  h.densityNoise = 0.012345678901234567;
+  h.initialDensityNoise = 1.2345e-5;
+  h.noiseGrowth = 123.45678901234567;
+  h.hasBonds = true;
+  h.maxBondStretch = 1.0000000000000002;
+  h.minPairDistanceOverDx = std::numeric_limits<double>::infinity();  // no pair within the cut-off
+  h.minPressure = -0.49999999999999994;
+  h.negativeVolumePairs = 17;
+  h.gradientOrderDrops = 18446744073709551615ull;
+  const auto e = parseWorkerLine(healthLine(h));
+  ASSERT_TRUE(e);
+  EXPECT_EQ(e->kind, WorkerEvent::Kind::Health);
+  const HealthSample& g = e->health;
+  EXPECT_EQ(g.step, h.step);
+  EXPECT_EQ(g.t, h.t);
+  EXPECT_EQ(g.densityNoise, h.densityNoise);
+  EXPECT_EQ(g.initialDensityNoise, h.initialDensityNoise);
+  EXPECT_EQ(g.noiseGrowth, h.noiseGrowth);
+  EXPECT_EQ(g.hasBonds, h.hasBonds);
+  EXPECT_EQ(g.maxBondStretch, h.maxBondStretch);
+  EXPECT_EQ(g.minPairDistanceOverDx, h.minPairDistanceOverDx);
+  EXPECT_EQ(g.minPressure, h.minPressure);
+  EXPECT_EQ(g.negativeVolumePairs, h.negativeVolumePairs);
+  EXPECT_EQ(g.gradientOrderDrops, h.gradientOrderDrops);
+  h.hasBonds = false;
+  EXPECT_FALSE(parseWorkerLine(healthLine(h))->health.hasBonds);
+  EXPECT_FALSE(parseWorkerLine("gsph-health step=1 t=0 noise=0.1"));  // fields missing
+}
+
 TEST(WorkerLines, OtherLinesAreNoEvents) {
   for (const char* line : {"completed 51 steps to t = 0.0013 on 2 ranks; results in out", "", "gsph-progress",
                            "gsph-progress step=1 t=0.1", "gsph-snapshot index=x step=1 t=0", "gsph-unknown step=1 t=0",
@@ -114,15 +148,9 @@ TEST(Ranks, RangeIsOneTo256) {
     spec.set_ranks(ok);
     EXPECT_EQ(toRunSpec(spec).ranks, int(ok));
   }
-  spec.set_stop_on_instability(true);  // the run health is not sampled on ranks
-  try {
-    toRunSpec(spec);
-    ADD_FAILURE() << "stop_on_instability with 256 ranks accepted";
-  } catch (const InvalidArgument& e) {
-    EXPECT_EQ(e.field(), "stop_on_instability");
-  }
-  spec.set_ranks(1);
+  spec.set_stop_on_instability(true);  // the run health is sampled on ranks too (mpi_worker.cpp)
   EXPECT_TRUE(toRunSpec(spec).stopOnInstability);
+  EXPECT_EQ(toRunSpec(spec).ranks, 256);
 }
 
 TEST(Ranks, RefusedWithoutMpiMpirunOrWorker) {
