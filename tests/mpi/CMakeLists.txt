@@ -40,8 +40,9 @@ if(GSPH_BUILD_SERVICE)
   gsph_mpi_run(lattice2d_godunov_second "${glattice2}" 2 --max-halo 0.6)
   gsph_mpi_run(lattice2d_godunov_second "${glattice2}" 3)
   gsph_mpi_run(lattice2d_godunov_second_shallow_deep "${glattice2}" 2 --expect-difference -- --deep-halo --halo-depth 1)
-  # JobSpec.ranks through gsphd: bit identity, a restart, a killed rank and its resume, cancel, refusals.
-  foreach(case identity interrupt cancel refuse)
+  # JobSpec.ranks through gsphd: bit identity, a restart, a killed rank and its resume, the run
+  # health against one process, stop_on_instability, cancel, refusals.
+  foreach(case identity interrupt health unstable cancel refuse)
     add_test(NAME mpi.service.${case}
              COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/service_ranks.sh ${CMAKE_BINARY_DIR} ${MPIEXEC_EXECUTABLE} ${case})
     set_tests_properties(mpi.service.${case} PROPERTIES LABELS mpi TIMEOUT 180 RUN_SERIAL TRUE)

@@ -10,6 +10,12 @@
 #                restarted gsphd resumes the job (resumes 1); then kill -9 of rank 1 -> FAILED within
 #                30 s naming rank 1 and signal 9, snapshots and checkpoint kept; `gsph resume` ->
 #                SUCCEEDED (resumes 2), the same files as the uninterrupted run.
+#      health:   the run health of the first-order cubic sound wave at P0 = -0.5 (1-D, N = 100, to
+#                t = 2: the noise grows past 100x) on 2 ranks equals that of ranks = 1 at every step
+#                both sampled (a progress event every step; at least 3 in common), to 1e-12 relative.
+#      unstable: the same wave with stop_on_instability on 2 ranks -> FAILED before t = 3 naming the
+#                noise threshold, the last progress and a last snapshot of the step it stopped at,
+#                no checkpoint, no rank left; the health warning and verdict as on one process.
 #      cancel:   CANCELLED, mpirun's process group and the ranks gone, first snapshot kept.
 #      refuse:   ranks 0 and 257 -> INVALID_ARGUMENT naming ranks and [1, 256]; ranks 2 with no
 #                mpirun -> FAILED_PRECONDITION naming ranks (the codes as gsphd logs them: 3, 9).
@@ -26,14 +32,18 @@ json() { /usr/bin/python3 -c 'import json,sys; d=json.loads(sys.stdin.readline()
 spec() {  # tEnd outputInterval ranks
   printf '{"scene":"plate","dimension":2,"sceneParameters":{"n_thickness":6},"scheme":{"method":"godunov","interpolation":"auto"},"tEnd":%s,"outputInterval":%s,"ranks":%s}\n' "$1" "$2" "$3"
 }
+wave() {  # tEnd ranks stop_on_instability: the tensile-unstable wave of tests/server/health_test.cpp
+  printf '{"scene":"sound_wave","sceneParameters":{"n":100},"scheme":{"method":"godunov","interpolation":"cubic","reconstruction":"first","allowUnstable":true},"tEnd":%s,"outputInterval":0.5,"ranks":%s,"stopOnInstability":%s}\n' "$1" "$2" "$3"
+}
 server=""
+progress_period=0.1
 start_gsphd() {  # mpirun, extra gsphd options
   # One OpenMP thread: the set-up's solid table on the RPC thread is slow with idle threads spinning
   # beside other work on a small machine.
   local mpirun="$1"; shift
   OMP_NUM_THREADS=1 "$gsphd" --address 127.0.0.1:0 --data-dir "$out/data" --mpirun "$mpirun" \
     --mpi-args "--oversubscribe --bind-to none --mca mpi_yield_when_idle 1" \
-    --checkpoint-interval 0.3 --progress-period 0.1 "$@" > "$out/gsphd.log" 2>&1 &
+    --checkpoint-interval 0.3 --progress-period "$progress_period" "$@" > "$out/gsphd.log" 2>&1 &
   gsphd_pid=$!
   for _ in $(seq 100); do
     port=$(sed -n 's/^gsphd listening on port \([0-9]*\)$/\1/p' "$out/gsphd.log")
@@ -113,8 +123,14 @@ for k in ("total_mass", "kinetic_energy"):
 scale = max(abs(x) for x in da["momentum"])
 for x, y in zip(da["momentum"], db["momentum"]):
     assert abs(x - y) <= 1e-12 * scale, ("momentum", da["momentum"], db["momentum"])
-assert "health" in a and "health" not in b, "health: one process samples it, ranks do not"
-print("diagnostics of step 51 on 2 ranks match one process")
+# The health of the last step (a solid: the bonds too), sampled at rank 0 on the gathered set.
+ha, hb = a["health"], b["health"]
+assert ha["step"] == hb["step"] == "51", (ha, hb)
+assert ha.get("has_bonds") and hb.get("has_bonds"), (ha, hb)
+for k in ("noise_growth", "density_noise", "initial_density_noise", "max_bond_stretch", "min_pair_distance_over_dx"):
+    x, y = ha.get(k, 0.0), hb.get(k, 0.0)  # (proto JSON leaves zeros out: the plate starts without noise)
+    assert abs(x - y) <= 1e-12 * abs(x), (k, x, y)
+print("diagnostics and health of step 51 on 2 ranks match one process")
 PY
   "$gsphd" --mpirun "$mpiexec" --mpi-args "--oversubscribe --bind-to none" run "$out/spec2.json" -o "$out/offline" \
     > "$out/offline.log" 2>&1 || { cat "$out/offline.log"; fail "gsphd run of ranks = 2"; }
@@ -163,6 +179,89 @@ interrupt)
   wait "$ref"
   compare "$out/single" "$dir"
   echo "ok: stopped with gsphd and resumed, a killed rank ends it FAILED, resumed again it equals the uninterrupted run"
+  ;;
+health)
+  wave 2 2 false > "$out/wave2.json"; wave 2 1 false > "$out/wave1.json"
+  progress_period=0  # a progress event every step: the two runs sample many of the same steps
+  # One job at a time: the one-process job (a fraction of a second) waits behind the ranks' job,
+  # so that its watch sees it from its start.
+  start_gsphd "$mpiexec" --workers 1
+  two=$(cli submit "$out/wave2.json" --json | json id)
+  one=$(cli submit "$out/wave1.json" --json | json id)
+  timeout 120 "$gsph" -s "$server" watch "$two" --json > "$out/watch2.jsonl" &
+  w2=$!
+  timeout 120 "$gsph" -s "$server" watch "$one" --json > "$out/watch1.jsonl"
+  wait "$w2"
+  [ "$(state "$two")" = SUCCEEDED ] || fail "job $two is $(state "$two")"
+  [ "$(state "$one")" = SUCCEEDED ] || fail "job $one is $(state "$one")"
+  cli status "$two" --json > "$out/status2.json"; cli status "$one" --json > "$out/status1.json"
+  /usr/bin/python3 - "$out/watch1.jsonl" "$out/watch2.jsonl" "$out/status1.json" "$out/status2.json" <<'PY' || fail "health differs from one process"
+import json, sys
+def samples(path):  # step -> the health sample of that step (every progress event must carry one)
+    out, last = {}, None
+    for line in open(path):
+        if '"progress"' not in line:
+            continue
+        p = json.loads(line)["progress"]
+        h = p["health"]  # (proto JSON leaves zeros out: step 0, the sample of t = 0)
+        assert int(h.get("step", 0)) <= int(p["step"]), (h.get("step"), p["step"])
+        out[int(h.get("step", 0))] = h
+        last = int(p["step"])
+    return out, last
+a, last_a = samples(sys.argv[1])
+b, last_b = samples(sys.argv[2])
+assert last_a == last_b, ("the last step", last_a, last_b)
+common = sorted(set(a) & set(b))
+assert len(common) >= 3, ("too few steps sampled by both", len(a), len(b), common)
+worst = 0.0
+for step in common:
+    ha, hb = a[step], b[step]
+    assert ha.get("t", 0) == hb.get("t", 0), (step, ha.get("t"), hb.get("t"))
+    for k in ("noise_growth", "density_noise", "initial_density_noise", "max_bond_stretch", "min_pair_distance_over_dx"):
+        x, y = ha.get(k, 0.0), hb.get(k, 0.0)
+        assert abs(x - y) <= 1e-12 * abs(x), (step, k, x, y)
+        if x: worst = max(worst, abs(x - y) / abs(x))
+    for k in ("negative_volume_pairs", "gradient_order_drops"):
+        assert ha.get(k, "0") == hb.get(k, "0"), (step, k, ha.get(k), hb.get(k))
+growth = max(a[s]["noise_growth"] for s in common)
+assert growth > 100, ("the wave should have gone unstable by t = 2", growth)
+sa, sb = json.load(open(sys.argv[3])), json.load(open(sys.argv[4]))
+assert sa.get("health_warnings") and sb.get("health_warnings"), ("a warning", sa.get("health_warnings"), sb.get("health_warnings"))
+assert sb["final_verdict"].startswith("SUCCEEDED \u2014 warning: short-wavelength density noise grew"), sb["final_verdict"]
+print(f"health of {len(common)} steps sampled by both (of {len(a)}, {len(b)}) equal to {worst:.1e} relative; "
+      f"noise growth up to {growth:.4g}")
+PY
+  echo "ok: the health on 2 ranks equals that on one process"
+  ;;
+unstable)
+  wave 10 2 true > "$out/wave2.json"
+  start_gsphd "$mpiexec"
+  job=$(cli submit "$out/wave2.json" --json | json id)
+  dir="$out/data/jobs/$job"
+  timeout 120 "$gsph" -s "$server" watch "$job" --json > "$out/watch.jsonl"
+  [ "$(state "$job")" = FAILED ] || fail "job $job is $(state "$job")"
+  cli status "$job" --json > "$out/status.json"
+  [ -f "$dir/checkpoint.h5" ] && fail "a checkpoint was left"
+  ! pgrep -f "$job" > /dev/null || fail "processes of $job left: $(pgrep -af "$job")"
+  /usr/bin/python3 - "$out/watch.jsonl" "$out/status.json" "$dir" <<'PY' || fail "not stopped as one process stops"
+import glob, json, os, sys
+import h5py
+j = json.load(open(sys.argv[2]))
+msg, verdict = j["message"], j["final_verdict"]
+assert "stop_on_instability" in msg and "health_thresholds.max_noise_growth" in msg, msg
+assert verdict.startswith("FAILED \u2014 stopped (stop_on_instability)"), verdict
+assert any("tensile instability" in w for w in j.get("health_warnings", [])), j.get("health_warnings")
+t, step = j["failure_time"], int(j["failure_step"])
+assert 0.5 < t < 3.0, t  # the noise is below 100x until about t = 1 (docs/service.md)
+last = [json.loads(l)["progress"] for l in open(sys.argv[1]) if '"progress"' in l][-1]
+assert int(last["step"]) == step and int(last["health"]["step"]) == step, (last["step"], step)
+assert last["health"]["noise_growth"] > 100, last["health"]
+snaps = sorted(glob.glob(os.path.join(sys.argv[3], "snapshot_*.h5")))
+with h5py.File(snaps[-1]) as f:
+    assert int(f.attrs["step"]) == step, (snaps[-1], f.attrs["step"], step)
+print(f"stopped at step {step}, t = {t:.4g}: {msg}")
+PY
+  echo "ok: stop_on_instability on 2 ranks"
   ;;
 cancel)
   spec 0.1 0.05 2 > "$out/spec2.json"
