@@ -156,11 +156,17 @@ HealthSample HealthMonitor<D>::sample(const Simulation<D>& sim) const {
 template <int D>
 HealthSample HealthMonitor<D>::sample(const ParticleSet<D>& p, std::int64_t step, double t,
                                       const HealthFallbacks& fallbacks) const {
-  // Every pair within the cut-off, sorted by j, as the run's own (Verlet) lists hold them: the
-  // noise sums run over the same neighbours in the same order.
+  // Lists of the noise radius R only (the build is most of a sample's cost; R <= the cut-off, so
+  // about (R / cut-off)^D of the pairs), sorted by j as the run's own: the noise sums run over
+  // the same neighbours in the same order, and the closest pair is the same unless it is R or
+  // more apart, when the lists of the cut-off are built to find it.
   NeighborList<D> neighbors;
-  neighbors.build(p.x, box_, cutoff_);
+  neighbors.build(p.x, box_, noiseRadius_);
   HealthSample s = indicators(p, neighbors, step, t);
+  if (!(s.minPairDistanceOverDx * dx_ < noiseRadius_) && noiseRadius_ < cutoff_) {
+    neighbors.build(p.x, box_, cutoff_);
+    s.minPairDistanceOverDx = minPairDistance<D>(p.x, box_, neighbors) / dx_;
+  }
   s.negativeVolumePairs = fallbacks.negativeVolumePairs;
   s.gradientOrderDrops = fallbacks.gradientOrderDrops;
   return s;

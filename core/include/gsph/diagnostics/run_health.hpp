@@ -94,8 +94,8 @@ class HealthMonitor {
   explicit HealthMonitor(const Simulation<D>& initial);
   HealthSample sample(const Simulation<D>& sim) const;
   // The same indicators of a state held as a bare particle set in the run's particle order (a
-  // distributed run's set gathered by global index), from neighbour lists of the cut-off built
-  // here; the fallbacks are the caller's (they need the evaluation's pair states).
+  // distributed run's set gathered by global index), from neighbour lists built here; the
+  // fallbacks are the caller's (they need the evaluation's pair states).
   HealthSample sample(const ParticleSet<D>& p, std::int64_t step, double t, const HealthFallbacks& fallbacks) const;
   double initialDensityNoise() const { return initialNoise_; }
   std::size_t bondCount() const { return bonds_.size(); }
