@@ -4,6 +4,7 @@
 // stops, and the wall-time budget of the samples at progress events. gRPC-free.
 #pragma once
 #include <chrono>
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <utility>
@@ -33,6 +34,8 @@ class HealthSampling {
     const auto after = Clock::now();
     lastWall_ = std::chrono::duration<double>(after - start_).count();
     lastCost_ = std::chrono::duration<double>(after - before).count();
+    ++samples_;
+    sampleSeconds_ += lastCost_;
     if (summary_.add(*last_, spec_.healthThresholds) && spec_.stopOnInstability && unhealthy_.empty())
       unhealthy_ = crossingReason(*last_, spec_.healthThresholds);
     return *last_;
@@ -47,6 +50,9 @@ class HealthSampling {
   const HealthSummary& summary() const { return summary_; }
   // The crossing that stops a stop_on_instability run ("" while none).
   const std::string& unhealthy() const { return unhealthy_; }
+  // Samples taken and the wall seconds they cost in all (this run, not the run before a resume).
+  std::int64_t samples() const { return samples_; }
+  double sampleSeconds() const { return sampleSeconds_; }
 
  private:
   const RunSpec& spec_;
@@ -54,6 +60,8 @@ class HealthSampling {
   Clock::time_point start_;
   std::optional<HealthSample> last_;
   double lastWall_ = 0, lastCost_ = 0;  // when the newest sample was taken and what it cost (wall s)
+  std::int64_t samples_ = 0;
+  double sampleSeconds_ = 0;
   std::string unhealthy_;
 };
 

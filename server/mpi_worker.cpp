@@ -266,6 +266,7 @@ int runOn(SimulationSetup<D> setup, const RunSpec& spec, const WorkerOptions& o,
      << ", \"steps_wall_seconds_max_rank\": " << stepWallMax
      << ", \"steps_exchange_wall_seconds_max_rank\": " << stepExchangeMax
      << ", \"step_cpu_seconds_max_rank\": " << evalMax << ", \"step_cpu_seconds_all_ranks\": " << evalSum
+     << ", \"health_samples\": " << health.samples() << ", \"health_wall_seconds\": " << health.sampleSeconds()
      << ", \"bytes_sent\": " << bytes << ", \"bytes_per_step\": " << (steps ? double(bytes) / double(steps) : 0.0)
      << "}";
   if (!o.stats.empty()) std::ofstream(o.stats) << js.str() << "\n";
