@@ -11,8 +11,10 @@
 #                30 s naming rank 1 and signal 9, snapshots and checkpoint kept; `gsph resume` ->
 #                SUCCEEDED (resumes 2), the same files as the uninterrupted run.
 #      health:   the run health of the first-order cubic sound wave at P0 = -0.5 (1-D, N = 100, to
-#                t = 2: the noise grows past 100x) on 2 ranks equals that of ranks = 1 at every step
-#                both sampled (a progress event every step; at least 3 in common), to 1e-12 relative.
+#                t = 2.6: the noise grows past 100x, the clumps collide and pairs take the linear
+#                V from t = 2.34) on 2 ranks equals that of ranks = 1 at every step both sampled (a
+#                progress event every step; at least 3 in common), to 1e-12 relative, the count
+#                of negative-V pairs exactly.
 #      unstable: the same wave with stop_on_instability on 2 ranks -> FAILED before t = 3 naming the
 #                noise threshold, the last progress and a last snapshot of the step it stopped at,
 #                no checkpoint, no rank left; the health warning and verdict as on one process.
@@ -181,7 +183,7 @@ interrupt)
   echo "ok: stopped with gsphd and resumed, a killed rank ends it FAILED, resumed again it equals the uninterrupted run"
   ;;
 health)
-  wave 2 2 false > "$out/wave2.json"; wave 2 1 false > "$out/wave1.json"
+  wave 2.6 2 false > "$out/wave2.json"; wave 2.6 1 false > "$out/wave1.json"
   progress_period=0  # a progress event every step: the two runs sample many of the same steps
   # One job at a time: the one-process job (a fraction of a second) waits behind the ranks' job,
   # so that its watch sees it from its start.
@@ -225,11 +227,13 @@ for step in common:
         assert ha.get(k, "0") == hb.get(k, "0"), (step, k, ha.get(k), hb.get(k))
 growth = max(a[s]["noise_growth"] for s in common)
 assert growth > 100, ("the wave should have gone unstable by t = 2", growth)
+negative = max(int(a[s].get("negative_volume_pairs", "0")) for s in common)
+assert negative > 0, "no step with negative-V pairs (from t = 2.34) sampled by both"
 sa, sb = json.load(open(sys.argv[3])), json.load(open(sys.argv[4]))
 assert sa.get("health_warnings") and sb.get("health_warnings"), ("a warning", sa.get("health_warnings"), sb.get("health_warnings"))
 assert sb["final_verdict"].startswith("SUCCEEDED \u2014 warning: short-wavelength density noise grew"), sb["final_verdict"]
 print(f"health of {len(common)} steps sampled by both (of {len(a)}, {len(b)}) equal to {worst:.1e} relative; "
-      f"noise growth up to {growth:.4g}")
+      f"noise growth up to {growth:.4g}, negative-V pairs up to {negative}")
 PY
   echo "ok: the health on 2 ranks equals that on one process"
   ;;
