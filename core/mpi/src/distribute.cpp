@@ -269,6 +269,7 @@ void DistributedSimulation<D>::makeEvaluator() {
                                                 s.material ? s.material->shearModulus() : 0.0,
                                                 s.velocityGradientCorrection);
   forces_->setTimeStep(lastDt_);
+  forces_->setCountedRows(owned_.data());
   auto local = [&](std::uint64_t g) -> std::int64_t {
     const auto it = std::lower_bound(gid_.begin(), gid_.end(), g);
     return it != gid_.end() && *it == g ? it - gid_.begin() : -1;

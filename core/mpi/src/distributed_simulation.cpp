@@ -53,13 +53,14 @@ double DistributedSimulation<D>::advance(double maxDt) {
     for (std::size_t i = 0; i < p_.rhoEvolved.size(); ++i) p_.rhoEvolved[i] += dt * p_.drhodt[i];
   };
   if (p_.isSolid()) {
-    std::uint64_t ratePairs = 0;
-    timed([&] { ratePairs = forces_->evaluateSolidRates(p_).pairEvaluations; });
+    ForceStats rates;
+    timed([&] { rates = forces_->evaluateSolidRates(p_); });
     maxDivV_ = maxOverRanks(comm_, ownedMaxDivV());
     advanceRates();
     refreshHalo(Fields::Evolved);
     timed([&] { lastStats_ = forces_->evaluateSolidForces(p_); });
-    lastStats_.pairEvaluations += ratePairs;
+    lastStats_.pairEvaluations += rates.pairEvaluations;
+    lastStats_.gradientOrderDrops = rates.gradientOrderDrops;  // of the owned rows (setCountedRows)
   } else {
     if (p_.evolvesDensity()) {
       timed([&] { forces_->evaluate(p_); });
@@ -169,6 +170,7 @@ template <int D>
 HealthFallbacks DistributedSimulation<D>::healthFallbacks() const {
   HealthFallbacks f;
   f.negativeVolumePairs = sumOverRanks(comm_, forces_->negativeVolumePairs(p_, owned_.data()));
+  f.gradientOrderDrops = sumOverRanks(comm_, lastStats_.gradientOrderDrops);
   return f;
 }
 

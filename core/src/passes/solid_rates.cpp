@@ -68,7 +68,7 @@ ForceStats computeSolidRates(ParticleSet<D>& p, const PassContext<D>& ctx, const
     if (corrected) {
       GradientCorrection used = in.correction;
       const typename CG::Weights Q = CG::weights(M, in.correction, p.P[i], s, h, &used);
-      if (used != CG::intendedOrder(in.correction, p.P[i])) ++orderDrops;
+      if (used != CG::intendedOrder(in.correction, p.P[i]) && (!ctx.countedRows || ctx.countedRows[i])) ++orderDrops;
       correctionQ[i] = Q;
       p.gradVel[i] = s * (Y * Q.transpose());
       if (cont) drho = -p.rho[i] * p.gradVel[i].trace();  // continuity with the corrected div v

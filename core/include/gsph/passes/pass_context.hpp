@@ -35,6 +35,9 @@ struct PassContext {
   const std::vector<double>& kernelValues;
   // Fluid passes: the rows whose outputs are needed (rows[i] != 0), null: all (pair_entries.hpp).
   const std::uint8_t* rows = nullptr;
+  // Solid rates pass: the rows whose gradient-order drops are counted (a distributed run's owned
+  // ones, so that the ranks' counts add up to the single-process one), null: all. Counting only.
+  const std::uint8_t* countedRows = nullptr;
 
   GaussianKernel<D> kernelH() const { return GaussianKernel<D>(kernel.h, kernel.kappa); }
   // W(., sqrt(2) h) of the Godunov equation of motion (§3).

@@ -77,6 +77,9 @@ class ForceEvaluator {
   using AfterDensity = std::function<void(ParticleSet<D>&, std::vector<Mat<D>>* velocityGradient)>;
   void setNeededRows(const std::uint8_t* rows, AfterDensity afterDensity);
   bool perPassHaloCovers(const ParticleSet<D>& p) const { return !p.isSolid() && !p.evolvesDensity(); }
+  // Solids: count the gradient-order drops (ForceStats) of the rows with rows[i] != 0 only (a
+  // distributed run's owned particles); null: of every row. The results are unchanged.
+  void setCountedRows(const std::uint8_t* rows) { countedRows_ = rows; }
 
   // Pairs of the last evaluation whose spline V went negative, so linear V was used (§3;
   // diagnostics/negative_volume.hpp): one sweep over the pairs, for the health cadence.
@@ -90,7 +93,8 @@ class ForceEvaluator {
  private:
   // firstOrderStates: the scheme with first-order Riemann states (the solid rates pass, below).
   PassContext<D> context(bool firstOrderStates = false) const {
-    return {box_, kernel_, eos_, firstOrderStates ? firstOrderScheme_ : scheme_, neighbors_, cutoff(), kernelValues_, rows_};
+    return {box_, kernel_, eos_, firstOrderStates ? firstOrderScheme_ : scheme_, neighbors_, cutoff(), kernelValues_, rows_,
+            countedRows_};
   }
   SolidPassInputs<D> solidInputs() {
     return {states_, artificialStress_, shearModulus_, gradientCorrection_, ghosts_, kernels_->of<D>().solidPairTerm};
@@ -117,6 +121,7 @@ class ForceEvaluator {
   std::vector<SolidPairCache> solidPairCache_;   // per neighbour entry (Godunov solids)
   std::vector<typename CorrectedGradient<D>::Weights> correctionQ_;  // Q_i of the last rates pass
   const std::uint8_t* rows_ = nullptr;                  // setNeededRows
+  const std::uint8_t* countedRows_ = nullptr;           // setCountedRows
   AfterDensity afterDensity_;
 };
 

@@ -79,8 +79,9 @@ class DistributedSimulation {
   ParticleSet<D> gather() const;
 
   // Collective: the Godunov pairs of the last evaluation whose spline V went negative, each pair
-  // counted by the owner of its lower-index particle, summed over the ranks (the single-process
-  // count exactly). The gradient-order drops are not counted on ranks (0).
+  // counted by the owner of its lower-index particle, and the solid particles of the last rates
+  // pass whose gradient correction fell below its order, each by its owner, summed over the
+  // ranks (the single-process counts exactly).
   HealthFallbacks healthFallbacks() const;
 
   double time() const { return time_; }
