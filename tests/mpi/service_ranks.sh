@@ -14,7 +14,8 @@
 #                t = 2.6: the noise grows past 100x, the clumps collide and pairs take the linear
 #                V from t = 2.34) on 2 ranks equals that of ranks = 1 at every step both sampled (a
 #                progress event every step; at least 3 in common), to 1e-12 relative, the count
-#                of negative-V pairs exactly.
+#                of negative-V pairs exactly; so do those of a two-layer plate (n_thickness 2,
+#                gradient_correction 2), whose 50 particles all drop their gradient order.
 #      unstable: the same wave with stop_on_instability on 2 ranks -> FAILED before t = 3 naming the
 #                noise threshold, the last progress and a last snapshot of the step it stopped at,
 #                no checkpoint, no rank left; the health warning and verdict as on one process.
@@ -184,56 +185,73 @@ interrupt)
   ;;
 health)
   wave 2.6 2 false > "$out/wave2.json"; wave 2.6 1 false > "$out/wave1.json"
+  for r in 1 2; do  # two layers: singular quadratic moments, every particle drops to order 1
+    printf '{"scene":"plate","dimension":2,"sceneParameters":{"n_thickness":2,"gradient_correction":2},"scheme":{"method":"godunov","interpolation":"linear","allowUnstable":true},"tEnd":0.002,"ranks":%s}\n' "$r" > "$out/layers$r.json"
+  done
   progress_period=0  # a progress event every step: the two runs sample many of the same steps
-  # One job at a time: the one-process job (a fraction of a second) waits behind the ranks' job,
-  # so that its watch sees it from its start.
+  # One job at a time: the one-process jobs (a fraction of a second) wait behind the ranks' job,
+  # so that their watches see them from their start.
   start_gsphd "$mpiexec" --workers 1
-  two=$(cli submit "$out/wave2.json" --json | json id)
-  one=$(cli submit "$out/wave1.json" --json | json id)
-  timeout 120 "$gsph" -s "$server" watch "$two" --json > "$out/watch2.jsonl" &
-  w2=$!
-  timeout 120 "$gsph" -s "$server" watch "$one" --json > "$out/watch1.jsonl"
-  wait "$w2"
-  [ "$(state "$two")" = SUCCEEDED ] || fail "job $two is $(state "$two")"
-  [ "$(state "$one")" = SUCCEEDED ] || fail "job $one is $(state "$one")"
-  cli status "$two" --json > "$out/status2.json"; cli status "$one" --json > "$out/status1.json"
-  /usr/bin/python3 - "$out/watch1.jsonl" "$out/watch2.jsonl" "$out/status1.json" "$out/status2.json" <<'PY' || fail "health differs from one process"
-import json, sys
-def samples(path):  # step -> the health sample of that step (every progress event must carry one)
-    out, last = {}, None
-    for line in open(path):
+  watchers=()
+  for name in wave2 wave1 layers2 layers1; do
+    id=$(cli submit "$out/$name.json" --json | json id)
+    [ -n "$id" ] || fail "submit $name"
+    echo "$id" > "$out/$name.id"
+    timeout 120 "$gsph" -s "$server" watch "$id" --json > "$out/$name.jsonl" &
+    watchers+=($!)
+  done
+  wait "${watchers[@]}"
+  for name in wave2 wave1 layers2 layers1; do
+    id=$(cat "$out/$name.id")
+    [ "$(state "$id")" = SUCCEEDED ] || fail "job $name ($id) is $(state "$id")"
+    cli status "$id" --json > "$out/$name.status.json"
+  done
+  /usr/bin/python3 - "$out" <<'PY' || fail "health differs from one process"
+import json, os, sys
+out = sys.argv[1]
+def samples(name):  # step -> the health sample of that step (every progress event must carry one)
+    got, last = {}, None
+    for line in open(os.path.join(out, name + ".jsonl")):
         if '"progress"' not in line:
             continue
         p = json.loads(line)["progress"]
         h = p["health"]  # (proto JSON leaves zeros out: step 0, the sample of t = 0)
         assert int(h.get("step", 0)) <= int(p["step"]), (h.get("step"), p["step"])
-        out[int(h.get("step", 0))] = h
+        got[int(h.get("step", 0))] = h
         last = int(p["step"])
-    return out, last
-a, last_a = samples(sys.argv[1])
-b, last_b = samples(sys.argv[2])
-assert last_a == last_b, ("the last step", last_a, last_b)
-common = sorted(set(a) & set(b))
-assert len(common) >= 3, ("too few steps sampled by both", len(a), len(b), common)
-worst = 0.0
-for step in common:
-    ha, hb = a[step], b[step]
-    assert ha.get("t", 0) == hb.get("t", 0), (step, ha.get("t"), hb.get("t"))
-    for k in ("noise_growth", "density_noise", "initial_density_noise", "max_bond_stretch", "min_pair_distance_over_dx"):
-        x, y = ha.get(k, 0.0), hb.get(k, 0.0)
-        assert abs(x - y) <= 1e-12 * abs(x), (step, k, x, y)
-        if x: worst = max(worst, abs(x - y) / abs(x))
-    for k in ("negative_volume_pairs", "gradient_order_drops"):
-        assert ha.get(k, "0") == hb.get(k, "0"), (step, k, ha.get(k), hb.get(k))
-growth = max(a[s]["noise_growth"] for s in common)
+    return got, last
+def compare(one, two):  # the samples of the steps both sampled; returns them (of one) and the worst difference
+    a, last_a = samples(one)
+    b, last_b = samples(two)
+    assert last_a == last_b, ("the last step", one, last_a, last_b)
+    common = sorted(set(a) & set(b))
+    assert len(common) >= 3, ("too few steps sampled by both", one, len(a), len(b), common)
+    worst = 0.0
+    for step in common:
+        ha, hb = a[step], b[step]
+        assert ha.get("t", 0) == hb.get("t", 0), (step, ha.get("t"), hb.get("t"))
+        for k in ("noise_growth", "density_noise", "initial_density_noise", "max_bond_stretch", "min_pair_distance_over_dx"):
+            x, y = ha.get(k, 0.0), hb.get(k, 0.0)
+            assert abs(x - y) <= 1e-12 * abs(x), (one, step, k, x, y)
+            if x: worst = max(worst, abs(x - y) / abs(x))
+        for k in ("has_bonds", "negative_volume_pairs", "gradient_order_drops"):
+            assert ha.get(k) == hb.get(k), (one, step, k, ha.get(k), hb.get(k))
+    print(f"{one}: health of {len(common)} steps sampled by both (of {len(a)}, {len(b)}) equal to {worst:.1e} relative")
+    return [a[s] for s in common]
+wave = compare("wave1", "wave2")
+growth = max(h["noise_growth"] for h in wave)
 assert growth > 100, ("the wave should have gone unstable by t = 2", growth)
-negative = max(int(a[s].get("negative_volume_pairs", "0")) for s in common)
+negative = max(int(h.get("negative_volume_pairs", "0")) for h in wave)
 assert negative > 0, "no step with negative-V pairs (from t = 2.34) sampled by both"
-sa, sb = json.load(open(sys.argv[3])), json.load(open(sys.argv[4]))
-assert sa.get("health_warnings") and sb.get("health_warnings"), ("a warning", sa.get("health_warnings"), sb.get("health_warnings"))
-assert sb["final_verdict"].startswith("SUCCEEDED \u2014 warning: short-wavelength density noise grew"), sb["final_verdict"]
-print(f"health of {len(common)} steps sampled by both (of {len(a)}, {len(b)}) equal to {worst:.1e} relative; "
-      f"noise growth up to {growth:.4g}, negative-V pairs up to {negative}")
+status = {n: json.load(open(os.path.join(out, n + ".status.json"))) for n in ("wave1", "wave2")}
+assert all(status[n].get("health_warnings") for n in status), status  # the noise warning on both
+assert status["wave2"]["final_verdict"].startswith("SUCCEEDED \u2014 warning: short-wavelength density noise grew"), \
+    status["wave2"]["final_verdict"]
+layers = compare("layers1", "layers2")
+drops = [int(h.get("gradient_order_drops", "0")) for h in layers if int(h.get("step", 0)) > 0]
+assert drops and all(d == 50 for d in drops), ("every particle of the two layers drops its order", drops)
+assert all(h.get("has_bonds") for h in layers), "the plate's bonds"
+print(f"wave: noise growth up to {growth:.4g}, negative-V pairs up to {negative}; two layers: 50 of 50 particles below their order")
 PY
   echo "ok: the health on 2 ranks equals that on one process"
   ;;
