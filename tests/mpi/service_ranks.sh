@@ -10,6 +10,15 @@
 #                restarted gsphd resumes the job (resumes 1); then kill -9 of rank 1 -> FAILED within
 #                30 s naming rank 1 and signal 9, snapshots and checkpoint kept; `gsph resume` ->
 #                SUCCEEDED (resumes 2), the same files as the uninterrupted run.
+#      health:   the run health of the first-order cubic sound wave at P0 = -0.5 (1-D, N = 100, to
+#                t = 2.6: the noise grows past 100x, the clumps collide and pairs take the linear
+#                V from t = 2.34) on 2 ranks equals that of ranks = 1 at every step both sampled (a
+#                progress event every step; at least 3 in common), to 1e-12 relative, the count
+#                of negative-V pairs exactly; so do those of a two-layer plate (n_thickness 2,
+#                gradient_correction 2), whose 50 particles all drop their gradient order.
+#      unstable: the same wave with stop_on_instability on 2 ranks -> FAILED before t = 3 naming the
+#                noise threshold, the last progress and a last snapshot of the step it stopped at,
+#                no checkpoint, no rank left; the health warning and verdict as on one process.
 #      cancel:   CANCELLED, mpirun's process group and the ranks gone, first snapshot kept.
 #      refuse:   ranks 0 and 257 -> INVALID_ARGUMENT naming ranks and [1, 256]; ranks 2 with no
 #                mpirun -> FAILED_PRECONDITION naming ranks (the codes as gsphd logs them: 3, 9).
@@ -26,14 +35,18 @@ json() { /usr/bin/python3 -c 'import json,sys; d=json.loads(sys.stdin.readline()
 spec() {  # tEnd outputInterval ranks
   printf '{"scene":"plate","dimension":2,"sceneParameters":{"n_thickness":6},"scheme":{"method":"godunov","interpolation":"auto"},"tEnd":%s,"outputInterval":%s,"ranks":%s}\n' "$1" "$2" "$3"
 }
+wave() {  # tEnd ranks stop_on_instability: the tensile-unstable wave of tests/server/health_test.cpp
+  printf '{"scene":"sound_wave","sceneParameters":{"n":100},"scheme":{"method":"godunov","interpolation":"cubic","reconstruction":"first","allowUnstable":true},"tEnd":%s,"outputInterval":0.5,"ranks":%s,"stopOnInstability":%s}\n' "$1" "$2" "$3"
+}
 server=""
+progress_period=0.1
 start_gsphd() {  # mpirun, extra gsphd options
   # One OpenMP thread: the set-up's solid table on the RPC thread is slow with idle threads spinning
   # beside other work on a small machine.
   local mpirun="$1"; shift
   OMP_NUM_THREADS=1 "$gsphd" --address 127.0.0.1:0 --data-dir "$out/data" --mpirun "$mpirun" \
     --mpi-args "--oversubscribe --bind-to none --mca mpi_yield_when_idle 1" \
-    --checkpoint-interval 0.3 --progress-period 0.1 "$@" > "$out/gsphd.log" 2>&1 &
+    --checkpoint-interval 0.3 --progress-period "$progress_period" "$@" > "$out/gsphd.log" 2>&1 &
   gsphd_pid=$!
   for _ in $(seq 100); do
     port=$(sed -n 's/^gsphd listening on port \([0-9]*\)$/\1/p' "$out/gsphd.log")
@@ -113,8 +126,14 @@ for k in ("total_mass", "kinetic_energy"):
 scale = max(abs(x) for x in da["momentum"])
 for x, y in zip(da["momentum"], db["momentum"]):
     assert abs(x - y) <= 1e-12 * scale, ("momentum", da["momentum"], db["momentum"])
-assert "health" in a and "health" not in b, "health: one process samples it, ranks do not"
-print("diagnostics of step 51 on 2 ranks match one process")
+# The health of the last step (a solid: the bonds too), sampled at rank 0 on the gathered set.
+ha, hb = a["health"], b["health"]
+assert ha["step"] == hb["step"] == "51", (ha, hb)
+assert ha.get("has_bonds") and hb.get("has_bonds"), (ha, hb)
+for k in ("noise_growth", "density_noise", "initial_density_noise", "max_bond_stretch", "min_pair_distance_over_dx"):
+    x, y = ha.get(k, 0.0), hb.get(k, 0.0)  # (proto JSON leaves zeros out: the plate starts without noise)
+    assert abs(x - y) <= 1e-12 * abs(x), (k, x, y)
+print("diagnostics and health of step 51 on 2 ranks match one process")
 PY
   "$gsphd" --mpirun "$mpiexec" --mpi-args "--oversubscribe --bind-to none" run "$out/spec2.json" -o "$out/offline" \
     > "$out/offline.log" 2>&1 || { cat "$out/offline.log"; fail "gsphd run of ranks = 2"; }
@@ -163,6 +182,108 @@ interrupt)
   wait "$ref"
   compare "$out/single" "$dir"
   echo "ok: stopped with gsphd and resumed, a killed rank ends it FAILED, resumed again it equals the uninterrupted run"
+  ;;
+health)
+  wave 2.6 2 false > "$out/wave2.json"; wave 2.6 1 false > "$out/wave1.json"
+  for r in 1 2; do  # two layers: singular quadratic moments, every particle drops to order 1
+    printf '{"scene":"plate","dimension":2,"sceneParameters":{"n_thickness":2,"gradient_correction":2},"scheme":{"method":"godunov","interpolation":"linear","allowUnstable":true},"tEnd":0.002,"ranks":%s}\n' "$r" > "$out/layers$r.json"
+  done
+  progress_period=0  # a progress event every step: the two runs sample many of the same steps
+  # One job at a time: the one-process jobs (a fraction of a second) wait behind the ranks' job,
+  # so that their watches see them from their start.
+  start_gsphd "$mpiexec" --workers 1
+  watchers=()
+  for name in wave2 wave1 layers2 layers1; do
+    id=$(cli submit "$out/$name.json" --json | json id)
+    [ -n "$id" ] || fail "submit $name"
+    echo "$id" > "$out/$name.id"
+    timeout 120 "$gsph" -s "$server" watch "$id" --json > "$out/$name.jsonl" &
+    watchers+=($!)
+  done
+  wait "${watchers[@]}"
+  for name in wave2 wave1 layers2 layers1; do
+    id=$(cat "$out/$name.id")
+    [ "$(state "$id")" = SUCCEEDED ] || fail "job $name ($id) is $(state "$id")"
+    cli status "$id" --json > "$out/$name.status.json"
+  done
+  /usr/bin/python3 - "$out" <<'PY' || fail "health differs from one process"
+import json, os, sys
+out = sys.argv[1]
+def samples(name):  # step -> the health sample of that step (every progress event must carry one)
+    got, last = {}, None
+    for line in open(os.path.join(out, name + ".jsonl")):
+        if '"progress"' not in line:
+            continue
+        p = json.loads(line)["progress"]
+        h = p["health"]  # (proto JSON leaves zeros out: step 0, the sample of t = 0)
+        assert int(h.get("step", 0)) <= int(p["step"]), (h.get("step"), p["step"])
+        got[int(h.get("step", 0))] = h
+        last = int(p["step"])
+    return got, last
+def compare(one, two):  # the samples of the steps both sampled; returns them (of one) and the worst difference
+    a, last_a = samples(one)
+    b, last_b = samples(two)
+    assert last_a == last_b, ("the last step", one, last_a, last_b)
+    common = sorted(set(a) & set(b))
+    assert len(common) >= 3, ("too few steps sampled by both", one, len(a), len(b), common)
+    worst = 0.0
+    for step in common:
+        ha, hb = a[step], b[step]
+        assert ha.get("t", 0) == hb.get("t", 0), (step, ha.get("t"), hb.get("t"))
+        for k in ("noise_growth", "density_noise", "initial_density_noise", "max_bond_stretch", "min_pair_distance_over_dx"):
+            x, y = ha.get(k, 0.0), hb.get(k, 0.0)
+            assert abs(x - y) <= 1e-12 * abs(x), (one, step, k, x, y)
+            if x: worst = max(worst, abs(x - y) / abs(x))
+        for k in ("has_bonds", "negative_volume_pairs", "gradient_order_drops"):
+            assert ha.get(k) == hb.get(k), (one, step, k, ha.get(k), hb.get(k))
+    print(f"{one}: health of {len(common)} steps sampled by both (of {len(a)}, {len(b)}) equal to {worst:.1e} relative")
+    return [a[s] for s in common]
+wave = compare("wave1", "wave2")
+growth = max(h["noise_growth"] for h in wave)
+assert growth > 100, ("the wave should have gone unstable by t = 2", growth)
+negative = max(int(h.get("negative_volume_pairs", "0")) for h in wave)
+assert negative > 0, "no step with negative-V pairs (from t = 2.34) sampled by both"
+status = {n: json.load(open(os.path.join(out, n + ".status.json"))) for n in ("wave1", "wave2")}
+assert all(status[n].get("health_warnings") for n in status), status  # the noise warning on both
+assert status["wave2"]["final_verdict"].startswith("SUCCEEDED \u2014 warning: short-wavelength density noise grew"), \
+    status["wave2"]["final_verdict"]
+layers = compare("layers1", "layers2")
+drops = [int(h.get("gradient_order_drops", "0")) for h in layers if int(h.get("step", 0)) > 0]
+assert drops and all(d == 50 for d in drops), ("every particle of the two layers drops its order", drops)
+assert all(h.get("has_bonds") for h in layers), "the plate's bonds"
+print(f"wave: noise growth up to {growth:.4g}, negative-V pairs up to {negative}; two layers: 50 of 50 particles below their order")
+PY
+  echo "ok: the health on 2 ranks equals that on one process"
+  ;;
+unstable)
+  wave 10 2 true > "$out/wave2.json"
+  start_gsphd "$mpiexec"
+  job=$(cli submit "$out/wave2.json" --json | json id)
+  dir="$out/data/jobs/$job"
+  timeout 120 "$gsph" -s "$server" watch "$job" --json > "$out/watch.jsonl"
+  [ "$(state "$job")" = FAILED ] || fail "job $job is $(state "$job")"
+  cli status "$job" --json > "$out/status.json"
+  [ -f "$dir/checkpoint.h5" ] && fail "a checkpoint was left"
+  ! pgrep -f "$job" > /dev/null || fail "processes of $job left: $(pgrep -af "$job")"
+  /usr/bin/python3 - "$out/watch.jsonl" "$out/status.json" "$dir" <<'PY' || fail "not stopped as one process stops"
+import glob, json, os, sys
+import h5py
+j = json.load(open(sys.argv[2]))
+msg, verdict = j["message"], j["final_verdict"]
+assert "stop_on_instability" in msg and "health_thresholds.max_noise_growth" in msg, msg
+assert verdict.startswith("FAILED \u2014 stopped (stop_on_instability)"), verdict
+assert any("tensile instability" in w for w in j.get("health_warnings", [])), j.get("health_warnings")
+t, step = j["failure_time"], int(j["failure_step"])
+assert 0.5 < t < 3.0, t  # the noise is below 100x until about t = 1 (docs/service.md)
+last = [json.loads(l)["progress"] for l in open(sys.argv[1]) if '"progress"' in l][-1]
+assert int(last["step"]) == step and int(last["health"]["step"]) == step, (last["step"], step)
+assert last["health"]["noise_growth"] > 100, last["health"]
+snaps = sorted(glob.glob(os.path.join(sys.argv[3], "snapshot_*.h5")))
+with h5py.File(snaps[-1]) as f:
+    assert int(f.attrs["step"]) == step, (snaps[-1], f.attrs["step"], step)
+print(f"stopped at step {step}, t = {t:.4g}: {msg}")
+PY
+  echo "ok: stop_on_instability on 2 ranks"
   ;;
 cancel)
   spec 0.1 0.05 2 > "$out/spec2.json"
