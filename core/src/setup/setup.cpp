@@ -81,7 +81,7 @@ InterpolationRule resolveInterpolationRule(const SimulationSetup<D>& s, const Ru
 // Second-order states (docs/equations.md (4.10)) are those of the Godunov Riemann P* (fluids and
 // solids; a solid's rates pass keeps first-order states, schemes/force_evaluator.cpp). The default
 // (not given) is first for solids: on the 2-D plate second-order states give the same period and
-// a little more damping at 1.5x the cost (docs/equations.md (4.10)).
+// less damping at 1.2x the cost (docs/equations.md (4.10)).
 template <int D>
 void resolveReconstruction(SimulationSetup<D>& s, const RunSpec& spec) {
   if (!spec.reconstructionGiven && s.particles.isSolid()) s.scheme.reconstruction = Reconstruction::First;
