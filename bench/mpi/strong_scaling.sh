@@ -6,7 +6,8 @@
 #   bench/mpi/strong_scaling.sh BUILD OUT [N] [T_END] [REPS]
 # N: lattice points per axis of the 3-D perturbed lattice (59: 205 379 particles), T_END its end
 # time (0.9: 4 steps), REPS repetitions of each configuration (the median is what to report).
-# RECONSTRUCTION=first|second in the environment names the Riemann states (unset: the default).
+# RECONSTRUCTION=first|second in the environment names the Riemann states (unset: the default);
+# SKIP_DEEP_HALO=1 leaves out the deep-halo run (whose memory does not fit for N >= 90 on 24 GiB).
 set -euo pipefail
 build="$1" out="$2" n="${3:-59}" tend="${4:-0.9}" reps="${5:-1}"
 here="$(cd "$(dirname "$0")/../.." && pwd)"
@@ -32,9 +33,13 @@ run() {  # name ranks threads worker-args...
 }
 run one_rank 1 1
 run two_ranks 2 1
-run two_ranks_deep_halo 2 1 --deep-halo
+compared="two_ranks one_rank_two_threads"
+if [ "${SKIP_DEEP_HALO:-0}" != 1 ]; then
+  run two_ranks_deep_halo 2 1 --deep-halo
+  compared="$compared two_ranks_deep_halo"
+fi
 run one_rank_two_threads 1 2
-for name in two_ranks two_ranks_deep_halo one_rank_two_threads; do
+for name in $compared; do
   /usr/bin/python3 "$here/tests/golden/compare_h5.py" "$out/one_rank_1" "$out/${name}_1" > "$out/$name.cmp" 2>&1 &&
     echo "{\"bit_identical\": \"$name\", \"result\": \"same\"}" || echo "{\"bit_identical\": \"$name\", \"result\": \"DIFFERENT\"}"
 done
