@@ -20,7 +20,21 @@ option(GSPH_WERROR "Treat compiler warnings in gsph's own code as errors (script
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(OpenMP REQUIRED)
-find_package(HDF5 REQUIRED COMPONENTS C CXX)
+# With MPI, the parallel HDF5 of libhdf5-openmpi-dev where it is installed, for every target: one
+# process must not load two HDF5 libraries. A multi-rank job then writes its snapshots from all
+# ranks (core/mpi/src/parallel_snapshot.cpp); without it rank 0 writes what it gathered. Only the C
+# API is used.
+if(GSPH_MPI)
+  set(HDF5_PREFER_PARALLEL TRUE)
+endif()
+find_package(HDF5 REQUIRED COMPONENTS C)
+set(GSPH_PARALLEL_HDF5 OFF)
+if(GSPH_MPI AND HDF5_IS_PARALLEL)
+  set(GSPH_PARALLEL_HDF5 ON)
+  find_package(MPI REQUIRED COMPONENTS C)
+  target_link_libraries(hdf5::hdf5 INTERFACE MPI::MPI_C)  # its hdf5.h includes mpi.h
+endif()
+message(STATUS "gsph: MPI ${GSPH_MPI}, parallel HDF5 ${GSPH_PARALLEL_HDF5}")
 find_package(spdlog REQUIRED)
 find_package(hwy REQUIRED)  # run-time-dispatched SIMD (core/src/simd)
 if(GSPH_MPI)

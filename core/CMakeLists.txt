@@ -4,7 +4,7 @@ add_library(gsph_core STATIC ${GSPH_CORE_SOURCES})
 target_include_directories(gsph_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(gsph_core
   PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX
-  PRIVATE hdf5::hdf5 hdf5::hdf5_cpp spdlog::spdlog hwy::hwy)
+  PRIVATE hdf5::hdf5 spdlog::spdlog hwy::hwy)
 # Highway's foreach_target re-includes the SIMD sources by their path under src/. No contraction
 # into FMA there: each lane keeps the scalar code's roundings (simd/godunov_pair_lanes.hpp).
 target_include_directories(gsph_core PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)

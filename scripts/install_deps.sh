@@ -6,7 +6,7 @@ packages=(
   libeigen3-dev libhdf5-dev libspdlog-dev libcli11-dev libsqlite3-dev libhwy-dev
   libgrpc++-dev protobuf-compiler-grpc libprotobuf-dev protobuf-compiler libssl-dev
   libgtest-dev libgmock-dev libbenchmark-dev
-  libopenmpi-dev openmpi-bin
+  libopenmpi-dev openmpi-bin libhdf5-openmpi-dev
   clang-14 libclang-rt-14-dev
   python3-numpy python3-h5py python3-matplotlib python3-grpcio python3-protobuf
 )

@@ -1,9 +1,12 @@
 // gsph-mpi-worker: one job spec run across the ranks of MPI_COMM_WORLD (core/mpi), the same
-// snapshots as `gsphd run SPEC -o DIR` (docs/hdf5_schema.md), gathered to and written by rank 0.
+// snapshots as `gsphd run SPEC -o DIR` (docs/hdf5_schema.md): with more than one rank and a
+// parallel HDF5 every rank writes its block of rows into the one file (mpi/parallel_snapshot.hpp),
+// otherwise (or with --gathered-output) they are gathered to and written by rank 0.
 //
 //   mpirun -n R gsph-mpi-worker SPEC.json OUTDIR [--threads T] [--rebuild-displacement F]
 //                               [--halo-depth K] [--deep-halo] [--checkpoint FILE] [--stop-after-output K]
 //                               [--stats FILE] [--progress] [--progress-period S] [--checkpoint-interval S]
+//                               [--gathered-output]
 //
 // --checkpoint FILE continues a run from a checkpoint of any rank count (or of gsphd);
 // --stop-after-output K writes OUTDIR/checkpoint.h5 after snapshot K and stops (exit 5);
@@ -23,6 +26,7 @@
 #include <omp.h>
 
 #include <signal.h>
+#include <sys/resource.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -38,6 +42,7 @@
 #include "convert.hpp"
 #include "gsph/io/snapshot.hpp"
 #include "gsph/mpi/distributed_simulation.hpp"
+#include "gsph/mpi/parallel_snapshot.hpp"
 #include "gsph/setup/setup.hpp"
 #include "health_sampling.hpp"
 #include "mpi_progress.hpp"
@@ -55,6 +60,7 @@ struct WorkerOptions {
   bool deepHalo = false;  // every pass on every local particle (the halo of docs/scaling.md before the per-pass one)
   std::int64_t stopAfterOutput = -1;
   bool progress = false;
+  bool gatheredOutput = false;  // rank 0 writes the gathered particles even where parallel HDF5 is built
   double progressPeriod = 0.1, checkpointInterval = 0;  // wall seconds; 0: no periodic checkpoints
 };
 
@@ -95,6 +101,7 @@ WorkerOptions parse(int argc, char** argv) {
     else if (a == "--checkpoint-interval") o.checkpointInterval = number(real);
     else if (a == "--stats") o.stats = value();
     else if (a == "--deep-halo") o.deepHalo = true;
+    else if (a == "--gathered-output") o.gatheredOutput = true;
     else if (!a.empty() && a[0] == '-') throw std::invalid_argument("unknown option " + a);
     else if (positional == 0) o.spec = a, ++positional;
     else if (positional == 1) o.out = a, ++positional;
@@ -103,7 +110,7 @@ WorkerOptions parse(int argc, char** argv) {
   if (positional != 2)
     throw std::invalid_argument("usage: gsph-mpi-worker SPEC.json OUTDIR [--threads T] [--rebuild-displacement F] "
                                 "[--halo-depth K] [--deep-halo] [--checkpoint FILE] [--stop-after-output K] [--stats FILE] "
-                                "[--progress] [--progress-period S] [--checkpoint-interval S]");
+                                "[--progress] [--progress-period S] [--checkpoint-interval S] [--gathered-output]");
   if (o.threads < 1 || o.threads > 1024) throw std::invalid_argument("--threads must be in [1, 1024]");
   if (!(o.rebuildDisplacement > 0 && o.rebuildDisplacement <= 1))
     throw std::invalid_argument("--rebuild-displacement must be in (0, 1] cut-offs");
@@ -167,24 +174,37 @@ int runOn(SimulationSetup<D> setup, const RunSpec& spec, const WorkerOptions& o,
     MPI_Gather(&pid, 1, MPI_LONG_LONG, pids.data(), 1, MPI_LONG_LONG, 0, MPI_COMM_WORLD);
     if (root && o.progress) emit(server::ranksLine(pids));
   }
+  // Snapshots and checkpoints from every rank (parallel HDF5), or gathered to rank 0.
+  const bool parallelOutput = !o.gatheredOutput && sim.ranks() > 1 && mpi::parallelSnapshotsAvailable();
+  double outputWall = 0;  // this rank's wall seconds in writeFile (the gather included)
+  auto writeFile = [&](const mpi::DistributedSimulation<D>& s, const fs::path& path, io::SnapshotKind kind,
+                       std::int64_t at, const ParticleSet<D>* gathered) {
+    const double t0 = MPI_Wtime();
+    if (parallelOutput) {
+      mpi::writeParallelSnapshot(path, s, spec, kind, at);
+    } else {
+      const ParticleSet<D> all = gathered ? ParticleSet<D>{} : s.gather();
+      const io::SnapshotState<D> state{gathered ? *gathered : all, s.setup(), s.time(), s.step(), s.maxDivV()};
+      if (root) io::writeSnapshot(path, state, spec, kind, at);
+    }
+    outputWall += MPI_Wtime() - t0;
+  };
   auto writeCheckpoint = [&](const mpi::DistributedSimulation<D>& s) {
-    const ParticleSet<D> all = s.gather();
-    const io::SnapshotState<D> state{all, s.setup(), s.time(), s.step(), s.maxDivV()};
-    if (!root) return;
-    io::writeSnapshot(checkpoint, state, spec, io::SnapshotKind::Checkpoint, index);
-    if (o.progress) emit(server::checkpointLine(index, s.step(), s.time()));
+    writeFile(s, checkpoint, io::SnapshotKind::Checkpoint, index, nullptr);
+    if (root && o.progress) emit(server::checkpointLine(index, s.step(), s.time()));
   };
   std::int64_t snapshotStep = -1;
   auto write = [&](const mpi::DistributedSimulation<D>& s) {
-    const ParticleSet<D> all = s.gather();
-    sample(s, &all);
+    // The health sample of a snapshot's step reads the gathered set; the file then reuses it.
+    const ParticleSet<D> all = sampleHealth || !parallelOutput ? s.gather() : ParticleSet<D>{};
+    const ParticleSet<D>* gathered = sampleHealth || !parallelOutput ? &all : nullptr;
+    sample(s, gathered);
     snapshotStep = s.step();
-    const io::SnapshotState<D> state{all, s.setup(), s.time(), s.step(), s.maxDivV()};
-    if (root) io::writeSnapshot(dir / snapshotName(index), state, spec, io::SnapshotKind::Snapshot, index);
+    writeFile(s, dir / snapshotName(index), io::SnapshotKind::Snapshot, index, gathered);
     if (root && o.progress) emit(server::snapshotLine(index, s.step(), s.time()));
     ++index;
     if (index - 1 != o.stopAfterOutput) return true;
-    if (root) io::writeSnapshot(checkpoint, state, spec, io::SnapshotKind::Checkpoint, index);
+    writeFile(s, checkpoint, io::SnapshotKind::Checkpoint, index, gathered);
     return false;
   };
   if (firstIndex == 0) write(sim);
@@ -252,6 +272,12 @@ int runOn(SimulationSetup<D> setup, const RunSpec& spec, const WorkerOptions& o,
   const double exchangeCpuMax = mpi::maxOverRanks(MPI_COMM_WORLD, c.exchangeCpuSeconds);
   const double stepWallMax = mpi::maxOverRanks(MPI_COMM_WORLD, c.stepWallSeconds);
   const double stepExchangeMax = mpi::maxOverRanks(MPI_COMM_WORLD, c.stepExchangeWallSeconds);
+  const double outputWallMax = mpi::maxOverRanks(MPI_COMM_WORLD, outputWall);
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  const long long peakRssKb = usage.ru_maxrss;
+  std::vector<long long> peakRss(static_cast<std::size_t>(sim.ranks()));
+  MPI_Gather(&peakRssKb, 1, MPI_LONG_LONG, peakRss.data(), 1, MPI_LONG_LONG, 0, MPI_COMM_WORLD);
   const int rc = r.status == RunStatus::Completed ? 0 : stoppedUnhealthy ? 6 : (r.status == RunStatus::Stopped ? 5 : 4);
   if (sim.rank() != 0) return rc;
   const std::int64_t steps = sim.step() - step0;
@@ -267,6 +293,10 @@ int runOn(SimulationSetup<D> setup, const RunSpec& spec, const WorkerOptions& o,
      << ", \"steps_exchange_wall_seconds_max_rank\": " << stepExchangeMax
      << ", \"step_cpu_seconds_max_rank\": " << evalMax << ", \"step_cpu_seconds_all_ranks\": " << evalSum
      << ", \"health_samples\": " << health.samples() << ", \"health_wall_seconds\": " << health.sampleSeconds()
+     << ", \"parallel_output\": " << (parallelOutput ? "true" : "false")
+     << ", \"output_wall_seconds_max_rank\": " << outputWallMax << ", \"peak_rss_kb_by_rank\": [";
+  for (std::size_t q = 0; q < peakRss.size(); ++q) js << (q ? ", " : "") << peakRss[q];
+  js << "]"
      << ", \"bytes_sent\": " << bytes << ", \"bytes_per_step\": " << (steps ? double(bytes) / double(steps) : 0.0)
      << "}";
   if (!o.stats.empty()) std::ofstream(o.stats) << js.str() << "\n";

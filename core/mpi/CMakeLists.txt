@@ -1,7 +1,8 @@
 # gsph_mpi: the distributed run (domain decomposition, halo exchange, migration) over MPI. Built
 # with GSPH_MPI only; gsph_core itself never needs MPI.
-add_library(gsph_mpi STATIC src/cell_decomposition.cpp src/exchange.cpp src/distribute.cpp src/distributed_simulation.cpp)
+add_library(gsph_mpi STATIC src/cell_decomposition.cpp src/exchange.cpp src/distribute.cpp src/distributed_simulation.cpp
+  src/parallel_snapshot.cpp)
 target_include_directories(gsph_mpi PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_include_directories(gsph_mpi PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../src)
-target_link_libraries(gsph_mpi PUBLIC gsph_core MPI::MPI_CXX)
+target_link_libraries(gsph_mpi PUBLIC gsph_core MPI::MPI_CXX PRIVATE hdf5::hdf5)
 target_compile_options(gsph_mpi PRIVATE $<$<CONFIG:Release>:-O3>)

@@ -13,13 +13,25 @@ if(GSPH_BUILD_SERVICE)
   # Standard SPH under tension clumps (tensile instability): particles move several spacings and
   # cross the cuts; kappa = 2 keeps the halo short of covering the other rank's particles.
   set(lattice "{\"scene\":\"perturbed_lattice\",\"dimension\":3,\"sceneParameters\":{\"n\":24,\"displacement\":0.1},\"scheme\":{\"method\":\"standard\",\"kappa\":2,\"allowUnstable\":true},\"tEnd\":5}")
+  # How multi-rank files are written (parallel HDF5 where the build has it); every case checks it.
+  if(GSPH_PARALLEL_HDF5)
+    set(output parallel)
+  else()
+    set(output gathered)
+  endif()
   function(gsph_mpi_run name spec ranks)
     add_test(NAME mpi.${name}.${ranks}ranks
-             COMMAND bash ${bit} ${CMAKE_BINARY_DIR} ${MPIEXEC_EXECUTABLE} ${name}_${ranks} ${spec} ${ranks} ${ARGN})
+             COMMAND bash ${bit} ${CMAKE_BINARY_DIR} ${MPIEXEC_EXECUTABLE} ${name}_${ranks} ${spec} ${ranks}
+                     --output ${output} ${ARGN})
     set_tests_properties(mpi.${name}.${ranks}ranks PROPERTIES LABELS mpi TIMEOUT 300 RUN_SERIAL TRUE)
   endfunction()
   gsph_mpi_run(plate2d_n6 "${plate}" 2 --max-halo 0.95)
   gsph_mpi_run(plate2d_n6 "${plate}" 3)
+  # The gathered files (rank 0 writes), forced where parallel HDF5 is built: the same bits.
+  add_test(NAME mpi.plate2d_n6_gathered.2ranks
+           COMMAND bash ${bit} ${CMAKE_BINARY_DIR} ${MPIEXEC_EXECUTABLE} plate2d_n6_gathered_2 ${plate} 2
+                   --output gathered -- --gathered-output)
+  set_tests_properties(mpi.plate2d_n6_gathered.2ranks PROPERTIES LABELS mpi TIMEOUT 300 RUN_SERIAL TRUE)
   gsph_mpi_run(strip3d_n4 "${strip}" 2 --max-halo 0.95)
   gsph_mpi_run(lattice3d_crossing "${lattice}" 2 --min-migrated 1 --max-halo 0.95)
   # Stopped with a checkpoint on 2 ranks after the first output, finished on 3 and on 1.

@@ -2,21 +2,25 @@
 # A spec run by `gsphd run` (one process, one thread) and by gsph-mpi-worker on R ranks: every
 # snapshot must be the same bit for bit (tests/golden/compare_h5.py, every dataset and attribute).
 #   tests/mpi/bit_identity.sh BUILD MPIEXEC NAME SPEC_JSON RANKS [--min-migrated N] [--max-halo F]
-#                             [--expect-difference] [--resume-on R2 K] [-- WORKER_ARGS...]
+#                             [--expect-difference] [--resume-on R2 K] [--output parallel|gathered]
+#                             [-- WORKER_ARGS...]
 # --min-migrated N: the run must move at least N particles between ranks (particles cross the cuts);
 # --max-halo F: the halo must hold at most F particles per owned one (it does not cover everything);
 # --expect-difference: the files must differ (a halo too shallow on purpose: the comparison can fail).
 # --resume-on R2 K: the R-rank run stops with a checkpoint after snapshot K and R2 ranks finish it.
+# --output M: how the (last) worker wrote its files: parallel (every rank, parallel HDF5; expected
+# of more than one rank where the build has it) or gathered (rank 0).
 set -uo pipefail
 here="$(cd "$(dirname "$0")" && pwd)"
 build="$1" mpiexec="$2" name="$3" spec="$4" ranks="$5"; shift 5
-minMigrated=-1 maxHalo="" expectDiff=0 resumeRanks="" stopAfter="" worker=()
+minMigrated=-1 maxHalo="" expectDiff=0 resumeRanks="" stopAfter="" output="" worker=()
 while [ $# -gt 0 ]; do
   case "$1" in
     --min-migrated) minMigrated="$2"; shift 2 ;;
     --max-halo) maxHalo="$2"; shift 2 ;;
     --expect-difference) expectDiff=1; shift ;;
     --resume-on) resumeRanks="$2"; stopAfter="$3"; shift 3 ;;
+    --output) output="$2"; shift 2 ;;
     --) shift; worker=("$@"); break ;;
     *) echo "unknown option $1" >&2; exit 2 ;;
   esac
@@ -50,9 +54,13 @@ if [ "$expectDiff" = 1 ]; then
 else
   [ $same = 0 ] || { echo "FAIL: $ranks ranks differ from one process"; exit 1; }
 fi
-/usr/bin/python3 - "$out/stats.json" "$minMigrated" "$maxHalo" <<'PY' || exit 1
+/usr/bin/python3 - "$out/stats.json" "$minMigrated" "$maxHalo" "$output" <<'PY' || exit 1
 import json, sys
 s = json.load(open(sys.argv[1]))
+if sys.argv[4]:
+    expected = sys.argv[4] == "parallel" and s["ranks"] > 1
+    if s["parallel_output"] != expected:
+        sys.exit(f"FAIL: parallel_output {s['parallel_output']} on {s['ranks']} ranks, expected {expected}")
 if int(sys.argv[2]) >= 0 and s["migrated"] < int(sys.argv[2]):
     sys.exit(f"FAIL: {s['migrated']} particles migrated, expected at least {sys.argv[2]}")
 if sys.argv[3] and s["halo_per_owned"] > float(sys.argv[3]):

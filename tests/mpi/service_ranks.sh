@@ -100,6 +100,13 @@ identity)
   if [ "$(id -u)" = 0 ]; then grep -q "running as root: mpirun .* OMPI_ALLOW_RUN_AS_ROOT=1" "$out/gsphd.log" || fail "no root note in the log"; fi
   job=$(cli submit "$out/spec2.json" --json | json id)
   [ -n "$job" ] || fail "submit"
+  # The same job on one process, queued behind it (one worker) and watched from the queue: a watch
+  # that attaches after a job's end sees only its final state, and this one runs in a fraction of
+  # a second (its diagnostics are compared below).
+  one=$(cli submit "$out/spec1.json" --json | json id)
+  [ -n "$one" ] || fail "submit"
+  timeout 120 "$gsph" -s "$server" watch "$one" --json > "$out/watch1.jsonl" &
+  watch_one=$!
   timeout 120 "$gsph" -s "$server" watch "$job" --json > "$out/watch.jsonl"
   [ "$(state "$job")" = SUCCEEDED ] || fail "job $job is $(state "$job")"
   cli status "$job" | grep -q " 2 ranks" || fail "gsph status does not show the ranks"
@@ -110,8 +117,7 @@ identity)
   compare "$out/single" "$out/data/jobs/$job"
   # The diagnostics of the last step, reduced over the ranks, against the same job on one process:
   # extrema exactly (the owned particles are the same bit for bit), sums to round-off.
-  one=$(cli submit "$out/spec1.json" --json | json id)
-  timeout 120 "$gsph" -s "$server" watch "$one" --json > "$out/watch1.jsonl"
+  wait "$watch_one"
   /usr/bin/python3 - "$out/watch1.jsonl" "$out/watch.jsonl" <<'PY' || fail "diagnostics differ from one process"
 import json, sys
 def last(path):

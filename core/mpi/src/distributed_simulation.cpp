@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <ctime>
 #include <limits>
 
@@ -166,6 +167,44 @@ ParticleSet<D> DistributedSimulation<D>::gather() const {
   return all;
 }
 
+// Rank r's block of global indices: [N r / R, N (r + 1) / R).
+template <int D>
+std::uint64_t DistributedSimulation<D>::blockStart(int r) const {
+  const std::uint64_t N = setup_.particles.size();
+  return static_cast<std::uint64_t>((static_cast<unsigned __int128>(N) * static_cast<unsigned>(r)) /
+                                    static_cast<unsigned>(ranks_));
+}
+
+template <int D>
+ParticleSet<D> DistributedSimulation<D>::gatherBlock() const {
+  std::vector<std::vector<char>> out(static_cast<std::size_t>(ranks_));
+  for (std::size_t i = 0; i < p_.size(); ++i) {
+    if (!owned_[i]) continue;
+    // The block holding gid_[i]: the largest q with blockStart(q) <= gid (from an estimate).
+    int q = static_cast<int>((static_cast<unsigned __int128>(gid_[i]) * static_cast<unsigned>(ranks_)) /
+                             std::max<std::uint64_t>(setup_.particles.size(), 1));
+    while (q + 1 < ranks_ && blockStart(q + 1) <= gid_[i]) ++q;
+    while (q > 0 && blockStart(q) > gid_[i]) --q;
+    const char* g = reinterpret_cast<const char*>(&gid_[i]);
+    out[q].insert(out[q].end(), g, g + sizeof(std::uint64_t));
+    appendRecord(p_, i, Fields::All, out[q]);
+  }
+  const Received r = allToAll(comm_, out);
+  const std::uint64_t first = blockStart(rank_), count = blockStart(rank_ + 1) - first;
+  const std::size_t stride = sizeof(std::uint64_t) + recordBytes(shape_, Fields::All);
+  if (r.bytes.size() != count * stride)
+    throw std::logic_error("distributed run: block " + std::to_string(rank_) + " received " +
+                           std::to_string(r.bytes.size() / stride) + " particles, not " + std::to_string(count));
+  ParticleSet<D> block;
+  resizeLike(block, shape_, count);
+  for (std::size_t at = 0; at < r.bytes.size(); at += stride) {
+    std::uint64_t g = 0;
+    std::memcpy(&g, r.bytes.data() + at, sizeof g);
+    readRecord(block, g - first, Fields::All, r.bytes.data() + at + sizeof g);
+  }
+  return block;
+}
+
 template <int D>
 HealthFallbacks DistributedSimulation<D>::healthFallbacks() const {
   HealthFallbacks f;
@@ -183,6 +222,8 @@ HealthFallbacks DistributedSimulation<D>::healthFallbacks() const {
                                                     const DistributedSimulation<D>::Callback&);                  \
   template Diagnostics DistributedSimulation<D>::diagnostics() const;                              \
   template ParticleSet<D> DistributedSimulation<D>::gather() const;                                \
+  template std::uint64_t DistributedSimulation<D>::blockStart(int) const;                          \
+  template ParticleSet<D> DistributedSimulation<D>::gatherBlock() const;                           \
   template HealthFallbacks DistributedSimulation<D>::healthFallbacks() const;
 GSPH_INSTANTIATE(1)
 GSPH_INSTANTIATE(2)

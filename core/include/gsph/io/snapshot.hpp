@@ -35,6 +35,9 @@ struct SnapshotState {
   double time = 0;
   std::int64_t step = 0;
   double maxDivV = 0;
+  // Which fields the run has, where particles may be empty (a rank's rows of a parallel file):
+  // one particle of the run; null: the particles themselves.
+  const ParticleSet<D>* shape = nullptr;
 };
 
 // Writes the state of sim to path (overwriting) and, for snapshots, path with extension .xmf.

@@ -77,6 +77,12 @@ class DistributedSimulation {
 
   // Collective: the particles of all ranks by global index at rank 0 (an empty set elsewhere).
   ParticleSet<D> gather() const;
+  // Collective: rank r's block of the particles by global index, rows [blockStart(r),
+  // blockStart(r + 1)) (about N / R on each rank): the rows each rank writes of a parallel file.
+  ParticleSet<D> gatherBlock() const;
+  std::uint64_t blockStart(int r) const;
+  // One particle with the run's fields (which fields a snapshot holds).
+  const ParticleSet<D>& shape() const { return shape_; }
 
   // Collective: the Godunov pairs of the last evaluation whose spline V went negative, each pair
   // counted by the owner of its lower-index particle, and the solid particles of the last rates
@@ -90,6 +96,7 @@ class DistributedSimulation {
   double lastDt() const { return lastDt_; }  // of the last step (0 before the first)
   double stableTimeStep() const;
   const SimulationSetup<D>& setup() const { return setup_; }
+  MPI_Comm communicator() const { return comm_; }
   int rank() const { return rank_; }
   int ranks() const { return ranks_; }
   std::size_t ownedCount() const { return ownedCount_; }
