@@ -2,7 +2,7 @@
 # mapping and binary protobuf -> toRunSpec -> particle limit -> buildSetup, plus the stored-spec
 # round trip used on restart) and the HDF5 loader of the initial_conditions scene.
 # Configure: CXX=clang++-14 CC=clang-14 cmake -S . -B build-fuzz -DGSPH_BUILD_FUZZ=ON
-#            -DGSPH_BUILD_TESTS=OFF -DGSPH_BUILD_BENCH=OFF -DCMAKE_BUILD_TYPE=RelWithDebInfo
+#            -DGSPH_BUILD_TESTS=OFF -DGSPH_BUILD_BENCH=OFF -DGSPH_MPI=OFF -DCMAKE_BUILD_TYPE=RelWithDebInfo
 # Run: fuzz/run_ci.sh (60 s each) or fuzz/run_ci.sh 600 (the 10-minute runs of docs/guarantees.md).
 if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
   message(FATAL_ERROR "GSPH_BUILD_FUZZ needs clang (libFuzzer): configure with CXX=clang++-14 CC=clang-14")

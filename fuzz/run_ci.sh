@@ -13,7 +13,7 @@ if ! command -v clang++-14 >/dev/null; then
   exit 0
 fi
 if [ ! -f "$BUILD/CMakeCache.txt" ]; then
-  CXX=clang++-14 CC=clang-14 cmake -S . -B "$BUILD" -DGSPH_BUILD_FUZZ=ON -DGSPH_BUILD_TESTS=OFF \
+  CXX=clang++-14 CC=clang-14 cmake -S . -B "$BUILD" -DGSPH_BUILD_FUZZ=ON -DGSPH_BUILD_TESTS=OFF -DGSPH_MPI=OFF \
     -DGSPH_BUILD_BENCH=OFF -DCMAKE_BUILD_TYPE=RelWithDebInfo >/dev/null
 fi
 TARGETS=(jobspec_json jobspec_proto ic_hdf5)
