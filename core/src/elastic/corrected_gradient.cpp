@@ -3,9 +3,20 @@
 
 #include <array>
 #include <cmath>
+#include <type_traits>
 
+#include "gsph/elastic/fixed_full_piv_lu.hpp"
 
 namespace gsph {
+namespace {
+
+// Eigen's FullPivLU, or for sizes 2 to 8 its fixed-size mirror with the same bits and no
+// dynamic-size triangular kernels.
+template <int N>
+using MomentLU =
+    std::conditional_t<(N >= 2 && N <= 8), FixedFullPivLU<N>, Eigen::FullPivLU<Eigen::Matrix<double, N, N>>>;
+
+}  // namespace
 
 template <int D>
 typename CorrectedGradient<D>::Weights CorrectedGradient<D>::weights(const Moments& M, GradientCorrection order,
@@ -24,7 +35,7 @@ typename CorrectedGradient<D>::Weights CorrectedGradient<D>::weights(const Momen
     Eigen::Matrix<double, KB, KB> MB;
     for (int r = 0; r < KB; ++r)
       for (int c = 0; c < KB; ++c) MB(r, c) = M(index[r], index[c]);
-    const Eigen::FullPivLU<Eigen::Matrix<double, KB, KB>> lu(MB);
+    const MomentLU<KB> lu(MB);
     if (lu.rank() == KB && lu.rcond() > 1e-4) {  // threshold as for order 2 below
       const Eigen::Matrix<double, D, KB> QB = lu.inverse().template topRows<D>() / (s * h);
       Q.setZero();
@@ -33,7 +44,7 @@ typename CorrectedGradient<D>::Weights CorrectedGradient<D>::weights(const Momen
       return Q;
     }
   } else if (order == GradientCorrection::Quadratic || (order == GradientCorrection::SignAware && pressure > 0.0)) {
-    const Eigen::FullPivLU<Moments> lu(M);
+    const MomentLU<K> lu(M);
     // The quadratic fit needs three layers of neighbours along every axis: the estimated
     // reciprocal condition number of the (h-scaled) moments is 5e-3 to 9e-3 in plates of 3 or
     // more layers and 1e-15 with 2 layers, where it grows to spurious values once the layers
