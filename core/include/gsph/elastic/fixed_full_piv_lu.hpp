@@ -75,9 +75,19 @@ class FixedFullPivLU {
   // Only for rank() == N.
   double rcond() const {
     if (l1Norm_ == 0.0) return 0.0;
+    // The right-hand sides known before the ascent, solved together: its start ones / N,
+    // Higham's alternating vector, and the unit vectors e_j it may move to.
+    double known[N + 2][N];
+    double alternatingSign = 1.0;
+    for (int i = 0; i < N; ++i) {
+      known[0][i] = 1.0 / double(N);
+      known[1][i] = alternatingSign * (1.0 + (double(i) / double(N - 1)));
+      alternatingSign = -alternatingSign;
+      for (int j = 0; j < N; ++j) known[2 + j][i] = i == j ? 1.0 : 0.0;
+    }
+    solve(known);
     double v[N], signs[N], oldSigns[N];
-    for (int i = 0; i < N; ++i) v[i] = 1.0 / double(N);
-    solve(v);
+    std::copy(known[0], known[0] + N, v);
     double lowerBound = l1Norm(v);
     double oldLowerBound = lowerBound;
     int maxIndex = -1, oldMaxIndex = -1;
@@ -90,21 +100,14 @@ class FixedFullPivLU {
       for (int i = 1; i < N; ++i)
         if (std::abs(v[i]) > std::abs(v[maxIndex])) maxIndex = i;
       if (maxIndex == oldMaxIndex) break;
-      for (int i = 0; i < N; ++i) v[i] = i == maxIndex ? 1.0 : 0.0;
-      solve(v);
+      std::copy(known[2 + maxIndex], known[2 + maxIndex] + N, v);
       lowerBound = l1Norm(v);
       if (lowerBound <= oldLowerBound) break;
       std::copy(signs, signs + N, oldSigns);
       oldMaxIndex = maxIndex;
       oldLowerBound = lowerBound;
     }
-    double alternatingSign = 1.0;
-    for (int i = 0; i < N; ++i) {
-      v[i] = alternatingSign * (1.0 + (double(i) / double(N - 1)));
-      alternatingSign = -alternatingSign;
-    }
-    solve(v);
-    const double alternateLowerBound = (2.0 * l1Norm(v)) / (3.0 * double(N));
+    const double alternateLowerBound = (2.0 * l1Norm(known[1])) / (3.0 * double(N));
     const double inverseNorm = std::max(lowerBound, alternateLowerBound);
     return inverseNorm == 0.0 ? 0.0 : (1.0 / inverseNorm) / l1Norm_;
   }
@@ -210,20 +213,28 @@ class FixedFullPivLU {
     return acc;
   }
 
-  // FullPivLU::_solve_impl for a vector; triangular_solve_vector, column-major
-  // (products/TriangularSolverVector.h), which skips zero entries.
-  void solve(double* b) const {
-    double c[N];
-    for (int i = 0; i < N; ++i) c[p_[i]] = b[i];
+  // FullPivLU::_solve_impl for M vectors, each with the operations of triangular_solve_vector,
+  // column-major (products/TriangularSolverVector.h), which skips zero entries; the vectors are
+  // independent, so solving them side by side changes no bit.
+  template <int M>
+  void solve(double (&rhs)[M][N]) const {
+    double c[M][N];
+    for (int m = 0; m < M; ++m)
+      for (int i = 0; i < N; ++i) c[m][p_[i]] = rhs[m][i];
     for (int i = 0; i < N; ++i)
-      if (c[i] != 0.0)
-        for (int s = i + 1; s < N; ++s) c[s] -= c[i] * lu_(s, i);
-    for (int i = N - 1; i >= 0; --i)
-      if (c[i] != 0.0) {
-        c[i] /= lu_(i, i);
-        for (int s = 0; s < i; ++s) c[s] -= c[i] * lu_(s, i);
+      for (int m = 0; m < M; ++m) {
+        const double x = c[m][i];
+        for (int s = i + 1; s < N; ++s) c[m][s] = x != 0.0 ? c[m][s] - x * lu_(s, i) : c[m][s];
       }
-    for (int i = 0; i < N; ++i) b[q_[i]] = c[i];
+    for (int i = N - 1; i >= 0; --i)
+      for (int m = 0; m < M; ++m) {
+        const bool nonzero = c[m][i] != 0.0;
+        const double x = nonzero ? c[m][i] / lu_(i, i) : c[m][i];
+        c[m][i] = x;
+        for (int s = 0; s < i; ++s) c[m][s] = nonzero ? c[m][s] - x * lu_(s, i) : c[m][s];
+      }
+    for (int m = 0; m < M; ++m)
+      for (int i = 0; i < N; ++i) rhs[m][q_[i]] = c[m][i];
   }
 
   // FullPivLU::_solve_impl_transposed for a vector; triangular_solve_vector, row-major.
