@@ -2,8 +2,8 @@
 // FullPivLU<Matrix<double, N, N>> (LU/FullPivLU.h) for rank(), rcond() and inverse(): each step
 // mirrors the Eigen code it names, with its operations in the same order, as the compiled
 // SSE2 build performs them (tests/core/elastic/fixed_full_piv_lu_test.cpp checks this bit for
-// bit). Sizes 2 to 8 only: there the triangular solves of Eigen are one panel
-// (EIGEN_TUNE_TRIANGULAR_PANEL_WIDTH = 8) and need no matrix-vector product.
+// bit, for finite entries). Sizes 2 to 8 only: there the triangular solves of Eigen are one
+// panel (EIGEN_TUNE_TRIANGULAR_PANEL_WIDTH = 8) and need no matrix-vector product.
 #pragma once
 #include <algorithm>
 #include <cmath>
