@@ -43,7 +43,9 @@ ForceStats computeSolidAccelerations(ParticleSet<D>& p, const PassContext<D>& ct
   viewAcc.assign(ghosts.size(), Vec<D>::Zero());
   double minDist2 = std::numeric_limits<double>::infinity();
   std::uint64_t pairs = 0;
-#pragma omp parallel for schedule(static) reduction(+ : pairs) reduction(min : minDist2)
+  // Rows in chunks handed out as threads free up: clamped rows (fixed-fixed pairs skipped) cost
+  // less, and lie together. Each row's sums are its own, so the results do not depend on it.
+#pragma omp parallel for schedule(dynamic, 64) reduction(+ : pairs) reduction(min : minDist2)
   for (std::size_t i = 0; i < N; ++i) {
     Vec<D> acc = Vec<D>::Zero(), rowViewAcc = Vec<D>::Zero();
     double dmin2 = std::numeric_limits<double>::infinity();
