@@ -20,19 +20,20 @@ option(GSPH_WERROR "Treat compiler warnings in gsph's own code as errors (script
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(OpenMP REQUIRED)
-# With MPI, the parallel HDF5 of libhdf5-openmpi-dev where it is installed, for every target: one
-# process must not load two HDF5 libraries. A multi-rank job then writes its snapshots from all
-# ranks (core/mpi/src/parallel_snapshot.cpp); without it rank 0 writes what it gathered. Only the C
-# API is used.
-if(GSPH_MPI)
-  set(HDF5_PREFER_PARALLEL TRUE)
-endif()
+# The serial HDF5 (thread-safe in Debian: gsphd writes from several job threads) for every target
+# but gsph-mpi-worker, which takes the parallel HDF5 of libhdf5-openmpi-dev where it is installed
+# (not thread-safe; one writer thread per rank) and then writes a multi-rank job's files from all
+# ranks (core/mpi/src/parallel_snapshot.cpp); without it rank 0 writes what it gathered. No
+# process loads both: core and server are built twice from the same objects (core/CMakeLists.txt,
+# server/CMakeLists.txt). Only the C API is used.
 find_package(HDF5 REQUIRED COMPONENTS C)
 set(GSPH_PARALLEL_HDF5 OFF)
-if(GSPH_MPI AND HDF5_IS_PARALLEL)
-  set(GSPH_PARALLEL_HDF5 ON)
-  find_package(MPI REQUIRED COMPONENTS C)
-  target_link_libraries(hdf5::hdf5 INTERFACE MPI::MPI_C)  # its hdf5.h includes mpi.h
+if(GSPH_MPI)
+  find_package(PkgConfig REQUIRED)
+  pkg_check_modules(GSPH_HDF5_PARALLEL IMPORTED_TARGET hdf5-openmpi)
+  if(GSPH_HDF5_PARALLEL_FOUND)
+    set(GSPH_PARALLEL_HDF5 ON)
+  endif()
 endif()
 message(STATUS "gsph: MPI ${GSPH_MPI}, parallel HDF5 ${GSPH_PARALLEL_HDF5}")
 find_package(spdlog REQUIRED)

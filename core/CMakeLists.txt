@@ -1,17 +1,30 @@
-# gsph_core: all physics. Links no gRPC or protobuf, so it cannot include them.
+# gsph_core: all physics. Links no gRPC or protobuf, so it cannot include them. Its two HDF5 files
+# (snapshots, the initial-conditions loader) are compiled once per HDF5 library: gsph_core with the
+# serial one, gsph_core_parallel_hdf5 (the MPI worker's) with the parallel one; everything else
+# once, as the object library gsph_core_objects.
 file(GLOB_RECURSE GSPH_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
-add_library(gsph_core STATIC ${GSPH_CORE_SOURCES})
-target_include_directories(gsph_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(gsph_core
-  PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX
-  PRIVATE hdf5::hdf5 spdlog::spdlog hwy::hwy)
+set(GSPH_CORE_HDF5_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/src/io/snapshot.cpp
+                           ${CMAKE_CURRENT_SOURCE_DIR}/src/scenes/initial_conditions.cpp)
+list(REMOVE_ITEM GSPH_CORE_SOURCES ${GSPH_CORE_HDF5_SOURCES})
 # Highway's foreach_target re-includes the SIMD sources by their path under src/. No contraction
 # into FMA there: each lane keeps the scalar code's roundings (simd/godunov_pair_lanes.hpp).
-target_include_directories(gsph_core PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/src/simd/godunov_pair_lanes.cpp
   PROPERTIES COMPILE_OPTIONS "-ffp-contract=off")
-target_compile_options(gsph_core PRIVATE $<$<CONFIG:Release>:-O3>)
-set_target_properties(gsph_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
+function(gsph_core_target name kind)
+  add_library(${name} ${kind} ${ARGN})
+  target_include_directories(${name} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+  target_link_libraries(${name} PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX PRIVATE spdlog::spdlog hwy::hwy)
+  target_compile_options(${name} PRIVATE $<$<CONFIG:Release>:-O3>)
+  set_target_properties(${name} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+endfunction()
+gsph_core_target(gsph_core_objects OBJECT ${GSPH_CORE_SOURCES})
+gsph_core_target(gsph_core STATIC $<TARGET_OBJECTS:gsph_core_objects> ${GSPH_CORE_HDF5_SOURCES})
+target_link_libraries(gsph_core PRIVATE hdf5::hdf5)
+if(GSPH_PARALLEL_HDF5)
+  gsph_core_target(gsph_core_parallel_hdf5 STATIC $<TARGET_OBJECTS:gsph_core_objects> ${GSPH_CORE_HDF5_SOURCES})
+  target_link_libraries(gsph_core_parallel_hdf5 PUBLIC PkgConfig::GSPH_HDF5_PARALLEL)
+endif()
 
 if(GSPH_MPI)
   add_subdirectory(mpi)

@@ -13,6 +13,7 @@
 #include "convert.hpp"
 #include "gsph/analysis/run_verdict.hpp"
 #include "gsph/errors.hpp"
+#include "gsph/io/snapshot.hpp"
 #include "gsph/setup/setup.hpp"
 #include "gsph/simd/godunov_pair_lanes.hpp"
 #include "server_app.hpp"
@@ -177,6 +178,11 @@ int main(int argc, char** argv) {
     return 2;
   }
   spdlog::info("pair kernels: {} instructions", gsph::simdTargetName());
+  if (!gsph::io::hdf5IsThreadSafe()) {  // jobs write their files from their own threads
+    std::cerr << "gsphd: this build's HDF5 library is not thread-safe (the parallel HDF5 is not); "
+                 "build gsphd with the serial libhdf5-dev\n";
+    return 1;
+  }
   if (const std::string why = whyNoRanks(mpi, 2); !why.empty()) spdlog::info("jobs with ranks > 1 are refused: {}", why);
   else spdlog::info("jobs with ranks > 1 run {} under {}", mpi.worker.string(), findProgram(mpi.mpirun));
   if (mpi.asRoot)

@@ -325,6 +325,11 @@ void writeXdmf(const std::filesystem::path& h5, int D, std::size_t n, double tim
 
 static_assert(std::is_same_v<hid_t, HdfId>, "io::HdfId must be HDF5's hid_t");
 
+bool hdf5IsThreadSafe() {
+  hbool_t threadSafe = false;
+  return H5is_library_threadsafe(&threadSafe) >= 0 && threadSafe;
+}
+
 HdfId snapshotCreationList() {  // the caller closes it
   const hid_t fcpl = H5Pcreate(H5P_FILE_CREATE);
   if (fcpl < 0 || H5Pset_obj_track_times(fcpl, 0) < 0) {

@@ -155,5 +155,9 @@ TEST(Checkpoint, RejectsAFileOfAnotherSpec) {
   EXPECT_THROW(io::loadCheckpoint(dir.path() / "s.h5", spec), std::runtime_error);  // not a checkpoint
 }
 
+// gsphd writes its jobs' files from several threads: the HDF5 it is built with (gsph_core's, the
+// serial libhdf5-dev) must serialise them (the parallel HDF5 of the MPI worker does not).
+TEST(Snapshot, TheCoreHdf5IsThreadSafe) { EXPECT_TRUE(io::hdf5IsThreadSafe()); }
+
 }  // namespace
 }  // namespace gsph

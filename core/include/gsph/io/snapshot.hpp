@@ -53,6 +53,10 @@ void writeSnapshot(const std::filesystem::path& path, const Engine& engine, cons
 
 SnapshotHeader readHeader(const std::filesystem::path& path);
 
+// Whether the HDF5 library this program runs with serialises calls from several threads (Debian's
+// serial HDF5 does, the parallel one does not).
+bool hdf5IsThreadSafe();
+
 // Rebuilds the run of spec from a checkpoint: the setup of buildSetup(spec) with positions,
 // velocities (and every other time-integrated field), time, step and leapfrog state replaced.
 // Throws std::runtime_error if the file does not belong to this spec (dimension, ids).
