@@ -10,6 +10,11 @@ list(REMOVE_ITEM GSPH_CORE_SOURCES ${GSPH_CORE_HDF5_SOURCES})
 # into FMA there: each lane keeps the scalar code's roundings (simd/godunov_pair_lanes.hpp).
 set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/src/simd/godunov_pair_lanes.cpp
   PROPERTIES COMPILE_OPTIONS "-ffp-contract=off")
+# The pair loops of the solid passes: GCC's default limits leave the 3-D products Q_i phi (3 x 9
+# by 9) as calls, two per pair; inlined, they do the same arithmetic without the calls.
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/src/passes/solid_accelerations.cpp
+                            ${CMAKE_CURRENT_SOURCE_DIR}/src/passes/solid_rates.cpp
+  PROPERTIES COMPILE_OPTIONS "--param=max-inline-insns-single=2000;--param=max-inline-insns-auto=2000")
 
 function(gsph_core_target name kind)
   add_library(${name} ${kind} ${ARGN})
