@@ -191,8 +191,12 @@ interrupt)
   ;;
 health)
   wave 2.6 2 false > "$out/wave2.json"; wave 2.6 1 false > "$out/wave1.json"
-  for r in 1 2; do  # two layers: singular quadratic moments, every particle drops to order 1
-    printf '{"scene":"plate","dimension":2,"sceneParameters":{"n_thickness":2,"gradient_correction":2},"scheme":{"method":"godunov","interpolation":"linear","allowUnstable":true},"tEnd":0.002,"ranks":%s}\n' "$r" > "$out/layers$r.json"
+  # Two layers: singular quadratic moments, every particle drops to order 1. 78 steps with a
+  # snapshot every 6 or 7 (each one sampled by both runs): the watches, which skip progress
+  # events when they fall behind, see enough of the same samples (26 steps without snapshots
+  # gave 2 in common once).
+  for r in 1 2; do
+    printf '{"scene":"plate","dimension":2,"sceneParameters":{"n_thickness":2,"gradient_correction":2},"scheme":{"method":"godunov","interpolation":"linear","allowUnstable":true},"tEnd":0.006,"outputInterval":0.0005,"ranks":%s}\n' "$r" > "$out/layers$r.json"
   done
   progress_period=0  # a progress event every step: the two runs sample many of the same steps
   # One job at a time: the one-process jobs (a fraction of a second) wait behind the ranks' job,
