@@ -1,9 +1,10 @@
-# gsph_core: all physics. Links no gRPC or protobuf, so it cannot include them. Its two HDF5 files
-# (snapshots, the initial-conditions loader) are compiled once per HDF5 library: gsph_core with the
+# gsph_core: all physics. Links no gRPC or protobuf, so it cannot include them. Its HDF5 files
+# (snapshots written and read, the initial-conditions loader) are compiled once per HDF5 library: gsph_core with the
 # serial one, gsph_core_parallel_hdf5 (the MPI worker's) with the parallel one; everything else
 # once, as the object library gsph_core_objects.
 file(GLOB_RECURSE GSPH_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 set(GSPH_CORE_HDF5_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/src/io/snapshot.cpp
+                           ${CMAKE_CURRENT_SOURCE_DIR}/src/io/snapshot_read.cpp
                            ${CMAKE_CURRENT_SOURCE_DIR}/src/scenes/initial_conditions.cpp)
 list(REMOVE_ITEM GSPH_CORE_SOURCES ${GSPH_CORE_HDF5_SOURCES})
 # Highway's foreach_target re-includes the SIMD sources by their path under src/. No contraction

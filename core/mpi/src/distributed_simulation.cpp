@@ -152,19 +152,26 @@ ParticleSet<D> DistributedSimulation<D>::gather() const {
       appendRecord(p_, i, Fields::All, mine);
     }
   const Received r = gatherToRoot(comm_, mine);
-  ParticleSet<D> all;
-  if (rank_ != 0) return all;
-  const std::size_t N = setup_.particles.size(), stride = sizeof(std::uint64_t) + recordBytes(shape_, Fields::All);
-  if (r.bytes.size() != N * stride)
-    throw std::logic_error("distributed run: the gather holds " + std::to_string(r.bytes.size() / stride) +
-                           " particles, not " + std::to_string(N));
-  resizeLike(all, shape_, N);
+  if (rank_ != 0) return ParticleSet<D>{};
+  return unpackRecords(r, 0, setup_.particles.size());
+}
+
+// The (global index, record) pairs of r as the particles [first, first + count) by global index.
+template <int D>
+ParticleSet<D> DistributedSimulation<D>::unpackRecords(const Received& r, std::uint64_t first,
+                                                       std::uint64_t count) const {
+  const std::size_t stride = sizeof(std::uint64_t) + recordBytes(shape_, Fields::All);
+  if (r.bytes.size() != count * stride)
+    throw std::logic_error("distributed run: rank " + std::to_string(rank_) + " received " +
+                           std::to_string(r.bytes.size() / stride) + " particles, not " + std::to_string(count));
+  ParticleSet<D> set;
+  resizeLike(set, shape_, count);
   for (std::size_t at = 0; at < r.bytes.size(); at += stride) {
     std::uint64_t g = 0;
     std::memcpy(&g, r.bytes.data() + at, sizeof g);
-    readRecord(all, g, Fields::All, r.bytes.data() + at + sizeof g);
+    readRecord(set, g - first, Fields::All, r.bytes.data() + at + sizeof g);
   }
-  return all;
+  return set;
 }
 
 // Rank r's block of global indices: [N r / R, N (r + 1) / R).
@@ -189,20 +196,7 @@ ParticleSet<D> DistributedSimulation<D>::gatherBlock() const {
     out[q].insert(out[q].end(), g, g + sizeof(std::uint64_t));
     appendRecord(p_, i, Fields::All, out[q]);
   }
-  const Received r = allToAll(comm_, out);
-  const std::uint64_t first = blockStart(rank_), count = blockStart(rank_ + 1) - first;
-  const std::size_t stride = sizeof(std::uint64_t) + recordBytes(shape_, Fields::All);
-  if (r.bytes.size() != count * stride)
-    throw std::logic_error("distributed run: block " + std::to_string(rank_) + " received " +
-                           std::to_string(r.bytes.size() / stride) + " particles, not " + std::to_string(count));
-  ParticleSet<D> block;
-  resizeLike(block, shape_, count);
-  for (std::size_t at = 0; at < r.bytes.size(); at += stride) {
-    std::uint64_t g = 0;
-    std::memcpy(&g, r.bytes.data() + at, sizeof g);
-    readRecord(block, g - first, Fields::All, r.bytes.data() + at + sizeof g);
-  }
-  return block;
+  return unpackRecords(allToAll(comm_, out), blockStart(rank_), blockStart(rank_ + 1) - blockStart(rank_));
 }
 
 template <int D>

@@ -110,6 +110,7 @@ class DistributedSimulation {
  private:
   void distribute(const ParticleSet<D>& held, const std::vector<std::uint64_t>& heldGid);
   void assemble(const Received& owned, const Received& halo);
+  ParticleSet<D> unpackRecords(const Received& r, std::uint64_t first, std::uint64_t count) const;
   // The halo's fields `which` from their owners; `extra`: also that per-particle array (the
   // velocity gradient of second-order states, which the evaluator holds).
   void refreshHalo(Fields which, std::vector<Mat<D>>* extra = nullptr);
