@@ -8,8 +8,10 @@ set(GSPH_CORE_HDF5_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/src/io/snapshot.cpp
                            ${CMAKE_CURRENT_SOURCE_DIR}/src/scenes/initial_conditions.cpp)
 list(REMOVE_ITEM GSPH_CORE_SOURCES ${GSPH_CORE_HDF5_SOURCES})
 # Highway's foreach_target re-includes the SIMD sources by their path under src/. No contraction
-# into FMA there: each lane keeps the scalar code's roundings (simd/godunov_pair_lanes.hpp).
+# into FMA there: each lane keeps the scalar code's roundings (simd/godunov_pair_lanes.hpp), the
+# same on every instruction set.
 set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/src/simd/godunov_pair_lanes.cpp
+                            ${CMAKE_CURRENT_SOURCE_DIR}/src/simd/solid_rate_lanes.cpp
   PROPERTIES COMPILE_OPTIONS "-ffp-contract=off")
 # The pair loops of the solid passes: GCC's default limits leave the 3-D products Q_i phi (3 x 9
 # by 9) as calls, two per pair; inlined, they do the same arithmetic without the calls.

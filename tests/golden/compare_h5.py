@@ -1,6 +1,7 @@
 #!/usr/bin/python3
 """Compares the HDF5 results of two runs of the same spec: every dataset and every attribute
-present in both, exactly (byte for byte) or to a relative tolerance for floating-point data.
+present in both, exactly (byte for byte) or, for floating-point data, to a tolerance relative to
+the dataset's largest magnitude: max |a - b| / max(|a|, |b|) <= R.
 
 Usage: compare_h5.py DIR_A DIR_B [--rtol R]
 Prints one line per file and the largest relative difference of x and v; exit 1 on a difference.
@@ -41,9 +42,15 @@ def differs(a, b, rtol):
         return not np.array_equal(a, b), 0.0
     if a.tobytes() == b.tobytes():
         return False, 0.0
-    scale = np.maximum(np.abs(a), np.abs(b))
-    scale = np.where(scale > 0, scale, 1.0)
-    rel = float(np.max(np.abs(a - b) / scale)) if a.size else 0.0
+    if not np.array_equal(np.isnan(a), np.isnan(b)):
+        return True, float("inf")
+    # Relative to the dataset's largest magnitude (the field's max norm): an element at rounding
+    # level, such as a velocity component zero by symmetry, has no relative precision of its own.
+    finite = ~np.isnan(a)
+    if not finite.any():
+        return False, 0.0
+    scale = float(max(np.max(np.abs(a[finite])), np.max(np.abs(b[finite]))))
+    rel = float(np.max(np.abs(a[finite] - b[finite]))) / scale if scale > 0 else 0.0
     return rel > rtol, rel
 
 

@@ -9,6 +9,7 @@
 // velocity and the plate grew unstable at order 2 (cubic where P < 0).
 // Without correction u_ji = -u_ij = -g_ij and this is the plain a_i = sum_j m_j M_ij g_ij.
 #include <algorithm>
+#include <array>
 #include <limits>
 
 #include "gsph/elastic/stress.hpp"
@@ -18,22 +19,44 @@
 
 namespace gsph {
 
-template <int D>
-ForceStats computeSolidAccelerations(ParticleSet<D>& p, const PassContext<D>& ctx, const SolidPassInputs<D>& in,
-                                     const std::vector<SolidPairCache>& cache,
-                                     const std::vector<typename CorrectedGradient<D>::Weights>& correctionQ) {
+namespace {
+
+template <int D, int NC>
+ForceStats accelerationRows(ParticleSet<D>& p, const PassContext<D>& ctx, const SolidPassInputs<D>& in,
+                            const std::vector<SolidPairCache>& cache,
+                            const std::vector<typename CorrectedGradient<D>::Weights>& correctionQ) {
   using CG = CorrectedGradient<D>;
+  using Columns = Eigen::Matrix<double, NC, 1>;
+  using Factor = Eigen::Matrix<double, D, NC>;
+  constexpr std::array<int, NC> cols = usedCorrectionColumns<D, NC>();
   const PairKernels<D> pairKernels(ctx.kernel.h, ctx.kernel.kappa);
   const bool godunov = ctx.godunov();
   const std::size_t N = p.size();
   const bool corrected = isCorrected(in.correction);
   const double rc2 = ctx.cutoff * ctx.cutoff, invH = 1.0 / ctx.kernel.h;
   std::vector<Mat<D>> sigmaHat;
+  // Godunov with the correction, reassociated per particle (docs/equations.md §5):
+  //   sum_j m_j sigma_i u_ij = A_i b_i,  A_i = sigma_i Q_i,  b_i = sum_j m_j gamma_ij phi_ij;
+  //   sigma_j u_ji = gamma_ij B_j phi_ij,  B_j = sigma_j Q_j S  (phi_ji = S phi_ij, S flips the
+  //   linear part), on the columns `cols` that Q uses.
+  std::vector<Factor> ownFactor, neighbourFactor;
   if (corrected) {
     sigmaHat.resize(N);
     for (std::size_t i = 0; i < N; ++i) {
       sigmaHat[i] = totalStress<D>(p.P[i], p.S[i]);
       if (!godunov) sigmaHat[i] /= p.rho[i] * p.rho[i];
+    }
+    if (godunov) {
+      ownFactor.resize(N);
+      neighbourFactor.resize(N);
+#pragma omp parallel for schedule(static)
+      for (std::size_t i = 0; i < N; ++i) {
+        Factor Qc;
+        for (int c = 0; c < NC; ++c) Qc.col(c) = correctionQ[i].col(cols[c]);
+        ownFactor[i].noalias() = sigmaHat[i] * Qc;
+        neighbourFactor[i] = ownFactor[i];
+        neighbourFactor[i].template leftCols<D>() = -neighbourFactor[i].template leftCols<D>();
+      }
     }
   }
   const double shearDamping = godunov ? ctx.scheme.shearDamping : 0.0;
@@ -48,6 +71,8 @@ ForceStats computeSolidAccelerations(ParticleSet<D>& p, const PassContext<D>& ct
 #pragma omp parallel for schedule(dynamic, 64) reduction(+ : pairs) reduction(min : minDist2)
   for (std::size_t i = 0; i < N; ++i) {
     Vec<D> acc = Vec<D>::Zero(), rowViewAcc = Vec<D>::Zero();
+    Vec<D> neighbourSum = Vec<D>::Zero(), pressureSum = Vec<D>::Zero();  // sum m gamma B_j phi; sum m (P_i+P_j-2P*) F x
+    Columns ownSum = Columns::Zero();                                     // b_i
     double dmin2 = std::numeric_limits<double>::infinity();
     const bool fixedRow = p.isFixed(i);
     const std::int32_t ghostRow = withGhosts ? ghosts.slot(i) : -1;  // a ghost's free neighbours j see its view
@@ -67,15 +92,13 @@ ForceStats computeSolidAccelerations(ParticleSet<D>& p, const PassContext<D>& ct
         }
         // gamma_ij = -V2 F. The S parts of 2 sigma* and sigmaHat_i + sigmaHat_j cancel, so
         // M'_ij = (P_i + P_j - 2 P*) I exactly.
-        const double gamma = -s.gradientFactor;
-        const typename CG::Basis phiIJ = CG::basis(Vec<D>(-xij), invH);
-        typename CG::Basis phiJI = phiIJ;
-        phiJI.template head<D>() = -phiJI.template head<D>();  // phi(x_i - x_j): the linear part flips
-        const Vec<D> uij = gamma * (correctionQ[i] * phiIJ);
-        const Vec<D> uji = gamma * (correctionQ[j] * phiJI);
-        acc += p.m[j] * (sigmaHat[i] * uij - sigmaHat[j] * uji +
-                         ((p.P[i] + p.P[j] - 2.0 * s.Pstar) * s.gradientFactor) * xij);
-        if (ghostRow >= 0) rowViewAcc -= p.m[j] * (sigmaHat[j] * uji);
+        const typename CG::Basis phi = CG::basis(Vec<D>(-xij), invH);
+        Columns phiUsed;
+        for (int c = 0; c < NC; ++c) phiUsed[c] = phi[cols[c]];
+        const double mGamma = -p.m[j] * s.gradientFactor;
+        ownSum += mGamma * phiUsed;
+        neighbourSum.noalias() += mGamma * (neighbourFactor[j] * phiUsed);
+        pressureSum += (p.m[j] * ((p.P[i] + p.P[j] - 2.0 * s.Pstar) * s.gradientFactor)) * xij;
         return;
       }
       const SolidPairTerm<D> t = solidPairTermFrom<D>(p, ctx, in, pairKernels, i, j, xij);
@@ -90,6 +113,10 @@ ForceStats computeSolidAccelerations(ParticleSet<D>& p, const PassContext<D>& ct
         acc += p.m[j] * t.acceleration;
       }
     });
+    if (godunov && corrected) {
+      acc += ownFactor[i] * ownSum - neighbourSum + pressureSum;
+      rowViewAcc = -neighbourSum;
+    }
     p.a[i] = acc;
     if (ghostRow >= 0) viewAcc[ghostRow] = rowViewAcc;
     minDist2 = std::min(minDist2, dmin2);
@@ -99,6 +126,17 @@ ForceStats computeSolidAccelerations(ParticleSet<D>& p, const PassContext<D>& ct
   st.pairEvaluations = pairs;
   st.minPairDistance = N ? std::sqrt(minDist2) : 0.0;
   return st;
+}
+
+}  // namespace
+
+template <int D>
+ForceStats computeSolidAccelerations(ParticleSet<D>& p, const PassContext<D>& ctx, const SolidPassInputs<D>& in,
+                                     const std::vector<SolidPairCache>& cache,
+                                     const std::vector<typename CorrectedGradient<D>::Weights>& correctionQ) {
+  using CG = CorrectedGradient<D>;
+  if (in.correction == GradientCorrection::Bilinear) return accelerationRows<D, CG::KB>(p, ctx, in, cache, correctionQ);
+  return accelerationRows<D, CG::K>(p, ctx, in, cache, correctionQ);
 }
 
 #define GSPH_INSTANTIATE(D)                                                                                      \

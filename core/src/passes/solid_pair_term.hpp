@@ -2,6 +2,8 @@
 // i (x_ij = x_i - x_j), evaluated with the lower index first so that f_ij = -f_ji bit for bit;
 // shared by the rates and the force pass.
 #pragma once
+#include <array>
+
 #include "gsph/passes/solid_forces.hpp"
 
 namespace gsph {
@@ -21,6 +23,21 @@ SolidPairTerm<D> solidPairTermFrom(const ParticleSet<D>& p, const PassContext<D>
   t.acceleration = -t.acceleration;
   t.gradientWeight = -t.gradientWeight;
   return t;
+}
+
+// The columns of the weights Q_i that a correction order uses: for the bilinear order (4) its KB
+// monomials (the squares' moments are not formed and their columns of Q are zero), else all K.
+template <int D, int NC>
+constexpr std::array<int, NC> usedCorrectionColumns() {
+  using CG = CorrectedGradient<D>;
+  static_assert(NC == CG::KB || NC == CG::K);
+  std::array<int, NC> cols{};
+  if constexpr (NC == CG::KB && CG::KB != CG::K) {
+    cols = CG::bilinearIndex();
+  } else {
+    for (int c = 0; c < NC; ++c) cols[c] = c;
+  }
+  return cols;
 }
 
 // L_i = rho_i sum m_j (v_j - v_i) g^T (Godunov, §5) or (1/rho_i) sum ... (standard, GMS01).
