@@ -8,6 +8,8 @@
 // dissipative; with the corrected weights its power is an indefinite form of the relative
 // velocity and the plate grew unstable at order 2 (cubic where P < 0).
 // Without correction u_ji = -u_ij = -g_ij and this is the plain a_i = sum_j m_j M_ij g_ij.
+#include <omp.h>
+
 #include <algorithm>
 #include <array>
 #include <limits>
@@ -15,6 +17,7 @@
 #include "gsph/elastic/stress.hpp"
 #include "gsph/passes/pair_entries.hpp"
 #include "gsph/passes/solid_forces.hpp"
+#include "gsph/simd/solid_acceleration_lanes.hpp"
 #include "solid_pair_term.hpp"
 
 namespace gsph {
@@ -66,6 +69,10 @@ ForceStats accelerationRows(ParticleSet<D>& p, const PassContext<D>& ctx, const 
   viewAcc.assign(ghosts.size(), Vec<D>::Zero());
   double minDist2 = std::numeric_limits<double>::infinity();
   std::uint64_t pairs = 0;
+  // Godunov with the correction in 2-D and 3-D: the pair sums in lanes, one batch per thread.
+  const bool lanes = godunov && corrected && solidRateLanesCover(D);
+  std::vector<SolidAccelerationBatch> batches(lanes ? omp_get_max_threads() : 0);
+  std::vector<SolidAccelerationLaneSums> laneSums(batches.size());
   // Rows in chunks handed out as threads free up: clamped rows (fixed-fixed pairs skipped) cost
   // less, and lie together. Each row's sums are its own, so the results do not depend on it.
 #pragma omp parallel for schedule(dynamic, 64) reduction(+ : pairs) reduction(min : minDist2)
@@ -76,43 +83,77 @@ ForceStats accelerationRows(ParticleSet<D>& p, const PassContext<D>& ctx, const 
     double dmin2 = std::numeric_limits<double>::infinity();
     const bool fixedRow = p.isFixed(i);
     const std::int32_t ghostRow = withGhosts ? ghosts.slot(i) : -1;  // a ghost's free neighbours j see its view
-    forEachPairOf<D>(i, ctx.neighbors, ctx.box, p, rc2, [&](std::size_t e, std::uint32_t j, const Vec<D>& xij, double r2) GSPH_ALWAYS_INLINE {
-      ++pairs;
-      dmin2 = std::min(dmin2, r2);
-      if (fixedRow && p.isFixed(j)) return;  // moves nothing
-      if (godunov) {
-        const GodunovSolidScalars& s = cache[e].scalars;
+    if (lanes) {
+      SolidAccelerationBatch& B = batches[omp_get_thread_num()];
+      SolidAccelerationLaneSums& sums = laneSums[omp_get_thread_num()];
+      clearSolidAccelerationSums(sums);
+      SolidAccelerationRow row;
+      for (int a = 0; a < D; ++a)
+        for (int b = 0; b < D; ++b) row.gradVel[a * D + b] = p.gradVel[i](a, b);
+      row.rho = p.rho[i], row.pressure = p.P[i], row.invH = invH;
+      row.shearModulus = in.shearModulus, row.shearDamping = shearDamping;
+      forEachPairOf<D>(i, ctx.neighbors, ctx.box, p, rc2, [&](std::size_t e, std::uint32_t j, const Vec<D>& xij, double r2) GSPH_ALWAYS_INLINE {
+        ++pairs;
+        dmin2 = std::min(dmin2, r2);
+        if (fixedRow && p.isFixed(j)) return;  // moves nothing
+        const std::size_t k = B.size++;
+        const Vec<D> dv = p.v[j] - p.v[i];
+        for (int a = 0; a < D; ++a) B.x[a][k] = xij[a], B.dv[a][k] = dv[a];
+        B.r2[k] = r2;
         if (shearDamping > 0.0)
-          acc += p.m[j] * shearDampingAcceleration<D>(p.v[i], p.v[j], p.gradVel[i], p.gradVel[j], xij,
-                                                      s.gradientFactor, 0.5 * (p.rho[i] + p.rho[j]), in.shearModulus,
-                                                      shearDamping);
-        if (!corrected) {
-          acc += p.m[j] * godunovSolidPairTerm<D>(s, p.S[i], p.S[j], xij).acceleration;
+          for (int a = 0; a < D; ++a)
+            for (int b = 0; b < D; ++b) B.gradVel[a * D + b][k] = p.gradVel[j](a, b);
+        const double* factor = neighbourFactor[j].data();
+        for (int q = 0; q < D * NC; ++q) B.factor[q][k] = factor[q];
+        const GodunovSolidScalars& s = cache[e].scalars;
+        B.mass[k] = p.m[j], B.rho[k] = p.rho[j], B.pressure[k] = p.P[j];
+        B.Pstar[k] = s.Pstar, B.gradientFactor[k] = s.gradientFactor;
+        if (B.size == kSolidAccelerationBatch) accumulateSolidAccelerationBatch(B, D, NC, row, sums);
+      });
+      accumulateSolidAccelerationBatch(B, D, NC, row, sums);
+      for (int c = 0; c < NC; ++c) ownSum[c] = solidLaneTotal(sums.own[c]);
+      for (int a = 0; a < D; ++a) {
+        neighbourSum[a] = solidLaneTotal(sums.neighbour[a]);
+        pressureSum[a] = solidLaneTotal(sums.pressure[a]);
+        acc[a] = solidLaneTotal(sums.damping[a]);
+      }
+    } else {
+      forEachPairOf<D>(i, ctx.neighbors, ctx.box, p, rc2, [&](std::size_t e, std::uint32_t j, const Vec<D>& xij, double r2) GSPH_ALWAYS_INLINE {
+        ++pairs;
+        dmin2 = std::min(dmin2, r2);
+        if (fixedRow && p.isFixed(j)) return;  // moves nothing
+        if (godunov) {
+          const GodunovSolidScalars& s = cache[e].scalars;
+          if (shearDamping > 0.0)
+            acc += p.m[j] * shearDampingAcceleration<D>(p.v[i], p.v[j], p.gradVel[i], p.gradVel[j], xij,
+                                                        s.gradientFactor, 0.5 * (p.rho[i] + p.rho[j]), in.shearModulus,
+                                                        shearDamping);
+          if (!corrected) {
+            acc += p.m[j] * godunovSolidPairTerm<D>(s, p.S[i], p.S[j], xij).acceleration;
+            return;
+          }
+          // gamma_ij = -V2 F. The S parts of 2 sigma* and sigmaHat_i + sigmaHat_j cancel, so
+          // M'_ij = (P_i + P_j - 2 P*) I exactly.
+          const Columns phiUsed = usedBasis<D, NC>(xij, invH);
+          const double mGamma = -p.m[j] * s.gradientFactor;
+          ownSum += mGamma * phiUsed;
+          neighbourSum.noalias() += mGamma * (neighbourFactor[j] * phiUsed);
+          pressureSum += (p.m[j] * ((p.P[i] + p.P[j] - 2.0 * s.Pstar) * s.gradientFactor)) * xij;
           return;
         }
-        // gamma_ij = -V2 F. The S parts of 2 sigma* and sigmaHat_i + sigmaHat_j cancel, so
-        // M'_ij = (P_i + P_j - 2 P*) I exactly.
-        const typename CG::Basis phi = CG::basis(Vec<D>(-xij), invH);
-        Columns phiUsed;
-        for (int c = 0; c < NC; ++c) phiUsed[c] = phi[cols[c]];
-        const double mGamma = -p.m[j] * s.gradientFactor;
-        ownSum += mGamma * phiUsed;
-        neighbourSum.noalias() += mGamma * (neighbourFactor[j] * phiUsed);
-        pressureSum += (p.m[j] * ((p.P[i] + p.P[j] - 2.0 * s.Pstar) * s.gradientFactor)) * xij;
-        return;
-      }
-      const SolidPairTerm<D> t = solidPairTermFrom<D>(p, ctx, in, pairKernels, i, j, xij);
-      if (corrected) {
-        const double gamma = r2 > 0 ? -t.gradientWeight.dot(xij) / r2 : 0.0;
-        const Vec<D> uij = gamma * (correctionQ[i] * CG::basis(Vec<D>(-xij), invH));
-        const Vec<D> uji = gamma * (correctionQ[j] * CG::basis(xij, invH));
-        const Mat<D> remainder = t.stressFactor - sigmaHat[i] - sigmaHat[j];
-        acc += p.m[j] * (sigmaHat[i] * uij - sigmaHat[j] * uji + remainder * t.gradientWeight);
-        if (ghostRow >= 0) rowViewAcc -= p.m[j] * (sigmaHat[j] * uji);
-      } else {
-        acc += p.m[j] * t.acceleration;
-      }
-    });
+        const SolidPairTerm<D> t = solidPairTermFrom<D>(p, ctx, in, pairKernels, i, j, xij);
+        if (corrected) {
+          const double gamma = r2 > 0 ? -t.gradientWeight.dot(xij) / r2 : 0.0;
+          const Vec<D> uij = gamma * (correctionQ[i] * CG::basis(Vec<D>(-xij), invH));
+          const Vec<D> uji = gamma * (correctionQ[j] * CG::basis(xij, invH));
+          const Mat<D> remainder = t.stressFactor - sigmaHat[i] - sigmaHat[j];
+          acc += p.m[j] * (sigmaHat[i] * uij - sigmaHat[j] * uji + remainder * t.gradientWeight);
+          if (ghostRow >= 0) rowViewAcc -= p.m[j] * (sigmaHat[j] * uji);
+        } else {
+          acc += p.m[j] * t.acceleration;
+        }
+      });
+    }
     if (godunov && corrected) {
       acc += ownFactor[i] * ownSum - neighbourSum + pressureSum;
       rowViewAcc = -neighbourSum;

@@ -5,6 +5,7 @@
 #include <array>
 
 #include "gsph/passes/solid_forces.hpp"
+#include "gsph/simd/solid_rate_lanes.hpp"
 
 namespace gsph {
 
@@ -38,6 +39,19 @@ constexpr std::array<int, NC> usedCorrectionColumns() {
     for (int c = 0; c < NC; ++c) cols[c] = c;
   }
   return cols;
+}
+
+// phi(x_j - x_i) on those columns, formed as CorrectedGradient<D>::basis forms them, from scalars
+// (an Eigen temporary of -x_ij cost a store-forwarding stall per pair).
+template <int D, int NC>
+GSPH_ALWAYS_INLINE inline Eigen::Matrix<double, NC, 1> usedBasis(const Vec<D>& xij, double invH) {
+  constexpr BasisMonomials<D, NC> mono;
+  double r[D];
+  for (int a = 0; a < D; ++a) r[a] = -xij[a];
+  Eigen::Matrix<double, NC, 1> phi;
+  for (int c = 0; c < NC; ++c)
+    phi[c] = mono.second[c] < 0 ? r[mono.first[c]] * invH : r[mono.first[c]] * r[mono.second[c]] * invH * invH;
+  return phi;
 }
 
 // L_i = rho_i sum m_j (v_j - v_i) g^T (Godunov, §5) or (1/rho_i) sum ... (standard, GMS01).

@@ -84,17 +84,12 @@ ForceStats rateRows(ParticleSet<D>& p, const PassContext<D>& ctx, const SolidPas
         if (B.size == kSolidRateBatch) accumulateSolidRateBatch(B, D, NC, invH, logDensityGradient, sums);
       });
       accumulateSolidRateBatch(B, D, NC, invH, logDensityGradient, sums);
-      const auto laneTotal = [](const double* lanesOf) {
-        double t = lanesOf[0];
-        for (std::size_t l = 1; l < kSolidLanes; ++l) t += lanesOf[l];
-        return t;
-      };
-      for (int q = 0; q < PackedMoments::RowsAtCompileTime; ++q) Mpacked[q] = laneTotal(sums.moments[q]);
+      for (int q = 0; q < PackedMoments::RowsAtCompileTime; ++q) Mpacked[q] = solidLaneTotal(sums.moments[q]);
       for (int a = 0; a < D; ++a)
-        for (int k = 0; k < NC; ++k) Y(a, k) = laneTotal(sums.Y[a][k]);
+        for (int k = 0; k < NC; ++k) Y(a, k) = solidLaneTotal(sums.Y[a][k]);
       if (logDensityGradient)
-        for (int k = 0; k < NC; ++k) Yrho[k] = laneTotal(sums.Yrho[k]);
-      div = laneTotal(sums.div);
+        for (int k = 0; k < NC; ++k) Yrho[k] = solidLaneTotal(sums.Yrho[k]);
+      div = solidLaneTotal(sums.div);
     } else {
       forEachPairOf<D>(i, ctx.neighbors, ctx.box, p, rc2, [&](std::size_t e, std::uint32_t j, const Vec<D>& xij, double r2) GSPH_ALWAYS_INLINE {
         ++pairs;

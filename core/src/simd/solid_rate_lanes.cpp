@@ -17,25 +17,9 @@ namespace gsph {
 namespace HWY_NAMESPACE {
 namespace hn = hwy::HWY_NAMESPACE;
 
-// The monomial table of the bilinear (NC = D + D(D-1)/2) or the full quadratic (NC = K) basis,
-// in CorrectedGradient<D>::basis's column order.
-template <int D, int NC>
-struct Monomials {
-  int first[NC];
-  int second[NC];
-  constexpr Monomials() : first(), second() {
-    constexpr bool bilinear = NC == D + D * (D - 1) / 2;
-    int c = 0;
-    for (int a = 0; a < D; ++a, ++c) first[c] = a, second[c] = -1;
-    for (int a = 0; a < D; ++a)
-      for (int b = a; b < D; ++b)
-        if (!bilinear || a != b) first[c] = a, second[c++] = b;
-  }
-};
-
 template <int D, int NC, bool withRho>
 void accumulate(const SolidRateBatch& B, std::size_t n, double invH, SolidRateLaneSums& S) {
-  constexpr Monomials<D, NC> mono;
+  constexpr BasisMonomials<D, NC> mono;
   constexpr int NP = NC * (NC + 1) / 2;
   const hn::CappedTag<double, kSolidLanes> d;
   using V = hn::Vec<decltype(d)>;

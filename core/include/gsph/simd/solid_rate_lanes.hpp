@@ -36,6 +36,30 @@ struct SolidRateLaneSums {
   alignas(64) double div[kSolidLanes];
 };
 
+// The monomials of the bilinear (NC = D + D(D-1)/2) or the full quadratic (NC = K) basis, in
+// CorrectedGradient<D>::basis's column order: column c is r_a / h (a = first[c], second[c] < 0)
+// or r_a r_b / h^2 (b = second[c]).
+template <int D, int NC>
+struct BasisMonomials {
+  int first[NC];
+  int second[NC];
+  constexpr BasisMonomials() : first(), second() {
+    constexpr bool bilinear = NC == D + D * (D - 1) / 2;
+    int c = 0;
+    for (int a = 0; a < D; ++a, ++c) first[c] = a, second[c] = -1;
+    for (int a = 0; a < D; ++a)
+      for (int b = a; b < D; ++b)
+        if (!bilinear || a != b) first[c] = a, second[c++] = b;
+  }
+};
+
+// A lane sum's partial sums added in lane order.
+inline double solidLaneTotal(const double* partialSums) {
+  double total = partialSums[0];
+  for (std::size_t l = 1; l < kSolidLanes; ++l) total += partialSums[l];
+  return total;
+}
+
 // Zeroes the sums (before a row).
 void clearSolidRateSums(SolidRateLaneSums& sums);
 
