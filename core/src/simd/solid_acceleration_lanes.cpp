@@ -60,8 +60,14 @@ void accumulate(const SolidAccelerationBatch& B, std::size_t n, const SolidAccel
         const V r2 = hn::Load(d, B.r2 + e);
         V dv[D];
         for (int a = 0; a < D; ++a) {
-          V Lx = hn::Mul(hn::Add(Li[a][0], hn::Load(d, B.gradVel[a * D] + e)), x[0]);
-          for (int b = 1; b < D; ++b) Lx = hn::Add(Lx, hn::Mul(hn::Add(Li[a][b], hn::Load(d, B.gradVel[a * D + b] + e)), x[b]));
+          V t[D];
+          for (int b = 0; b < D; ++b) t[b] = hn::Mul(hn::Add(Li[a][b], hn::Load(d, B.gradVel[a * D + b] + e)), x[b]);
+          // Eigen's 3 x 3 product sums the third row as t0 + (t1 + t2), the others in order.
+          V Lx = t[0];
+          if (D == 3 && a == 2)
+            Lx = hn::Add(t[0], hn::Add(t[1], t[2]));
+          else
+            for (int b = 1; b < D; ++b) Lx = hn::Add(Lx, t[b]);
           dv[a] = hn::Add(hn::Load(d, B.dv[a] + e), hn::Mul(half, Lx));
         }
         V dot = hn::Mul(dv[0], x[0]);
