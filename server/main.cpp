@@ -14,6 +14,7 @@
 #include "gsph/analysis/run_verdict.hpp"
 #include "gsph/errors.hpp"
 #include "gsph/io/snapshot.hpp"
+#include "gsph/memory_policy.hpp"
 #include "gsph/setup/setup.hpp"
 #include "gsph/simd/godunov_pair_lanes.hpp"
 #include "server_app.hpp"
@@ -83,6 +84,7 @@ int runOffline(const std::string& specFile, const std::string& outDir, int threa
 }  // namespace
 
 int main(int argc, char** argv) {
+  gsph::keepFreedMemoryForReuse();
   using namespace gsph::server;
   CLI::App app{"gsphd: Godunov SPH job server (gRPC, package gsph.v1)"};
   ServerOptions o;

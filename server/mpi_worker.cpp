@@ -41,6 +41,7 @@
 
 #include "convert.hpp"
 #include "gsph/io/snapshot.hpp"
+#include "gsph/memory_policy.hpp"
 #include "gsph/mpi/distributed_simulation.hpp"
 #include "gsph/mpi/parallel_snapshot.hpp"
 #include "gsph/setup/setup.hpp"
@@ -349,6 +350,7 @@ int work(const WorkerOptions& o, int rank) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  gsph::keepFreedMemoryForReuse();
   // SIGTERM is taken as a stop request (termRequested): blocked before MPI starts its threads.
   sigset_t term;
   sigemptyset(&term);

@@ -18,6 +18,7 @@
 #include "gsph/analysis/solid_stability_table.hpp"
 #include "gsph/analysis/stability_table.hpp"
 #include "gsph/errors.hpp"
+#include "gsph/memory_policy.hpp"
 
 using namespace gsph;
 
@@ -75,6 +76,7 @@ std::string confirmJson(const std::vector<GrowthMeasurement>& ms) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  gsph::keepFreedMemoryForReuse();
   CLI::App app{"gsph-stability: dispersion relation, stability table and its confirmation by simulation"};
   app.require_subcommand(1);
 
