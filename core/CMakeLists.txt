@@ -24,7 +24,9 @@ function(gsph_core_target name kind)
   add_library(${name} ${kind} ${ARGN})
   target_include_directories(${name} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
   target_link_libraries(${name} PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX PRIVATE spdlog::spdlog hwy::hwy)
-  target_compile_options(${name} PRIVATE $<$<CONFIG:Release>:-O3>)
+  # No contraction into FMA anywhere in core: the kernel's exp (kernel/portable_exp.hpp) and the
+  # lanes rely on separately rounded products, whatever -march a build adds.
+  target_compile_options(${name} PRIVATE $<$<CONFIG:Release>:-O3> -ffp-contract=off)
   set_target_properties(${name} PROPERTIES POSITION_INDEPENDENT_CODE ON)
 endfunction()
 gsph_core_target(gsph_core_objects OBJECT ${GSPH_CORE_SOURCES})

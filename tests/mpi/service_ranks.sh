@@ -11,11 +11,12 @@
 #                30 s naming rank 1 and signal 9, snapshots and checkpoint kept; `gsph resume` ->
 #                SUCCEEDED (resumes 2), the same files as the uninterrupted run.
 #      health:   the run health of the first-order cubic sound wave at P0 = -0.5 (1-D, N = 100, to
-#                t = 2.6: the noise grows past 100x, the clumps collide and pairs take the linear
-#                V from t = 2.34) on 2 ranks equals that of ranks = 1 at every step both sampled (a
-#                progress event every step; at least 3 in common), to 1e-12 relative, the count
-#                of negative-V pairs exactly; so do those of a two-layer plate (n_thickness 2,
-#                gradient_correction 2), whose 50 particles all drop their gradient order.
+#                t = 8: the noise grows past 100x, the clumps collide and pairs take the linear
+#                V from t = 5.82; the onset is seeded by rounding, 2.34 with libm's exp) on 2 ranks
+#                equals that of ranks = 1 at every step both sampled (a progress event every step;
+#                at least 3 in common), to 1e-12 relative, the count of negative-V pairs exactly;
+#                so do those of a two-layer plate (n_thickness 2, gradient_correction 2), whose 50
+#                particles all drop their gradient order.
 #      unstable: the same wave with stop_on_instability on 2 ranks -> FAILED before t = 3 naming the
 #                noise threshold, the last progress and a last snapshot of the step it stopped at,
 #                no checkpoint, no rank left; the health warning and verdict as on one process.
@@ -190,7 +191,7 @@ interrupt)
   echo "ok: stopped with gsphd and resumed, a killed rank ends it FAILED, resumed again it equals the uninterrupted run"
   ;;
 health)
-  wave 2.6 2 false > "$out/wave2.json"; wave 2.6 1 false > "$out/wave1.json"
+  wave 8 2 false > "$out/wave2.json"; wave 8 1 false > "$out/wave1.json"
   # Two layers: singular quadratic moments, every particle drops to order 1. 78 steps with a
   # snapshot every 6 or 7 (each one sampled by both runs): the watches, which skip progress
   # events when they fall behind, see enough of the same samples (26 steps without snapshots
@@ -252,7 +253,7 @@ wave = compare("wave1", "wave2")
 growth = max(h["noise_growth"] for h in wave)
 assert growth > 100, ("the wave should have gone unstable by t = 2", growth)
 negative = max(int(h.get("negative_volume_pairs", "0")) for h in wave)
-assert negative > 0, "no step with negative-V pairs (from t = 2.34) sampled by both"
+assert negative > 0, "no step with negative-V pairs (from t = 5.82) sampled by both"
 status = {n: json.load(open(os.path.join(out, n + ".status.json"))) for n in ("wave1", "wave2")}
 assert all(status[n].get("health_warnings") for n in status), status  # the noise warning on both
 assert status["wave2"]["final_verdict"].startswith("SUCCEEDED \u2014 warning: short-wavelength density noise grew"), \

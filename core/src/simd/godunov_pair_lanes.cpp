@@ -3,8 +3,8 @@
 // Each line mirrors a line of the scalar code it replaces, in the same order of operations:
 //   interfacePressure / riemannLogDensity / shockCurve / expm1Small  (riemann/riemann_solver.hpp, (4.4)-(4.5))
 //   godunovPairV2 / V2Linear / cubicInterpolant / V2Cubic           (schemes/pair_forces.hpp, godunov_pair.hpp, §3)
-//   GaussianKernel::gradFactor                                        (kernel/gaussian.hpp, §1)
-// Lanes whose scalar code calls libm (exp; expm1 beyond |d| = 1/16) or leaves the Newton budget
+//   GaussianKernel::gradFactor, portableExp                           (kernel/gaussian.hpp, portable_exp.hpp, §1)
+// Lanes whose scalar code calls libm (expm1 beyond |d| = 1/16) or leaves the Newton budget
 // of (4.4) are finished by that scalar code itself, lane by lane.
 #undef HWY_TARGET_INCLUDE
 #define HWY_TARGET_INCLUDE "simd/godunov_pair_lanes.cpp"
@@ -17,6 +17,7 @@
 #include <cstdint>
 #include <initializer_list>
 
+#include "gsph/kernel/portable_exp.hpp"
 #include "gsph/riemann/riemann_solver.hpp"
 #include "gsph/schemes/godunov_pair.hpp"
 #include "gsph/simd/godunov_pair_lanes.hpp"
@@ -34,6 +35,24 @@ HWY_INLINE V64 dotAt(D64 d, const double (*a)[kPairLanes], const V64* e, int dim
   V64 s = hn::Mul(hn::Load(d, a[0] + at), e[0]);
   for (int k = 1; k < dim; ++k) s = hn::Add(s, hn::Mul(hn::Load(d, a[k] + at), e[k]));
   return s;
+}
+
+// portableExp (kernel/portable_exp.hpp) in lanes, operation by operation.
+HWY_INLINE V64 portableExpLanes(D64 d, V64 x) {
+  using C = PortableExpConstants;
+  const V64 shifter = hn::Set(d, C::kShifter);
+  const V64 t = hn::Add(hn::Mul(x, hn::Set(d, C::kLog2e)), shifter);
+  const V64 n = hn::Sub(t, shifter);
+  const V64 r = hn::Sub(hn::Sub(x, hn::Mul(n, hn::Set(d, C::kLn2Hi))), hn::Mul(n, hn::Set(d, C::kLn2Lo)));
+  const V64 r2 = hn::Mul(r, r), r4 = hn::Mul(r2, r2), r8 = hn::Mul(r4, r4);
+  const auto pair = [&](int k) { return hn::Add(hn::Set(d, C::kTaylor[k]), hn::Mul(hn::Set(d, C::kTaylor[k + 1]), r)); };
+  const V64 e0 = pair(2), e1 = pair(4), e2 = pair(6), e3 = pair(8), e4 = pair(10), e5 = pair(12);
+  const V64 E = hn::Add(hn::Add(hn::Add(e0, hn::Mul(e1, r2)), hn::Mul(hn::Add(e2, hn::Mul(e3, r2)), r4)),
+                        hn::Mul(hn::Add(e4, hn::Mul(e5, r2)), r8));
+  const V64 p = hn::Add(hn::Set(d, 1.0), hn::Add(r, hn::Mul(r2, E)));
+  const hn::RebindToSigned<D64> di;
+  const auto ni = hn::Sub(hn::BitCast(di, t), hn::BitCast(di, shifter));
+  return hn::Mul(p, hn::BitCast(d, hn::ShiftLeft<52>(hn::Add(ni, hn::Set(di, 1023)))));
 }
 
 // g(z), g'(z) of the shock branch for z > 0 below 1/16 (shockCurve's Taylor series).
@@ -273,11 +292,21 @@ void ComputeGodunovPairLanes(GodunovPairLanes& L, std::size_t n, const GodunovPa
       V2 = hn::IfThenElse(use, spline, linear);
     }
     hn::Store(V2, d, L.V2 + at);
-    // F = -2/(2h^2) W(r2, sqrt2 h), W = norm exp(-r2/(2h^2)) within the cut-off (§1).
-    for (std::size_t k = 0; k < N; ++k) {
-      const double q2 = L.r2[at + k];
-      const double w = q2 > c.cutoff2Sqrt2 ? 0.0 : c.normSqrt2 * std::exp(-q2 * c.invH2Sqrt2);
-      L.F[at + k] = -2.0 * c.invH2Sqrt2 * w;
+    // F = -2/(2h^2) W(r2, sqrt2 h), W = norm exp(-r2/(2h^2)) within the cut-off (§1), with the
+    // kernel's exp (portableExp) in lanes; arguments outside its range go to the scalar kernel.
+    {
+      const V64 q2 = hn::Load(d, L.r2 + at);
+      const V64 arg = hn::Mul(hn::Neg(q2), hn::Set(d, c.invH2Sqrt2));
+      const auto inside = hn::Not(hn::Gt(q2, hn::Set(d, c.cutoff2Sqrt2)));
+      const V64 w = hn::IfThenElseZero(inside, hn::Mul(hn::Set(d, c.normSqrt2), portableExpLanes(d, arg)));
+      hn::Store(hn::Mul(hn::Set(d, -2.0 * c.invH2Sqrt2), w), d, L.F + at);
+      const auto outOfRange = hn::And(inside, hn::Lt(arg, hn::Set(d, PortableExpConstants::kMin)));
+      if (anyLane(d, outOfRange))
+        for (std::size_t k = 0; k < N; ++k) {
+          const double r2k = L.r2[at + k];
+          const double wk = r2k > c.cutoff2Sqrt2 ? 0.0 : c.normSqrt2 * portableExp(-r2k * c.invH2Sqrt2);
+          L.F[at + k] = -2.0 * c.invH2Sqrt2 * wk;
+        }
     }
   }
 }

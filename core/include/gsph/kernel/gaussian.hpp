@@ -4,6 +4,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "gsph/kernel/portable_exp.hpp"
 #include "gsph/types.hpp"
 
 namespace gsph {
@@ -22,8 +23,8 @@ class GaussianKernel {
   double W0() const { return norm_; }
   double invH2() const { return invH2_; }  // 1 / h^2
 
-  // W as a function of r^2 (zero beyond the cut-off).
-  double W(double r2) const { return r2 > cutoff2_ ? 0.0 : norm_ * std::exp(-r2 * invH2_); }
+  // W as a function of r^2 (zero beyond the cut-off); exp from add and mul only (portable_exp.hpp).
+  double W(double r2) const { return r2 > cutoff2_ ? 0.0 : norm_ * portableExp(-r2 * invH2_); }
   double W(const Vec<D>& r) const { return W(r.squaredNorm()); }
 
   // grad_r W = -2 r / h^2 W.

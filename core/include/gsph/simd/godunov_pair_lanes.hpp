@@ -2,7 +2,8 @@
 // in SIMD lanes chosen at run time (Google Highway: AVX-512, AVX2, SSE4, SSSE3 or the portable
 // scalar path of any x86-64, core/src/simd/godunov_pair_lanes.cpp). Every lane performs the operations of the
 // scalar pair functions (schemes/pair_forces.hpp) in their order, IEEE add, mul, div and sqrt
-// without contraction into FMA, and takes exp and expm1 from the same libm calls, so each value
+// without contraction into FMA, the kernel's exp as portableExp forms it (kernel/portable_exp.hpp)
+// and expm1 beyond its Taylor range from the same libm call, so each value
 // is bit for bit the scalar one on every instruction set: the batch changes speed, not results.
 // Covered: Riemann or mean P*, linear, cubic or quintic V (per sign of P*, with the safeguard);
 // with second-order Riemann states (4.10) the gather reconstructs each pair's states by the scalar
