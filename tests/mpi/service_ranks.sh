@@ -12,7 +12,7 @@
 #                SUCCEEDED (resumes 2), the same files as the uninterrupted run.
 #      health:   the run health of the first-order cubic sound wave at P0 = -0.5 (1-D, N = 100, to
 #                t = 8: the noise grows past 100x, the clumps collide and pairs take the linear
-#                V from t = 5.82; the onset is seeded by rounding, 2.34 with libm's exp) on 2 ranks
+#                V, briefly from t = 2.34, in the samples both watches took from t = 5.8) on 2 ranks
 #                equals that of ranks = 1 at every step both sampled (a progress event every step;
 #                at least 3 in common), to 1e-12 relative, the count of negative-V pairs exactly;
 #                so do those of a two-layer plate (n_thickness 2, gradient_correction 2), whose 50
@@ -253,7 +253,7 @@ wave = compare("wave1", "wave2")
 growth = max(h["noise_growth"] for h in wave)
 assert growth > 100, ("the wave should have gone unstable by t = 2", growth)
 negative = max(int(h.get("negative_volume_pairs", "0")) for h in wave)
-assert negative > 0, "no step with negative-V pairs (from t = 5.82) sampled by both"
+assert negative > 0, "no step with negative-V pairs sampled by both"
 status = {n: json.load(open(os.path.join(out, n + ".status.json"))) for n in ("wave1", "wave2")}
 assert all(status[n].get("health_warnings") for n in status), status  # the noise warning on both
 assert status["wave2"]["final_verdict"].startswith("SUCCEEDED \u2014 warning: short-wavelength density noise grew"), \
