@@ -97,16 +97,18 @@ ForceStats accelerationRows(ParticleSet<D>& p, const PassContext<D>& ctx, const 
         dmin2 = std::min(dmin2, r2);
         if (fixedRow && p.isFixed(j)) return;  // moves nothing
         const std::size_t k = B.size++;
-        const Vec<D> dv = p.v[j] - p.v[i];
-        for (int a = 0; a < D; ++a) B.x[a][k] = xij[a], B.dv[a][k] = dv[a];
-        B.r2[k] = r2;
-        if (shearDamping > 0.0)
+        for (int a = 0; a < D; ++a) B.x[a][k] = xij[a];
+        if (shearDamping > 0.0) {  // the damping's inputs only
+          const Vec<D> dv = p.v[j] - p.v[i];
+          for (int a = 0; a < D; ++a) B.dv[a][k] = dv[a];
           for (int a = 0; a < D; ++a)
             for (int b = 0; b < D; ++b) B.gradVel[a * D + b][k] = p.gradVel[j](a, b);
+          B.r2[k] = r2, B.rho[k] = p.rho[j];
+        }
         const double* factor = neighbourFactor[j].data();
         for (int q = 0; q < D * NC; ++q) B.factor[q][k] = factor[q];
         const GodunovSolidScalars& s = cache[e].scalars;
-        B.mass[k] = p.m[j], B.rho[k] = p.rho[j], B.pressure[k] = p.P[j];
+        B.mass[k] = p.m[j], B.pressure[k] = p.P[j];
         B.Pstar[k] = s.Pstar, B.gradientFactor[k] = s.gradientFactor;
         if (B.size == kSolidAccelerationBatch) accumulateSolidAccelerationBatch(B, D, NC, row, sums);
       });

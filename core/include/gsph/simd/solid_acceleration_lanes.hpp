@@ -19,8 +19,8 @@ inline constexpr std::size_t kSolidAccelerationBatch = 64;
 struct SolidAccelerationBatch {
   static constexpr int kMaxFactor = 3 * SolidRateLaneSums::kMaxColumns;
   alignas(64) double x[3][kSolidAccelerationBatch];   // x_ij = x_i - x_j
-  alignas(64) double r2[kSolidAccelerationBatch];     // |x_ij|^2
-  alignas(64) double dv[3][kSolidAccelerationBatch];  // v_j - v_i
+  alignas(64) double r2[kSolidAccelerationBatch];     // |x_ij|^2 (damping only)
+  alignas(64) double dv[3][kSolidAccelerationBatch];  // v_j - v_i (damping only)
   alignas(64) double gradVel[9][kSolidAccelerationBatch];  // L_j, row-major D x D (damping only)
   alignas(64) double factor[kMaxFactor][kSolidAccelerationBatch];  // B_j, column-major D x NC
   alignas(64) double mass[kSolidAccelerationBatch];   // m_j
