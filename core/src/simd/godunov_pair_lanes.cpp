@@ -21,6 +21,7 @@
 #include "gsph/riemann/riemann_solver.hpp"
 #include "gsph/schemes/godunov_pair.hpp"
 #include "gsph/simd/godunov_pair_lanes.hpp"
+#include "simd/portable_exp_lanes-inl.h"
 
 HWY_BEFORE_NAMESPACE();
 namespace gsph {
@@ -35,24 +36,6 @@ HWY_INLINE V64 dotAt(D64 d, const double (*a)[kPairLanes], const V64* e, int dim
   V64 s = hn::Mul(hn::Load(d, a[0] + at), e[0]);
   for (int k = 1; k < dim; ++k) s = hn::Add(s, hn::Mul(hn::Load(d, a[k] + at), e[k]));
   return s;
-}
-
-// portableExp (kernel/portable_exp.hpp) in lanes, operation by operation.
-HWY_INLINE V64 portableExpLanes(D64 d, V64 x) {
-  using C = PortableExpConstants;
-  const V64 shifter = hn::Set(d, C::kShifter);
-  const V64 t = hn::Add(hn::Mul(x, hn::Set(d, C::kLog2e)), shifter);
-  const V64 n = hn::Sub(t, shifter);
-  const V64 r = hn::Sub(hn::Sub(x, hn::Mul(n, hn::Set(d, C::kLn2Hi))), hn::Mul(n, hn::Set(d, C::kLn2Lo)));
-  const V64 r2 = hn::Mul(r, r), r4 = hn::Mul(r2, r2), r8 = hn::Mul(r4, r4);
-  const auto pair = [&](int k) { return hn::Add(hn::Set(d, C::kTaylor[k]), hn::Mul(hn::Set(d, C::kTaylor[k + 1]), r)); };
-  const V64 e0 = pair(2), e1 = pair(4), e2 = pair(6), e3 = pair(8), e4 = pair(10), e5 = pair(12);
-  const V64 E = hn::Add(hn::Add(hn::Add(e0, hn::Mul(e1, r2)), hn::Mul(hn::Add(e2, hn::Mul(e3, r2)), r4)),
-                        hn::Mul(hn::Add(e4, hn::Mul(e5, r2)), r8));
-  const V64 p = hn::Add(hn::Set(d, 1.0), hn::Add(r, hn::Mul(r2, E)));
-  const hn::RebindToSigned<D64> di;
-  const auto ni = hn::Sub(hn::BitCast(di, t), hn::BitCast(di, shifter));
-  return hn::Mul(p, hn::BitCast(d, hn::ShiftLeft<52>(hn::Add(ni, hn::Set(di, 1023)))));
 }
 
 // g(z), g'(z) of the shock branch for z > 0 below 1/16 (shockCurve's Taylor series).
@@ -141,6 +124,43 @@ HWY_INLINE V64 v2Quintic(D64 d, V64 Va, V64 Vb, V64 dVa, V64 dVb, V64 d2Va, V64 
 
 HWY_INLINE bool anyLane(D64 d, hn::Mask<D64> m) { return !hn::AllFalse(d, m); }
 
+// addLimitedSlopes (schemes/second_order_states.hpp) where `apply`: both slopes scaled by
+// f = dQ / reach where |reach| > |dQ|, nothing where they differ in sign or from dQ.
+HWY_INLINE void addLimitedSlopes(D64 d, hn::Mask<D64> apply, V64 si, V64 sj, V64 dQ, V64 ds, V64 right, V64 left,
+                                 V64& R, V64& L) {
+  const V64 zero = hn::Zero(d);
+  const auto skip = hn::Or(hn::Le(hn::Mul(si, sj), zero), hn::Le(hn::Mul(si, dQ), zero));
+  const auto use = hn::AndNot(skip, apply);
+  const V64 reach = hn::Mul(hn::Mul(hn::Set(d, 0.5), hn::Add(si, sj)), ds);
+  const V64 f = hn::IfThenElse(hn::Gt(hn::Abs(reach), hn::Abs(dQ)), hn::Div(dQ, reach), hn::Set(d, 1.0));
+  R = hn::IfThenElse(use, hn::Add(R, hn::Mul(hn::Mul(f, si), right)), R);
+  L = hn::IfThenElse(use, hn::Add(L, hn::Mul(hn::Mul(f, sj), left)), L);
+}
+
+// reconstructedRiemannStates (schemes/pair_forces.hpp) from the gathered slopes, a = i (right),
+// b = j (left): s* of linearInterfacePosition, u = v . e, secondOrderStates; stored in L.yL ... L.uR.
+HWY_INLINE void reconstructStates(D64 d, GodunovPairLanes& L, std::size_t at, const V64* e, int dim, V64 ds, V64 h,
+                                  V64 Cs, double halfCsDt) {
+  const V64 Va = hn::Load(d, L.Va + at), Vb = hn::Load(d, L.Vb + at);
+  const V64 C = hn::Div(hn::Sub(Va, Vb), ds), Dm = hn::Mul(hn::Set(d, 0.5), hn::Add(Va, Vb));
+  const V64 s2 = hn::Mul(hn::Mul(hn::Set(d, 0.25), h), h);
+  const V64 sStar = hn::Div(hn::Mul(hn::Mul(hn::Mul(hn::Set(d, 2.0), C), Dm), s2),
+                            hn::Add(hn::Mul(hn::Mul(C, C), s2), hn::Mul(Dm, Dm)));
+  const V64 uA = dotAt(d, L.va, e, dim, at), uB = dotAt(d, L.vb, e, dim, at);
+  const V64 yA = hn::Load(d, L.logRhoA + at), yB = hn::Load(d, L.logRhoB + at);
+  V64 yR = yA, uR = uA, yL = yB, uL = uB;
+  const auto smooth = hn::Not(hn::Ge(hn::Mul(hn::Set(d, 3.0), hn::Sub(uB, uA)), Cs));  // else first order
+  if (anyLane(d, smooth)) {
+    const V64 halfDs = hn::Mul(hn::Set(d, 0.5), ds), shift = hn::Set(d, halfCsDt);
+    const V64 right = hn::Add(hn::Sub(sStar, halfDs), shift), left = hn::Sub(hn::Add(sStar, halfDs), shift);
+    addLimitedSlopes(d, smooth, hn::Load(d, L.dyA + at), hn::Load(d, L.dyB + at), hn::Sub(yA, yB), ds, right, left,
+                     yR, yL);
+    addLimitedSlopes(d, smooth, hn::Load(d, L.duA + at), hn::Load(d, L.duB + at), hn::Sub(uA, uB), ds, right, left,
+                     uR, uL);
+  }
+  hn::Store(yL, d, L.yL + at), hn::Store(uL, d, L.uL + at), hn::Store(yR, d, L.yR + at), hn::Store(uR, d, L.uR + at);
+}
+
 // Lanes with a negative Bernstein coefficient of the cubic / quintic spline (splineBernstein, the
 // same operations): the candidates on which splineVolumeGoesNegative decides, lane by lane.
 HWY_INLINE hn::Mask<D64> anyNegative(D64 d, std::initializer_list<V64> b) {
@@ -185,6 +205,7 @@ void ComputeGodunovPairLanes(GodunovPairLanes& L, std::size_t n, const GodunovPa
       // Left state b, right state a: riemannLogDensity(y_b, v_b.e, y_a, v_a.e, Cs), or of the
       // second-order states (reconstructedInterfacePressure).
       const bool so = c.secondOrder;
+      if (so) reconstructStates(d, L, at, e, dim, ds, h, hn::Set(d, c.Cs), 0.5 * c.Cs * c.reconstructionDt);
       const V64 yL = so ? hn::Load(d, L.yL + at) : hn::Load(d, L.logRhoB + at), yR = so ? hn::Load(d, L.yR + at) : logA;
       const V64 du = so ? hn::Mul(hn::Sub(hn::Load(d, L.uL + at), hn::Load(d, L.uR + at)), invCs)
                         : hn::Mul(hn::Sub(dotAt(d, L.vb, e, dim, at), dotAt(d, L.va, e, dim, at)), invCs);
@@ -341,7 +362,7 @@ void computeGodunovPairLanes(GodunovPairLanes& lanes, std::size_t n, const Godun
     lanes.logRhoA[q] = lanes.logRhoA[0], lanes.logRhoB[q] = lanes.logRhoB[0];
     lanes.Va[q] = lanes.Va[0], lanes.Vb[q] = lanes.Vb[0];
     lanes.d2Va[q] = lanes.d2Va[0], lanes.d2Vb[q] = lanes.d2Vb[0];
-    lanes.yL[q] = lanes.yL[0], lanes.uL[q] = lanes.uL[0], lanes.yR[q] = lanes.yR[0], lanes.uR[q] = lanes.uR[0];
+    lanes.dyA[q] = lanes.dyA[0], lanes.dyB[q] = lanes.dyB[0], lanes.duA[q] = lanes.duA[0], lanes.duB[q] = lanes.duB[0];
   }
   HWY_DYNAMIC_DISPATCH(ComputeGodunovPairLanes)(lanes, padded, c);
 }

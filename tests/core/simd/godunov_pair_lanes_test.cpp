@@ -5,7 +5,9 @@
 // first- and second-order states (4.10).
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstring>
+#include <type_traits>
 #include <random>
 
 #include "gsph/kernel/gaussian.hpp"
@@ -75,6 +77,7 @@ std::size_t expectLanesEqualScalar(const SchemeOptions& o, double spread, std::u
   c.rho0 = eos.rho0;
   c.riemann = o.interfacePressure == InterfacePressure::Riemann;
   c.secondOrder = c.riemann && o.reconstruction != Reconstruction::First;
+  c.reconstructionDt = o.reconstruction == Reconstruction::SecondCentred ? o.reconstructionDt : 0.0;
   c.positive = o.interpolation.positive;
   c.nonPositive = o.interpolation.nonPositive;
   c.safeguard = o.interpolation.safeguard;
@@ -102,10 +105,9 @@ std::size_t expectLanesEqualScalar(const SchemeOptions& o, double spread, std::u
         const Vec<D> e = pairs.x[at + q] * (1.0 / std::sqrt(L.r2[q]));
         L.d2Va[q] = e.dot(a.hessV * e);
         L.d2Vb[q] = e.dot(b.hessV * e);
-        if (c.secondOrder) {  // as the gather forms them (passes/godunov_pair_entries.hpp)
-          const double ds = std::sqrt(L.r2[q]);
-          const RiemannStates st = reconstructedRiemannStates<D>(a, b, Vec<D>(pairs.x[at + q] * (1.0 / ds)), ds, h, o, eos.Cs);
-          L.yL[q] = st.yL, L.uL[q] = st.uL, L.yR[q] = st.yR, L.uR[q] = st.uR;
+        if (c.secondOrder) {  // the slopes, as the gather forms them (passes/godunov_pair_entries.hpp)
+          L.dyA[q] = logDensitySlope<D>(a, e), L.duA[q] = velocitySlope<D>(a, e);
+          L.dyB[q] = logDensitySlope<D>(b, e), L.duB[q] = velocitySlope<D>(b, e);
         }
       }
       computeGodunovPairLanes(L, m, c);
@@ -186,6 +188,39 @@ TEST_P(GodunovPairLanesBits, EqualScalarOnEveryTarget) {
         }
       }
     }
+}
+
+// The random pairs of the second-order comparisons reach every branch of the reconstruction that
+// the lanes repeat (schemes/second_order_states.hpp): first order in strong compression, slopes
+// dropped for a sign, slopes scaled down (f < 1) and slopes kept whole.
+TEST(GodunovPairLanes, SecondOrderComparisonsReachEveryBranch) {
+  const LinearEos eos{1.3, 1.1};
+  const double h = 0.7, kappa = 3.0;
+  std::size_t compressed = 0, dropped = 0, scaled = 0, whole = 0;
+  auto count = [&](auto dim, std::uint64_t seed) {
+    constexpr int D = decltype(dim)::value;
+    std::mt19937_64 rng(seed);
+    const RandomPairs<D> pairs = randomPairs<D>(997, 1.0, eos, h, kappa, rng);
+    for (std::size_t q = 0; q < pairs.x.size(); ++q) {
+      const auto &a = pairs.a[q], &b = pairs.b[q];
+      const Vec<D> e = pairs.x[q] * (1.0 / pairs.x[q].norm());
+      if (3.0 * (b.v.dot(e) - a.v.dot(e)) >= eos.Cs) {
+        ++compressed;
+        continue;
+      }
+      const double si = logDensitySlope<D>(a, e), sj = logDensitySlope<D>(b, e), dQ = a.logRho - b.logRho;
+      if (si * sj <= 0.0 || si * dQ <= 0.0) ++dropped;
+      else if (std::abs(0.5 * (si + sj) * pairs.x[q].norm()) > std::abs(dQ)) ++scaled;
+      else ++whole;
+    }
+  };
+  count(std::integral_constant<int, 1>{}, 1017);  // the pairs of spread 1 above
+  count(std::integral_constant<int, 2>{}, 1018);
+  count(std::integral_constant<int, 3>{}, 1019);
+  EXPECT_GT(compressed, 0u);
+  EXPECT_GT(dropped, 0u);
+  EXPECT_GT(scaled, 0u);
+  EXPECT_GT(whole, 0u);
 }
 
 // 0.01 Cs: solids and sound waves (Taylor branches only); 1: shocks and strong rarefactions

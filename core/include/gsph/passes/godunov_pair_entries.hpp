@@ -27,6 +27,7 @@ GodunovPairConstants godunovPairConstants(const PassContext<D>& ctx) {
   c.rho0 = ctx.eos.rho0;
   c.riemann = ctx.scheme.interfacePressure == InterfacePressure::Riemann;
   c.secondOrder = c.riemann && ctx.scheme.reconstruction != Reconstruction::First;
+  c.reconstructionDt = ctx.scheme.reconstruction == Reconstruction::SecondCentred ? ctx.scheme.reconstructionDt : 0.0;
   c.positive = ctx.scheme.interpolation.positive;
   c.nonPositive = ctx.scheme.interpolation.nonPositive;
   c.safeguard = ctx.scheme.interpolation.safeguard;
@@ -43,7 +44,6 @@ void fillGodunovPairEntries(const PassContext<D>& ctx, const ParticleSet<D>& p, 
   const GodunovPairConstants c = godunovPairConstants(ctx);
   const std::size_t N = p.size();
   const bool withHessian = c.quintic();
-  const double h = ctx.kernel.h;
   out.resize(nl.totalPairs());
 #pragma omp parallel
   {
@@ -97,9 +97,9 @@ void fillGodunovPairEntries(const PassContext<D>& ctx, const ParticleSet<D>& p, 
             lanes.d2Va[n] = e.dot(a.hessV * e);
             lanes.d2Vb[n] = e.dot(b.hessV * e);
           }
-          if (c.secondOrder) {  // the states of reconstructedInterfacePressure (4.10)
-            const RiemannStates st = reconstructedRiemannStates<D>(a, b, e, ds, h, ctx.scheme, c.Cs);
-            lanes.yL[n] = st.yL, lanes.uL[n] = st.uL, lanes.yR[n] = st.yR, lanes.uR[n] = st.uR;
+          if (c.secondOrder) {  // the slopes of reconstructedRiemannStates (4.10); the lanes do the rest
+            lanes.dyA[n] = logDensitySlope<D>(a, e), lanes.duA[n] = velocitySlope<D>(a, e);
+            lanes.dyB[n] = logDensitySlope<D>(b, e), lanes.duB[n] = velocitySlope<D>(b, e);
           }
         }
         entry[n] = base + k;

@@ -50,18 +50,26 @@ double interfacePressure(InterfacePressure kind, const PairParticle<D>& i, const
   return eos.pressure(i.rho) + eos.Cs * eos.Cs * i.rho * expm1Small(y - i.logRho);
 }
 
+// The slopes of (4.10) along the pair axis e: e . grad ln rho (-rho e . grad V for the summation
+// density) and e . (grad v) e (zero where the velocity gradient is not kept).
+template <int D>
+double logDensitySlope(const PairParticle<D>& q, const Vec<D>& e) {
+  return q.gradLogRho ? e.dot(*q.gradLogRho) : -q.rho * e.dot(q.gradV);
+}
+template <int D>
+double velocitySlope(const PairParticle<D>& q, const Vec<D>& e) {
+  return q.gradVel ? e.dot(*q.gradVel * e) : 0.0;
+}
+
 // Second-order states (4.10): ln rho and u = v . e reconstructed to the interface s* of the
-// linear interpolant, slopes e . grad ln rho (-rho e . grad V for the summation density) and
-// e . (grad v) e, time-centred for second_centred only. Left = j, right = i.
+// linear interpolant with the slopes above, time-centred for second_centred only. Left = j,
+// right = i.
 template <int D>
 RiemannStates reconstructedRiemannStates(const PairParticle<D>& i, const PairParticle<D>& j, const Vec<D>& e,
                                          double ds, double h, const SchemeOptions& o, double Cs) {
   const double sStar = linearInterfacePosition(i.V, j.V, ds, h);
-  auto logRhoSlope = [&](const PairParticle<D>& q) {
-    return q.gradLogRho ? e.dot(*q.gradLogRho) : -q.rho * e.dot(q.gradV);
-  };
-  const AxisFlowState si{i.logRho, i.v.dot(e), logRhoSlope(i), i.gradVel ? e.dot(*i.gradVel * e) : 0.0};
-  const AxisFlowState sj{j.logRho, j.v.dot(e), logRhoSlope(j), j.gradVel ? e.dot(*j.gradVel * e) : 0.0};
+  const AxisFlowState si{i.logRho, i.v.dot(e), logDensitySlope(i, e), velocitySlope(i, e)};
+  const AxisFlowState sj{j.logRho, j.v.dot(e), logDensitySlope(j, e), velocitySlope(j, e)};
   const double dt = o.reconstruction == Reconstruction::SecondCentred ? o.reconstructionDt : 0.0;
   return secondOrderStates(si, sj, ds, sStar, Cs, dt);
 }

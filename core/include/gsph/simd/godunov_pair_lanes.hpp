@@ -6,8 +6,9 @@
 // and expm1 beyond its Taylor range from the same libm call, so each value
 // is bit for bit the scalar one on every instruction set: the batch changes speed, not results.
 // Covered: Riemann or mean P*, linear, cubic or quintic V (per sign of P*, with the safeguard);
-// with second-order Riemann states (4.10) the gather reconstructs each pair's states by the scalar
-// function (reconstructedRiemannStates) and the lanes solve from them.
+// with second-order Riemann states (4.10) the gather forms each side's slopes along the pair axis
+// (logDensitySlope, velocitySlope) and the lanes reconstruct the states as
+// reconstructedRiemannStates does (s*, the limiter, first order in strong compression).
 #pragma once
 #include <cstddef>
 #include <cstdint>
@@ -34,7 +35,9 @@ struct GodunovPairLanes {
   alignas(64) double logRhoA[kPairLanes], logRhoB[kPairLanes], Va[kPairLanes], Vb[kPairLanes];
   // e.(grad grad V) e of each side (quintic only; the gather forms them as the scalar code does).
   alignas(64) double d2Va[kPairLanes], d2Vb[kPairLanes];
-  // Second-order states only: the reconstructed ln rho and u = v . e, left = b, right = a.
+  // Second-order states only: each side's slopes d ln rho / ds and d u / ds along e = x_ab / |x_ab|
+  // (inputs), and the reconstructed ln rho and u = v . e, left = b, right = a (formed by the lanes).
+  alignas(64) double dyA[kPairLanes], dyB[kPairLanes], duA[kPairLanes], duB[kPairLanes];
   alignas(64) double yL[kPairLanes], uL[kPairLanes], yR[kPairLanes], uR[kPairLanes];
   // Outputs: P*, V2_ij(h) and F_ij of grad_a W(x_ab, sqrt2 h) = F_ij x_ab.
   alignas(64) double Pstar[kPairLanes], V2[kPairLanes], F[kPairLanes];
@@ -50,6 +53,7 @@ struct GodunovPairConstants {
   double Cs = 1, rho0 = 1;
   bool riemann = true;         // Riemann P* (else the mean)
   bool secondOrder = false;    // Riemann P* from the reconstructed states yL, uL, yR, uR
+  double reconstructionDt = 0; // the time-centring's dt (second_centred), else 0
   Interpolation positive = Interpolation::Linear, nonPositive = Interpolation::Linear;
   bool safeguard = false;
   bool quintic() const { return positive == Interpolation::Quintic || nonPositive == Interpolation::Quintic; }
