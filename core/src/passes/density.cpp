@@ -1,7 +1,11 @@
 // Density and the derivatives of V (see passes/density.hpp).
 #include "gsph/passes/density.hpp"
 
+#include <algorithm>
+#include <vector>
+
 #include "gsph/passes/pair_entries.hpp"
+#include "gsph/simd/kernel_value_lanes.hpp"
 
 namespace gsph {
 
@@ -47,16 +51,34 @@ template <int D>
 void computeDensity(ParticleSet<D>& p, const PassContext<D>& ctx, DensityDerivatives which,
                     std::vector<double>& kernelValues, std::vector<Mat<D>>* velocityGradient) {
   const GaussianKernel<D> W = ctx.kernelH();
-  fillPairEntries<D>(ctx.neighbors, ctx.box, p, W.cutoff2(), kernelValues,
-                     [&](std::size_t, std::size_t, const Vec<D>&, double r2) GSPH_ALWAYS_INLINE { return W.W(r2); },
-                     ctx.rows);
+  const NeighborList<D>& nl = ctx.neighbors;
   const std::size_t N = p.size();
+  kernelValues.resize(nl.totalPairs());
   if (velocityGradient) velocityGradient->resize(N);
-#pragma omp parallel for schedule(static)
-  for (std::size_t i = 0; i < N; ++i)
-    if (rowNeeded(ctx.rows, i))
-      densityAt(p, i, ctx.neighbors.of(i), ctx.box, ctx.kernel, ctx.eos, which,
-                kernelValues.data() + ctx.neighbors.offset(i), velocityGradient ? &(*velocityGradient)[i] : nullptr);
+  // Rows in chunks, whose entries are consecutive in the list: the chunk's |x_ij|^2 (as the pair
+  // loops form them) go through the lanes at once, without a partial vector per row.
+  constexpr std::size_t kRowsPerChunk = 32;
+  const std::size_t chunks = (N + kRowsPerChunk - 1) / kRowsPerChunk;
+#pragma omp parallel
+  {
+    std::vector<double> r2;
+#pragma omp for schedule(static)
+    for (std::size_t c = 0; c < chunks; ++c) {
+      const std::size_t first = c * kRowsPerChunk, last = std::min(N, first + kRowsPerChunk);
+      const std::size_t begin = nl.offset(first), end = nl.offset(last - 1) + nl.of(last - 1).size();
+      r2.resize(end - begin);
+      for (std::size_t i = first; i < last; ++i) {
+        const auto nbrs = nl.of(i);
+        double* row = r2.data() + (nl.offset(i) - begin);
+        for (std::size_t k = 0; k < nbrs.size(); ++k) row[k] = ctx.box.minimumImage(p.x[i] - p.x[nbrs[k]]).squaredNorm();
+      }
+      gaussianKernelValues(r2.data(), r2.size(), W.cutoff2(), W.invH2(), W.W0(), kernelValues.data() + begin);
+      for (std::size_t i = first; i < last; ++i)
+        if (rowNeeded(ctx.rows, i))
+          densityAt(p, i, nl.of(i), ctx.box, ctx.kernel, ctx.eos, which, kernelValues.data() + nl.offset(i),
+                    velocityGradient ? &(*velocityGradient)[i] : nullptr);
+    }
+  }
 }
 
 #define GSPH_INSTANTIATE(D)                                                                                       \

@@ -25,9 +25,11 @@ void densityAt(ParticleSet<D>& p, std::size_t i, std::span<const std::uint32_t> 
                const KernelParams& kernel, const LinearEos& eos, DensityDerivatives which,
                const double* kernelValues = nullptr, Mat<D>* velocityGradient = nullptr);
 
-// W(x_ij, h) once per pair into both neighbour entries (entries beyond kappa h are not written:
-// every reader skips them by the same test), then densityAt for every particle from them. The
-// gathers of the later passes read the same values for div v and drho/dt.
+// W(x_ij, h) into every neighbour entry of each needed row (0 beyond kappa h, where every reader
+// skips the entry by the same test), in SIMD lanes (simd/kernel_value_lanes.hpp): evaluated from
+// both sides of a pair, which costs less than a scalar exp once per pair and its write to the
+// mirror entry; then densityAt for the row from them. The gathers of the later passes read the
+// same values for div v and drho/dt.
 template <int D>
 void computeDensity(ParticleSet<D>& p, const PassContext<D>& ctx, DensityDerivatives which,
                     std::vector<double>& kernelValues, std::vector<Mat<D>>* velocityGradient = nullptr);
