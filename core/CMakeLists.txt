@@ -16,10 +16,11 @@ set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/src/simd/godunov_pair_la
                             ${CMAKE_CURRENT_SOURCE_DIR}/src/simd/kernel_value_lanes.cpp
   PROPERTIES COMPILE_OPTIONS "-ffp-contract=off")
 # The pair loops of the solid passes: GCC's default limits leave the 3-D products Q_i phi (3 x 9
-# by 9) as calls, two per pair; inlined, they do the same arithmetic without the calls.
+# by 9) as calls, two per pair; inlined, they do the same arithmetic without the calls (GCC's
+# parameters: clang, which builds the fuzzers, does not know them).
 set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/src/passes/solid_accelerations.cpp
                             ${CMAKE_CURRENT_SOURCE_DIR}/src/passes/solid_rates.cpp
-  PROPERTIES COMPILE_OPTIONS "--param=max-inline-insns-single=2000;--param=max-inline-insns-auto=2000")
+  PROPERTIES COMPILE_OPTIONS "$<$<CXX_COMPILER_ID:GNU>:--param=max-inline-insns-single=2000>;$<$<CXX_COMPILER_ID:GNU>:--param=max-inline-insns-auto=2000>")
 
 function(gsph_core_target name kind)
   add_library(${name} ${kind} ${ARGN})
