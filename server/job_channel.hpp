@@ -26,8 +26,11 @@ struct JobManager::Channel {
   std::atomic<std::uint32_t> fieldStride{0};                      // 0: nobody wants fields
   double fieldInterval = 1.0;
   std::chrono::steady_clock::time_point lastFrame{};
-  // The seq just before the final state event, kept for the final field frame that each field
-  // watcher gets from the newest snapshot (Watch::addFinalFrame); 0 while the job runs.
+  // The two seqs just before the final state event, kept for the newest progress that a watcher
+  // which did not get it is given at the end (Watch::addFinalProgress) and for the final field
+  // frame that each field watcher gets from the newest snapshot (Watch::addFinalFrame); 0 while
+  // the job runs.
+  std::uint64_t finalProgressSeq = 0;
   std::uint64_t finalFrameSeq = 0;
   std::map<std::uint32_t, std::shared_ptr<const FieldFrameData>> finalFrames;  // by stride; null: no snapshot
 

@@ -93,8 +93,9 @@ JobManager::JobManager(ManagerConfig config)
     } else if (e->rec.state == JobState::Queued) {
       queued.push_back(e);
     }
-    if (isTerminal(e->rec.state)) {  // seq 1: the final frame, 2: the final state (the first event of a watch)
-      e->ch->ended = true;
+    if (isTerminal(e->rec.state)) {  // seq 1: the newest progress (none after a restart), 2: the final
+      e->ch->ended = true;           // frame, 3: the final state (the first event of a watch)
+      e->ch->finalProgressSeq = e->ch->nextSeq++;
       e->ch->finalFrameSeq = e->ch->nextSeq++;
       e->ch->nextSeq++;
     }
@@ -155,7 +156,10 @@ void JobManager::setState(Entry& e, JobState s, const std::string& message) {
   JobEvent ev;
   ev.kind = JobEvent::Kind::State;
   ev.job = e.rec;
-  if (isTerminal(s)) e.ch->finalFrameSeq = e.ch->nextSeq++;  // the results are complete now
+  if (isTerminal(s)) {  // the results are complete now
+    e.ch->finalProgressSeq = e.ch->nextSeq++;
+    e.ch->finalFrameSeq = e.ch->nextSeq++;
+  }
   e.ch->push(std::move(ev));
   if (isTerminal(s)) {
     e.ch->ended = true;

@@ -108,14 +108,17 @@ class JobManager {
 
    private:
     friend class JobManager;
-    // Inserts the final frame before the final state event at the end of out, if it is due.
+    // Insert the newest progress (if this watcher has not had it) and the final frame (if due)
+    // before the final state event at the end of out, in that order.
+    void addFinalProgress(std::vector<JobEvent>& out);
     void addFinalFrame(std::vector<JobEvent>& out);
     std::shared_ptr<Channel> ch_;
     WatchOptions opts_;
     std::filesystem::path dir_;  // the job's result directory
     std::optional<JobRecord> first_;
     std::uint64_t lastSeq_ = 0;
-    std::int64_t lastFrameStep_ = -1;  // step of the newest frame delivered, -1: none
+    std::int64_t lastFrameStep_ = -1;     // step of the newest frame delivered, -1: none
+    std::int64_t lastProgressStep_ = -1;  // step of the newest progress delivered, -1: none
     bool done_ = false;
   };
   std::unique_ptr<Watch> watch(const std::string& id, const WatchOptions& opts);

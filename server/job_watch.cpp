@@ -25,7 +25,7 @@ std::optional<std::vector<JobEvent>> JobManager::Watch::next(std::chrono::millis
     done_ = isTerminal(ev.job.state);
     first_.reset();
     out.push_back(std::move(ev));
-    if (done_) addFinalFrame(out);
+    if (done_) addFinalProgress(out), addFinalFrame(out);
     return out;
   }
   if (done_) return std::nullopt;
@@ -42,13 +42,32 @@ std::optional<std::vector<JobEvent>> JobManager::Watch::next(std::chrono::millis
   for (const JobEvent& e : out) {
     if (e.kind == JobEvent::Kind::State && isTerminal(e.job.state)) done_ = true;
     if (e.kind == JobEvent::Kind::Fields) lastFrameStep_ = std::max(lastFrameStep_, e.fields->step);
+    if (e.kind == JobEvent::Kind::Progress) lastProgressStep_ = std::max(lastProgressStep_, e.progress.step);
   }
-  if (done_) addFinalFrame(out);
+  if (done_) addFinalProgress(out), addFinalFrame(out);
   if (out.empty() && ended) {
     done_ = true;
     return std::nullopt;
   }
   return out;
+}
+
+// The job's newest progress (its last step's, job_runner.cpp) for a watcher that has not had it:
+// one that attached after the job ended, or between that progress and the final state. Those
+// that kept up got it live, with the same seq; the server that ran the job keeps it in memory
+// only (a job that ended before a restart gives none).
+void JobManager::Watch::addFinalProgress(std::vector<JobEvent>& out) {
+  if (out.empty() || out.back().kind != JobEvent::Kind::State) return;
+  JobEvent ev;
+  {
+    std::lock_guard l(ch_->m);
+    if (!ch_->latest || ch_->finalProgressSeq == 0 || ch_->latest->step <= lastProgressStep_) return;
+    ev.seq = ch_->finalProgressSeq;
+    ev.progress = *ch_->latest;
+  }
+  ev.kind = JobEvent::Kind::Progress;
+  lastProgressStep_ = ev.progress.step;
+  out.insert(out.end() - 1, std::move(ev));
 }
 
 // The final state is the last event of out (nothing follows it on the channel). Its frame comes

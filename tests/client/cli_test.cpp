@@ -70,10 +70,19 @@ TEST_F(ClientIntegration, SubmitWatchStatusFetchList) {
               gsph::testing::readBytes(tmp.path() / "data" / "jobs" / id / f))
         << f;
 
-  const Cli w = run({"watch", id, "--json"});  // an ended job: its state, then the stream closes
+  // An ended job: its last progress, then its final state, and the stream closes.
+  const Cli w = run({"watch", id, "--json"});
   EXPECT_EQ(w.code, kOk);
-  EXPECT_EQ(firstLine(w.out).find("\"job\":"), firstLine(w.out).find("\"job\":"));
-  EXPECT_NE(firstLine(w.out).find("JOB_STATE_SUCCEEDED"), std::string::npos) << w.out;
+  std::istringstream lines(w.out);
+  std::string progressLine, stateLine, extra;
+  std::getline(lines, progressLine);
+  std::getline(lines, stateLine);
+  EXPECT_FALSE(std::getline(lines, extra)) << w.out;
+  EXPECT_NE(progressLine.find("\"progress\":"), std::string::npos) << w.out;
+  EXPECT_NE(progressLine.find("\"t\":0.05"), std::string::npos) << w.out;
+  EXPECT_NE(stateLine.find("JOB_STATE_SUCCEEDED"), std::string::npos) << w.out;
+  const Cli wText = run({"watch", id});  // the bar at its end
+  EXPECT_NE(wText.out.find("100.0%"), std::string::npos) << wText.out;
 
   const Cli ls = run({"list", "--state", "succeeded"});
   EXPECT_EQ(ls.code, kOk);

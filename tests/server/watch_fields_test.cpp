@@ -74,20 +74,31 @@ TEST(WatchFieldsIntegration, LateWatcherGetsOneFrameOfTheFinalState) {
     for (std::uint32_t stride : {10u, 1u, 10u}) {  // the second stride 10 is served from the cache
       const v1::WatchJobRequest req = fieldRequest(stride, 1.0);
       const auto events = watchAll(*s.stub, id, {}, nullptr, &req);
-      ASSERT_EQ(events.size(), 2u) << "the final frame, then the final state";
-      ASSERT_TRUE(events[0].has_fields());
-      ASSERT_TRUE(events[1].has_job());
-      EXPECT_EQ(events[1].job().state(), v1::JOB_STATE_SUCCEEDED);
-      EXPECT_EQ(events[0].fields().step(), events[1].job().step());
-      EXPECT_EQ(events[0].fields().step(), ref.step);
+      ASSERT_EQ(events.size(), 3u) << "the last progress, the final frame, then the final state";
+      ASSERT_TRUE(events[0].has_progress());
+      ASSERT_TRUE(events[1].has_fields());
+      ASSERT_TRUE(events[2].has_job());
+      EXPECT_EQ(events[2].job().state(), v1::JOB_STATE_SUCCEEDED);
+      EXPECT_EQ(events[0].progress().step(), ref.step);
+      EXPECT_EQ(events[1].fields().step(), events[2].job().step());
+      EXPECT_EQ(events[1].fields().step(), ref.step);
       expectIncreasingSeq(events);
-      expectFrameOf(events[0].fields(), finalSnapshot, stride);
+      expectFrameOf(events[1].fields(), finalSnapshot, stride);
     }
-    const auto plain = watchAll(*s.stub, id);  // without fields: the final state only
-    ASSERT_EQ(plain.size(), 1u);
-    EXPECT_EQ(plain[0].job().state(), v1::JOB_STATE_SUCCEEDED);
+    // Without fields: the last progress (the last step's, with its health), then the final state.
+    const auto plain = watchAll(*s.stub, id);
+    ASSERT_EQ(plain.size(), 2u);
+    ASSERT_TRUE(plain[0].has_progress());
+    EXPECT_EQ(plain[0].progress().step(), ref.step);
+    EXPECT_DOUBLE_EQ(plain[0].progress().t(), 0.05);
+    EXPECT_DOUBLE_EQ(plain[0].progress().t_end(), 0.05);
+    EXPECT_TRUE(plain[0].progress().has_health());
+    EXPECT_EQ(plain[1].job().state(), v1::JOB_STATE_SUCCEEDED);
+    expectIncreasingSeq(plain);
   }
-  Server s(options(data));  // after a restart the channel is new; the frame comes from the files
+  // After a restart the channel is new: the frame comes from the files, the progress (kept in
+  // memory by the server that ran the job) is not there.
+  Server s(options(data));
   const v1::WatchJobRequest req = fieldRequest(20, 1.0);
   const auto events = watchAll(*s.stub, id, {}, nullptr, &req);
   ASSERT_EQ(events.size(), 2u);
@@ -175,12 +186,15 @@ TEST(WatchFieldsIntegration, CancelledJobsGiveTheirNewestSnapshot) {
   const RunResult ref = offlineRun(spec, tmp.path() / "offline");  // its snapshot 0: the initial state
   ASSERT_EQ(ref.end, RunEnd::Completed);
   const auto late = watchAll(*s.stub, running.id(), {}, nullptr, &req);
-  ASSERT_EQ(late.size(), 2u);
-  ASSERT_TRUE(late[0].has_fields());
-  EXPECT_EQ(late[1].job().state(), v1::JOB_STATE_CANCELLED);
-  expectFrameOf(late[0].fields(), tmp.path() / "offline" / snapshotName(0), 1);
+  ASSERT_EQ(late.size(), 3u);  // the last progress (step 5), the newest snapshot's frame (step 0), the state
+  ASSERT_TRUE(late[0].has_progress());
+  EXPECT_EQ(late[0].progress().step(), 5);
+  ASSERT_TRUE(late[1].has_fields());
+  EXPECT_EQ(late[2].job().state(), v1::JOB_STATE_CANCELLED);
+  expectIncreasingSeq(late);
+  expectFrameOf(late[1].fields(), tmp.path() / "offline" / snapshotName(0), 1);
 
-  cancelJob(*s.stub, queued.id());  // never started: no snapshot, no frame
+  cancelJob(*s.stub, queued.id());  // never started: no progress, no snapshot, no frame
   const auto none = watchAll(*s.stub, queued.id(), {}, nullptr, &req);
   ASSERT_EQ(none.size(), 1u);
   EXPECT_EQ(none[0].job().state(), v1::JOB_STATE_CANCELLED);
