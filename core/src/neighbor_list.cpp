@@ -145,7 +145,7 @@ void NeighborList<D>::build(std::span<const Vec<D>> x, const Box<D>& box, double
       }
       const Vec<D> xi = x[i];
       forEachCandidate<D>(g, g.coords(xi), cellStart_, cellParticles_, [&](std::uint32_t j) {
-        if (j != i && box.minimumImage(xi - x[j]).squaredNorm() <= rc2) buf.push_back(j);
+        if (j != i && squaredLength<D>(box.minimumImage(xi - x[j])) <= rc2) buf.push_back(j);
       });
       std::sort(buf.begin() + start, buf.end());
       offsets_[i + 1] = buf.size() - start;
@@ -175,7 +175,7 @@ bool NeighborList<D>::update(std::span<const Vec<D>> x, const Box<D>& box, doubl
   bool rebuild = x.size() != xBuilt_.size() || cutoff != cutoffBuilt_ || skin != skinBuilt_ || rows != rowsBuilt_;
   const double limit2 = 0.25 * skin * skin;
   for (std::size_t i = 0; !rebuild && i < x.size(); ++i)
-    rebuild = box.minimumImage(x[i] - xBuilt_[i]).squaredNorm() > limit2;
+    rebuild = squaredLength<D>(box.minimumImage(x[i] - xBuilt_[i])) > limit2;
   if (!rebuild) return false;
   cutoffBuilt_ = cutoff;
   skinBuilt_ = skin;

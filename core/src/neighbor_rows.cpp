@@ -111,7 +111,7 @@ void NeighborList<D>::buildRows(std::span<const Vec<D>> x, const Box<D>& box, do
         }
         for (std::uint32_t t = 0; t < n; ++t) {
           const std::uint32_t j = iid[q0 + t];
-          if (r2[t] <= s2 && j != i && box.minimumImage(x[i] - x[j]).squaredNorm() <= rc2) out.push_back(j);
+          if (r2[t] <= s2 && j != i && squaredLength<D>(box.minimumImage(x[i] - x[j])) <= rc2) out.push_back(j);
         }
       }
       int a = 1;

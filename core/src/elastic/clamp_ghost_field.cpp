@@ -32,7 +32,7 @@ void ClampGhostField<D>::update(const ParticleSet<D>& p, const NeighborList<D>& 
     auto consider = [&](std::uint32_t j) {
       if (p.isFixed(j)) return;
       const Vec<D> d = box.minimumImage(p.x[j] - y);
-      if (d.squaredNorm() > W.cutoff2()) return;
+      if (squaredLength<D>(d) > W.cutoff2()) return;
       samples.push_back(y + d);
       source.push_back(j);
     };

@@ -25,7 +25,7 @@ void densityAt(ParticleSet<D>& p, std::size_t i, std::span<const std::uint32_t> 
   for (std::size_t k = 0; k < nbrs.size(); ++k) {
     const std::uint32_t j = nbrs[k];
     const Vec<D> r = box.minimumImage(p.x[i] - p.x[j]);
-    const double r2 = r.squaredNorm();
+    const double r2 = squaredLength<D>(r);
     if (r2 > W.cutoff2()) continue;
     const double mw = p.m[j] * (kernelValues ? kernelValues[k] : W.W(r2));
     rho += mw;
@@ -70,7 +70,7 @@ void computeDensity(ParticleSet<D>& p, const PassContext<D>& ctx, DensityDerivat
       for (std::size_t i = first; i < last; ++i) {
         const auto nbrs = nl.of(i);
         double* row = r2.data() + (nl.offset(i) - begin);
-        for (std::size_t k = 0; k < nbrs.size(); ++k) row[k] = ctx.box.minimumImage(p.x[i] - p.x[nbrs[k]]).squaredNorm();
+        for (std::size_t k = 0; k < nbrs.size(); ++k) row[k] = squaredLength<D>(ctx.box.minimumImage(p.x[i] - p.x[nbrs[k]]));
       }
       gaussianKernelValues(r2.data(), r2.size(), W.cutoff2(), W.invH2(), W.W0(), kernelValues.data() + begin);
       for (std::size_t i = first; i < last; ++i)

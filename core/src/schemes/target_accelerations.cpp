@@ -47,7 +47,7 @@ void ForceEvaluator<D>::evaluateTargets(ParticleSet<D>& p, std::span<const std::
     Vec<D> acc = Vec<D>::Zero();
     for (std::uint32_t j : targetLists.of(i)) {
       const Vec<D> r = box_.minimumImage(p.x[i] - p.x[j]);
-      const double r2 = r.squaredNorm();
+      const double r2 = squaredLength<D>(r);
       if (r2 > rc2 || r2 == 0.0) continue;  // r = 0: no force (computeFluidPairScalarsOf)
       if (i < j) {
         acc += p.m[j] * Vec<D>(pairScalar(state(i), state(j), r, r2, k, scheme_, eos_) * r);

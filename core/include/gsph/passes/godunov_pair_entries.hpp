@@ -69,7 +69,7 @@ void fillGodunovPairEntries(const PassContext<D>& ctx, const ParticleSet<D>& p, 
         const std::uint64_t m = nl.mirror(base + k);
         if (j < i && m != NeighborList<D>::kNoMirror && rowNeeded(ctx.rows, j)) continue;  // written from j's row
         const Vec<D> xij = box.minimumImage(p.x[i] - p.x[j]);
-        const double r2 = xij.squaredNorm();
+        const double r2 = squaredLength<D>(xij);
         if (r2 > rc2) continue;  // in the Verlet skin
         if (r2 == 0.0) {         // coincident: no pair axis
           out[base + k] = coincident;

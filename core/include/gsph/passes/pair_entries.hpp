@@ -27,7 +27,7 @@ GSPH_ALWAYS_INLINE inline void forEachPairOf(std::size_t i, const NeighborList<D
   for (std::size_t k = 0; k < nbrs.size(); ++k) {
     const std::uint32_t j = nbrs[k];
     const Vec<D> xij = box.minimumImage(p.x[i] - p.x[j]);
-    const double r2 = xij.squaredNorm();
+    const double r2 = squaredLength<D>(xij);
     if (r2 > rc2) continue;  // in the Verlet skin
     pair(base + k, j, xij, r2);
   }
@@ -56,7 +56,7 @@ void fillPairEntries(const NeighborList<D>& nl, const Box<D>& box, const Particl
       const std::uint64_t mirror = nl.mirror(base + k);
       if (j < i && mirror != NeighborList<D>::kNoMirror && rowNeeded(rows, j)) continue;  // written from j's row
       const Vec<D> xij = box.minimumImage(p.x[i] - p.x[j]);
-      const double r2 = xij.squaredNorm();
+      const double r2 = squaredLength<D>(xij);
       if (r2 > rc2) continue;  // in the Verlet skin (the same test from both sides)
       const T c = value(i, j, xij, r2);
       out[base + k] = c;
