@@ -1,6 +1,9 @@
 // Simulation box: an axis-aligned domain, each axis periodic or open.
 #pragma once
 #include <cmath>
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 #include "gsph/types.hpp"
 
@@ -29,19 +32,27 @@ struct Box {
   }
 
   // Minimum-image displacement along periodic axes (requires length >= 2 * cutoff there). Each
-  // component is formed as a scalar and stored once: modified in place, d was kept in memory and
-  // reloaded as a vector by the pair loops' squaredNorm, a store-forwarding stall in every pair.
+  // component is formed as a scalar; the first two are stored with one 16-byte store, as the pair
+  // loops' Eigen arithmetic loads them. Modified in place, d went through memory as 8-byte stores
+  // and came back as a 16-byte load: a store-forwarding stall in every pair.
   Vec<D> minimumImage(const Vec<D>& d) const {
     Vec<D> out;
-    for (int k = 0; k < D; ++k) {
-      double c = d[k];
-      if (periodic[k]) {
-        const double half = 0.5 * length[k];
-        c = c > half ? c - length[k] : (c < -half ? c + length[k] : c);
-      }
-      out[k] = c;
+    int k = 0;
+#if defined(__SSE2__)
+    if constexpr (D >= 2) {
+      _mm_storeu_pd(out.data(), _mm_set_pd(component(d, 1), component(d, 0)));
+      k = 2;
     }
+#endif
+    for (; k < D; ++k) out[k] = component(d, k);
     return out;
+  }
+  // Component k of minimumImage(d).
+  double component(const Vec<D>& d, int k) const {
+    const double c = d[k];
+    if (!periodic[k]) return c;
+    const double half = 0.5 * length[k];
+    return c > half ? c - length[k] : (c < -half ? c + length[k] : c);
   }
 
   // Map a position back into [lower, lower + length) along periodic axes.
