@@ -110,6 +110,7 @@ class JobManager {
     friend class JobManager;
     // Insert the newest progress (if this watcher has not had it) and the final frame (if due)
     // before the final state event at the end of out, in that order.
+    void addFinalEvents(std::vector<JobEvent>& out);
     void addFinalProgress(std::vector<JobEvent>& out);
     void addFinalFrame(std::vector<JobEvent>& out);
     std::shared_ptr<Channel> ch_;

@@ -25,7 +25,7 @@ std::optional<std::vector<JobEvent>> JobManager::Watch::next(std::chrono::millis
     done_ = isTerminal(ev.job.state);
     first_.reset();
     out.push_back(std::move(ev));
-    if (done_) addFinalProgress(out), addFinalFrame(out);
+    if (done_) addFinalEvents(out);
     return out;
   }
   if (done_) return std::nullopt;
@@ -44,12 +44,18 @@ std::optional<std::vector<JobEvent>> JobManager::Watch::next(std::chrono::millis
     if (e.kind == JobEvent::Kind::Fields) lastFrameStep_ = std::max(lastFrameStep_, e.fields->step);
     if (e.kind == JobEvent::Kind::Progress) lastProgressStep_ = std::max(lastProgressStep_, e.progress.step);
   }
-  if (done_) addFinalProgress(out), addFinalFrame(out);
+  if (done_) addFinalEvents(out);
   if (out.empty() && ended) {
     done_ = true;
     return std::nullopt;
   }
   return out;
+}
+
+// The newest progress, then the final frame, before the final state at the end of out.
+void JobManager::Watch::addFinalEvents(std::vector<JobEvent>& out) {
+  addFinalProgress(out);
+  addFinalFrame(out);
 }
 
 // The job's newest progress (its last step's, job_runner.cpp) for a watcher that has not had it:

@@ -97,24 +97,16 @@ class ClientAgainstLiveServer(unittest.TestCase):
 
         spec = {"scene": "initial_conditions", "dimension": 2, "inputFile": stored.id,
                 "scheme": {"interpolation": "auto"}, "tEnd": 1e-3, "outputInterval": 5e-4}
-        # A long job holds the server's one worker, so the disc's job is still queued when the
-        # watch attaches and its progress cannot all pass before (a job of a few milliseconds
-        # finished before the watch began, which then saw only the final state); the holder is
-        # cancelled once the watch has its first event.
-        holder = self.client.submit({"scene": "sound_wave", "dimension": 1, "tEnd": 100.0})
         job = self.client.submit(spec)
         self.assertTrue(job.id.startswith("job-"))
         kinds, health = [], []
 
         def on_event(ev):
             kinds.append(ev.WhichOneof("event"))
-            if len(kinds) == 1:
-                self.client.cancel(holder.id)
             if ev.HasField("progress") and ev.progress.HasField("health"):
                 health.append(ev.progress.health)
 
         final = self.client.watch(job.id, callback=on_event)
-        self.assertEqual(job_state_name(self.client.job(holder.id).state), "CANCELLED")
         self.assertEqual(job_state_name(final.state), "SUCCEEDED", final.message)
         self.assertEqual(kinds[0], "job")  # the current state first
         self.assertIn("progress", kinds)
