@@ -5,9 +5,32 @@
 #include <vector>
 
 #include "gsph/passes/pair_entries.hpp"
+#include "gsph/simd/density_lanes.hpp"
 #include "gsph/simd/kernel_value_lanes.hpp"
 
 namespace gsph {
+
+namespace {
+
+// rho, P, grad V, grad grad V of particle i from its kernel sums (§1-§2).
+template <int D>
+void finishDensityAt(ParticleSet<D>& p, std::size_t i, double rho, const Vec<D>& gradRho, const Mat<D>& hessRho,
+                     const Mat<D>& sumL, DensityDerivatives which, const LinearEos& eos, Mat<D>* velocityGradient) {
+  if (velocityGradient) *velocityGradient = sumL / rho;
+  p.rho[i] = rho;
+  p.P[i] = eos.pressure(rho);
+  p.gradV[i] = -gradRho / (rho * rho);
+  p.hessV[i] = which.hessian ? Mat<D>(2.0 * gradRho * gradRho.transpose() / (rho * rho * rho) - hessRho / (rho * rho))
+                             : Mat<D>::Zero();
+  // Evolved (continuity) density, §5: rho and P from it; grad V and grad grad V above stay those
+  // of the kernel sum (§2).
+  if (p.evolvesDensity()) {
+    p.rho[i] = p.rhoEvolved[i];
+    p.P[i] = eos.pressure(p.rhoEvolved[i]);
+  }
+}
+
+}  // namespace
 
 template <int D>
 void densityAt(ParticleSet<D>& p, std::size_t i, std::span<const std::uint32_t> nbrs, const Box<D>& box,
@@ -33,30 +56,19 @@ void densityAt(ParticleSet<D>& p, std::size_t i, std::span<const std::uint32_t> 
     if (hess) hessRho += (4.0 * invH2 * invH2 * mw) * (r * r.transpose()) - (2.0 * invH2 * mw) * Mat<D>::Identity();
     if (velocityGradient) sumL += (p.v[j] - p.v[i]) * ((-2.0 * invH2 * mw) * r).transpose();
   }
-  if (velocityGradient) *velocityGradient = sumL / rho;
-  p.rho[i] = rho;
-  p.P[i] = eos.pressure(rho);
-  p.gradV[i] = -gradRho / (rho * rho);
-  p.hessV[i] = hess ? Mat<D>(2.0 * gradRho * gradRho.transpose() / (rho * rho * rho) - hessRho / (rho * rho))
-                    : Mat<D>::Zero();
-  // Evolved (continuity) density, §5: rho and P from it; grad V and grad grad V above stay those
-  // of the kernel sum (§2).
-  if (p.evolvesDensity()) {
-    p.rho[i] = p.rhoEvolved[i];
-    p.P[i] = eos.pressure(p.rhoEvolved[i]);
-  }
+  finishDensityAt(p, i, rho, gradRho, hessRho, sumL, which, eos, velocityGradient);
 }
 
+namespace {
+
+// The density pass with the Hessian of rho (quintic): kernel values in lanes over chunks of rows
+// whose entries are consecutive in the list, then densityAt for each needed row.
 template <int D>
-void computeDensity(ParticleSet<D>& p, const PassContext<D>& ctx, DensityDerivatives which,
-                    std::vector<double>& kernelValues, std::vector<Mat<D>>* velocityGradient) {
+void computeDensityWithHessian(ParticleSet<D>& p, const PassContext<D>& ctx, DensityDerivatives which,
+                               std::vector<double>& kernelValues, std::vector<Mat<D>>* velocityGradient) {
   const GaussianKernel<D> W = ctx.kernelH();
   const NeighborList<D>& nl = ctx.neighbors;
   const std::size_t N = p.size();
-  kernelValues.resize(nl.totalPairs());
-  if (velocityGradient) velocityGradient->resize(N);
-  // Rows in chunks, whose entries are consecutive in the list: the chunk's |x_ij|^2 (as the pair
-  // loops form them) go through the lanes at once, without a partial vector per row.
   constexpr std::size_t kRowsPerChunk = 32;
   const std::size_t chunks = (N + kRowsPerChunk - 1) / kRowsPerChunk;
 #pragma omp parallel
@@ -78,6 +90,45 @@ void computeDensity(ParticleSet<D>& p, const PassContext<D>& ctx, DensityDerivat
           densityAt(p, i, nl.of(i), ctx.box, ctx.kernel, ctx.eos, which, kernelValues.data() + nl.offset(i),
                     velocityGradient ? &(*velocityGradient)[i] : nullptr);
     }
+  }
+}
+
+}  // namespace
+
+template <int D>
+void computeDensity(ParticleSet<D>& p, const PassContext<D>& ctx, DensityDerivatives which,
+                    std::vector<double>& kernelValues, std::vector<Mat<D>>* velocityGradient) {
+  static_assert(sizeof(Vec<D>) == D * sizeof(double), "x and v as D doubles per particle");
+  const GaussianKernel<D> W = ctx.kernelH();
+  const NeighborList<D>& nl = ctx.neighbors;
+  const std::size_t N = p.size();
+  kernelValues.resize(nl.totalPairs());
+  if (velocityGradient) velocityGradient->resize(N);
+  if (which.hessian) {  // quintic: densityAt's scalar sums, from the lanes' kernel values
+    computeDensityWithHessian(p, ctx, which, kernelValues, velocityGradient);
+    return;
+  }
+  DensityRowArrays arrays;
+  arrays.x = p.x.data()->data(), arrays.v = p.v.data()->data(), arrays.m = p.m.data();
+  for (int k = 0; k < D; ++k) arrays.length[k] = ctx.box.length[k], arrays.periodic[k] = ctx.box.periodic[k];
+  arrays.cutoff2 = W.cutoff2(), arrays.invH2 = W.invH2(), arrays.norm = W.W0();
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < N; ++i) {
+    const auto nbrs = nl.of(i);
+    const bool needed = rowNeeded(ctx.rows, i);
+    DensityRowSums sums;
+    sums.rho = p.m[i] * W.W0();  // the self term (§1)
+    densityRow(D, arrays, i, nbrs.data(), nbrs.size(), {needed, which.gradient, velocityGradient != nullptr},
+               kernelValues.data() + nl.offset(i), sums);
+    if (!needed) continue;
+    Vec<D> gradRho;
+    Mat<D> sumL;
+    for (int a = 0; a < D; ++a) {
+      gradRho[a] = sums.gradRho[a];
+      for (int b = 0; b < D; ++b) sumL(a, b) = sums.sumL[a * D + b];
+    }
+    finishDensityAt(p, i, sums.rho, gradRho, Mat<D>(Mat<D>::Zero()), sumL, which, ctx.eos,
+                    velocityGradient ? &(*velocityGradient)[i] : nullptr);
   }
 }
 

@@ -1,0 +1,122 @@
+// The density pass's per-entry work in SIMD lanes (see simd/density_lanes.hpp), compiled once per
+// instruction set by Highway's foreach_target and chosen at run time; no FMA contraction.
+#undef HWY_TARGET_INCLUDE
+#define HWY_TARGET_INCLUDE "simd/density_lanes.cpp"
+#include <hwy/foreach_target.h>  // IWYU pragma: keep
+
+#include <hwy/highway.h>
+
+#include <algorithm>
+
+#include "gsph/kernel/portable_exp.hpp"
+#include "gsph/simd/density_lanes.hpp"
+#include "simd/portable_exp_lanes-inl.h"
+
+HWY_BEFORE_NAMESPACE();
+namespace gsph {
+namespace HWY_NAMESPACE {
+namespace hn = hwy::HWY_NAMESPACE;
+
+template <int D>
+void densityRowOf(const DensityRowArrays& a, std::size_t i, const std::uint32_t* nbrs, std::size_t n,
+                  DensityRowWanted wanted, double* kernelValues, DensityRowSums& sums) {
+  const hn::ScalableTag<double> d;
+  const hn::Rebind<std::int64_t, decltype(d)> di;
+  const hn::Rebind<std::int32_t, decltype(d)> d32;
+  using V = hn::Vec<decltype(d)>;
+  constexpr std::size_t kMax = HWY_MAX_BYTES / sizeof(double);
+  const std::size_t N = hn::Lanes(d);
+  V xi[D], vi[D], length[D], half[D], minusHalf[D];
+  for (int k = 0; k < D; ++k) {
+    xi[k] = hn::Set(d, a.x[D * i + k]), vi[k] = hn::Set(d, a.v[D * i + k]);
+    length[k] = hn::Set(d, a.length[k]);
+    const double h = 0.5 * a.length[k];  // Box::component's half length
+    half[k] = hn::Set(d, h), minusHalf[k] = hn::Set(d, -h);
+  }
+  const V cut = hn::Set(d, a.cutoff2), scale = hn::Set(d, a.invH2), w0 = hn::Set(d, a.norm);
+  const V lowest = hn::Set(d, PortableExpConstants::kMin), factor = hn::Set(d, -2.0 * a.invH2);
+  alignas(64) std::int32_t jTail[kMax];
+  alignas(64) double w[kMax], r2s[kMax], rhoTerm[kMax], gradTerm[D][kMax], lTerm[D * D][kMax];
+  for (std::size_t at = 0; at < n; at += N) {
+    const std::size_t m = std::min(N, n - at);
+    hn::Vec<decltype(di)> j;
+    if (m == N) {  // the indices as a vector (through memory lane by lane, the load would stall)
+      j = hn::PromoteTo(di, hn::LoadU(d32, reinterpret_cast<const std::int32_t*>(nbrs + at)));
+    } else {  // the row's last vector, padded with particle i and masked off
+      for (std::size_t q = 0; q < N; ++q) jTail[q] = static_cast<std::int32_t>(q < m ? nbrs[at + q] : i);
+      j = hn::PromoteTo(di, hn::Load(d32, jTail));
+    }
+    const auto oj = D == 1 ? j : (D == 2 ? hn::Add(j, j) : hn::Add(hn::Add(j, j), j));  // D j
+    V x[D];
+    for (int k = 0; k < D; ++k) {
+      const V dx = hn::Sub(xi[k], hn::GatherIndex(d, a.x + k, oj));
+      // Box::component: c > L/2 ? c - L : (c < -L/2 ? c + L : c) on periodic axes.
+      x[k] = a.periodic[k] ? hn::IfThenElse(hn::Gt(dx, half[k]), hn::Sub(dx, length[k]),
+                                            hn::IfThenElse(hn::Lt(dx, minusHalf[k]), hn::Add(dx, length[k]), dx))
+                           : dx;
+    }
+    V r2 = hn::Mul(x[0], x[0]);  // squaredLength: left to right
+    for (int k = 1; k < D; ++k) r2 = hn::Add(r2, hn::Mul(x[k], x[k]));
+    // W(r2) = r2 > cutoff2 ? 0 : norm portableExp(-r2 / h^2), as GaussianKernelValueLanes.
+    const auto inside = hn::Not(hn::Gt(r2, cut));
+    const V arg = hn::Mul(hn::Neg(r2), scale);
+    V W = hn::IfThenElseZero(inside, hn::Mul(w0, portableExpLanes(d, arg)));
+    if (!hn::AllFalse(d, hn::And(inside, hn::Lt(arg, lowest)))) {  // beyond the lanes' exp range
+      hn::Store(r2, d, r2s);
+      for (std::size_t q = 0; q < N; ++q) w[q] = r2s[q] > a.cutoff2 ? 0.0 : a.norm * portableExp(-r2s[q] * a.invH2);
+      W = hn::Load(d, w);
+    }
+    if (m == N) {
+      hn::StoreU(W, d, kernelValues + at);
+    } else {
+      hn::Store(W, d, w);
+      for (std::size_t q = 0; q < m; ++q) kernelValues[at + q] = w[q];
+    }
+    if (!wanted.sums) continue;
+    const auto counted = hn::And(hn::FirstN(d, m), inside);
+    const V mw = hn::IfThenElseZero(counted, hn::Mul(hn::GatherIndex(d, a.m, j), W));
+    hn::Store(mw, d, rhoTerm);
+    if (wanted.gradient || wanted.velocityGradient) {
+      const V g = hn::Mul(factor, mw);  // (-2/h^2) mw, as (-2.0 * invH2 * mw)
+      V gx[D];
+      for (int k = 0; k < D; ++k) gx[k] = hn::IfThenElseZero(counted, hn::Mul(g, x[k]));
+      if (wanted.gradient)
+        for (int k = 0; k < D; ++k) hn::Store(gx[k], d, gradTerm[k]);
+      if (wanted.velocityGradient)
+        for (int r = 0; r < D; ++r) {
+          const V dv = hn::Sub(hn::GatherIndex(d, a.v + r, oj), vi[r]);  // v_j - v_i
+          for (int c = 0; c < D; ++c) hn::Store(hn::IfThenElseZero(counted, hn::Mul(dv, gx[c])), d, lTerm[r * D + c]);
+        }
+    }
+    for (std::size_t q = 0; q < m; ++q) {  // in list order, as densityAt
+      sums.rho += rhoTerm[q];
+      if (wanted.gradient)
+        for (int k = 0; k < D; ++k) sums.gradRho[k] += gradTerm[k][q];
+      if (wanted.velocityGradient)
+        for (int e = 0; e < D * D; ++e) sums.sumL[e] += lTerm[e][q];
+    }
+  }
+}
+
+void DensityRowLanes(int dimension, const DensityRowArrays& a, std::size_t i, const std::uint32_t* nbrs, std::size_t n,
+                     DensityRowWanted wanted, double* kernelValues, DensityRowSums& sums) {
+  if (dimension == 1) densityRowOf<1>(a, i, nbrs, n, wanted, kernelValues, sums);
+  else if (dimension == 2) densityRowOf<2>(a, i, nbrs, n, wanted, kernelValues, sums);
+  else densityRowOf<3>(a, i, nbrs, n, wanted, kernelValues, sums);
+}
+
+}  // namespace HWY_NAMESPACE
+}  // namespace gsph
+HWY_AFTER_NAMESPACE();
+
+#if HWY_ONCE
+namespace gsph {
+HWY_EXPORT(DensityRowLanes);
+
+void densityRow(int dimension, const DensityRowArrays& a, std::size_t i, const std::uint32_t* nbrs, std::size_t n,
+                DensityRowWanted wanted, double* kernelValues, DensityRowSums& sums) {
+  HWY_DYNAMIC_DISPATCH(DensityRowLanes)(dimension, a, i, nbrs, n, wanted, kernelValues, sums);
+}
+
+}  // namespace gsph
+#endif
