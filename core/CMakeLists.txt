@@ -16,6 +16,7 @@ set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/src/simd/godunov_pair_la
                             ${CMAKE_CURRENT_SOURCE_DIR}/src/simd/kernel_value_lanes.cpp
                             ${CMAKE_CURRENT_SOURCE_DIR}/src/simd/fluid_gather_lanes.cpp
                             ${CMAKE_CURRENT_SOURCE_DIR}/src/simd/density_lanes.cpp
+                            ${CMAKE_CURRENT_SOURCE_DIR}/src/simd/pair_selection_lanes.cpp
   PROPERTIES COMPILE_OPTIONS "-ffp-contract=off")
 # The pair loops of the solid passes: GCC's default limits leave the 3-D products Q_i phi (3 x 9
 # by 9) as calls, two per pair; inlined, they do the same arithmetic without the calls (GCC's

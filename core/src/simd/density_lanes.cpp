@@ -36,7 +36,11 @@ void densityRowOf(const DensityRowArrays& a, std::size_t i, const std::uint32_t*
   const V cut = hn::Set(d, a.cutoff2), scale = hn::Set(d, a.invH2), w0 = hn::Set(d, a.norm);
   const V lowest = hn::Set(d, PortableExpConstants::kMin), factor = hn::Set(d, -2.0 * a.invH2);
   alignas(64) std::int32_t jTail[kMax];
-  alignas(64) double w[kMax], r2s[kMax], rhoTerm[kMax], gradTerm[D][kMax], lTerm[D * D][kMax];
+  alignas(64) double w[kMax], r2s[kMax], rhoTerm[kMax], gradTerm[D][kMax] = {}, lTerm[D * D][kMax] = {};
+  // The sums in locals (in the caller's struct they would go through memory at every add).
+  double rho = sums.rho, gradRho[D], sumL[D * D];
+  for (int k = 0; k < D; ++k) gradRho[k] = sums.gradRho[k];
+  for (int e = 0; e < D * D; ++e) sumL[e] = sums.sumL[e];
   for (std::size_t at = 0; at < n; at += N) {
     const std::size_t m = std::min(N, n - at);
     hn::Vec<decltype(di)> j;
@@ -89,13 +93,16 @@ void densityRowOf(const DensityRowArrays& a, std::size_t i, const std::uint32_t*
         }
     }
     for (std::size_t q = 0; q < m; ++q) {  // in list order, as densityAt
-      sums.rho += rhoTerm[q];
+      rho += rhoTerm[q];
       if (wanted.gradient)
-        for (int k = 0; k < D; ++k) sums.gradRho[k] += gradTerm[k][q];
+        for (int k = 0; k < D; ++k) gradRho[k] += gradTerm[k][q];
       if (wanted.velocityGradient)
-        for (int e = 0; e < D * D; ++e) sums.sumL[e] += lTerm[e][q];
+        for (int e = 0; e < D * D; ++e) sumL[e] += lTerm[e][q];
     }
   }
+  sums.rho = rho;
+  for (int k = 0; k < D; ++k) sums.gradRho[k] = gradRho[k];
+  for (int e = 0; e < D * D; ++e) sums.sumL[e] = sumL[e];
 }
 
 void DensityRowLanes(int dimension, const DensityRowArrays& a, std::size_t i, const std::uint32_t* nbrs, std::size_t n,

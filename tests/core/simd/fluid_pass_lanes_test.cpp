@@ -1,7 +1,8 @@
 // The fluid gather and the density pass's row sums in SIMD lanes (simd/fluid_gather_lanes.hpp,
 // simd/density_lanes.hpp) against the scalar loops they replace, written here with Box and Eigen
 // as the passes wrote them: bit for bit on every instruction set this CPU supports (each forced
-// through the dispatcher), for rows of every length up to 41 (every remainder of every lane
+// through the dispatcher), and the selection of a once-per-pair pass's entries
+// (simd/pair_selection_lanes.hpp) against the scalar scan, for rows of every length up to 41 (every remainder of every lane
 // count), periodic and open axes, entries beyond each cut-off and a coincident pair.
 #include <gtest/gtest.h>
 
@@ -15,6 +16,7 @@
 #include "gsph/simd/density_lanes.hpp"
 #include "gsph/simd/fluid_gather_lanes.hpp"
 #include "gsph/simd/godunov_pair_lanes.hpp"
+#include "gsph/simd/pair_selection_lanes.hpp"
 
 namespace gsph {
 namespace {
@@ -203,6 +205,71 @@ TEST(DensityLanes, EqualTheScalarDensitySumsOnEveryTarget) {
   expectDensityLanesEqualScalar<1>(21);
   expectDensityLanesEqualScalar<2>(22);
   expectDensityLanesEqualScalar<3>(23);
+}
+
+// The scan of fillGodunovPairEntries (passes/godunov_pair_entries.hpp) before the lanes: the
+// entries written from row i, with x_ab (lower index first) and r2.
+template <int D>
+void expectSelectionEqualsScalarScan(std::uint64_t seed) {
+  RandomRows<D> R = randomRows<D>(seed);
+  std::mt19937_64 rng(seed + 100);
+  std::vector<std::vector<std::uint64_t>> mirrors(R.x.size());
+  std::size_t noMirror = 0;
+  for (std::size_t i = 0; i < R.x.size(); ++i)
+    for (std::size_t k = 0; k < R.nbrs[i].size(); ++k) {  // an entry in ten without a mirror
+      const bool none = rng() % 10 == 0;
+      noMirror += none ? 1 : 0;
+      mirrors[i].push_back(none ? ~std::uint64_t(0) : rng() % 1000);
+    }
+  PairSelectionArrays a;
+  a.x = R.x.data()->data();
+  for (int k = 0; k < D; ++k) a.length[k] = R.box.length[k], a.periodic[k] = R.box.periodic[k];
+  a.rc2 = R.rc2;
+  std::vector<std::int64_t> ks(64);
+  std::vector<double> xs[3], r2s(64);
+  for (auto& x : xs) x.resize(64);
+  PairSelection sel;
+  sel.k = ks.data(), sel.r2 = r2s.data();
+  for (int k = 0; k < 3; ++k) sel.x[k] = xs[k].data();
+  for (const std::int64_t target : supportedSimdTargets()) {
+    restrictSimdTo(target);
+    std::size_t mismatches = 0, selected = 0, passed = 0;
+    for (std::size_t i = 0; i < R.x.size(); ++i) {
+      std::vector<std::int64_t> refK;
+      std::vector<Vec<D>> refX;
+      std::vector<double> refR2;
+      for (std::size_t k = 0; k < R.nbrs[i].size(); ++k) {
+        const std::uint32_t j = R.nbrs[i][k];
+        if (j < i && mirrors[i][k] != ~std::uint64_t(0)) continue;
+        const Vec<D> xij = R.box.minimumImage(R.x[i] - R.x[j]);
+        const double r2 = squaredLength<D>(xij);
+        if (r2 > R.rc2) continue;
+        refK.push_back(static_cast<std::int64_t>(k)), refX.push_back(i < j ? xij : Vec<D>(-xij)), refR2.push_back(r2);
+      }
+      const std::size_t count = selectRowPairs(D, a, i, R.nbrs[i].data(), mirrors[i].data(), R.nbrs[i].size(), sel);
+      bool same = count == refK.size();
+      for (std::size_t q = 0; same && q < count; ++q) {
+        same = ks[q] == refK[q] && sameBits(r2s[q], refR2[q]);
+        for (int c = 0; c < D; ++c) same = same && sameBits(xs[c][q], refX[q][c]);
+      }
+      if (!same && ++mismatches <= 3)
+        ADD_FAILURE() << simdTargetName(target) << " row " << i << ": " << count << " selected, " << refK.size()
+                      << " by the scalar scan";
+      selected += refK.size();
+      passed += R.nbrs[i].size() - refK.size();
+    }
+    EXPECT_EQ(mismatches, 0u) << simdTargetName(target);
+    EXPECT_GT(selected, 100u);
+    EXPECT_GT(passed, 100u);
+  }
+  EXPECT_GT(noMirror, 20u);
+  restrictSimdTo(0);
+}
+
+TEST(PairSelectionLanes, EqualTheScalarScanOnEveryTarget) {
+  expectSelectionEqualsScalarScan<1>(31);
+  expectSelectionEqualsScalarScan<2>(32);
+  expectSelectionEqualsScalarScan<3>(33);
 }
 
 }  // namespace

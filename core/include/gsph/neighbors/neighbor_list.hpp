@@ -40,6 +40,7 @@ class NeighborList {
   static constexpr std::uint64_t kNoMirror = ~std::uint64_t(0);
   std::size_t offset(std::size_t i) const { return offsets_[i]; }
   std::uint64_t mirror(std::size_t entry) const { return mirror_[entry]; }
+  const std::uint64_t* mirrorsOf(std::size_t i) const { return mirror_.data() + offsets_[i]; }  // row i's
   std::size_t size() const { return offsets_.empty() ? 0 : offsets_.size() - 1; }
   std::size_t totalPairs() const { return indices_.size(); }  // entries, skin included
   double radius() const { return radius_; }

@@ -25,11 +25,12 @@ void densityAt(ParticleSet<D>& p, std::size_t i, std::span<const std::uint32_t> 
                const KernelParams& kernel, const LinearEos& eos, DensityDerivatives which,
                const double* kernelValues = nullptr, Mat<D>* velocityGradient = nullptr);
 
-// W(x_ij, h) into every neighbour entry of each needed row (0 beyond kappa h, where every reader
-// skips the entry by the same test), in SIMD lanes (simd/kernel_value_lanes.hpp): evaluated from
-// both sides of a pair, which costs less than a scalar exp once per pair and its write to the
-// mirror entry; then densityAt for the row from them. The gathers of the later passes read the
-// same values for div v and drho/dt.
+// W(x_ij, h) into every neighbour entry of every row (0 beyond kappa h, where every reader skips
+// the entry by the same test), and rho, P, gradV (and the velocity gradient) of each needed row,
+// from the row's entries in SIMD lanes (simd/density_lanes.hpp: densityAt's sums bit for bit);
+// with the Hessian (quintic), the kernel values in lanes and densityAt's scalar sums. Each side of
+// a pair evaluates W itself, which costs less than a scalar exp once per pair and its write to
+// the mirror entry. The gathers of the later passes read the same values for div v and drho/dt.
 template <int D>
 void computeDensity(ParticleSet<D>& p, const PassContext<D>& ctx, DensityDerivatives which,
                     std::vector<double>& kernelValues, std::vector<Mat<D>>* velocityGradient = nullptr);

@@ -23,6 +23,7 @@ void fillPairStates(const ParticleSet<D>& p, std::vector<PairParticle<D>>& out,
 
 // a_i = sum_j m_j c_ij x_ij (c_ji x_ji with the opposite sign where j < i: f_ij = -f_ji bit for
 // bit) and div v_i for the time step (§8), from the pair scalars; the smallest pair distance.
+// Each entry's terms in SIMD lanes, summed in list order (simd/fluid_gather_lanes.hpp).
 template <int D>
 ForceStats gatherFluidAccelerations(ParticleSet<D>& p, const PassContext<D>& ctx,
                                     const std::vector<double>& pairScalar);

@@ -2,7 +2,9 @@
 // simd/godunov_pair_lanes.hpp: the pairs of each thread's rows are gathered, kPairLanes at a time,
 // with the lower index a first and x_ab = x_a - x_b, computed together, and written to both
 // entries. Values are those of the scalar pair functions bit for bit, so the pass gives the
-// results of fillPairEntries with godunovPairState, only faster.
+// results of fillPairEntries with godunovPairState, only faster. A single process's rows choose
+// their pairs in lanes too (simd/pair_selection_lanes.hpp); a distributed run's, which test the
+// other row's ownership, by the scalar scan.
 #pragma once
 #include <cstdint>
 #include <vector>
@@ -11,6 +13,7 @@
 #include "gsph/passes/pass_context.hpp"
 #include "gsph/schemes/pair_forces.hpp"
 #include "gsph/simd/godunov_pair_lanes.hpp"
+#include "gsph/simd/pair_selection_lanes.hpp"
 
 namespace gsph {
 
@@ -45,6 +48,10 @@ void fillGodunovPairEntries(const PassContext<D>& ctx, const ParticleSet<D>& p, 
   const std::size_t N = p.size();
   const bool withHessian = c.quintic();
   out.resize(nl.totalPairs());
+  PairSelectionArrays selectionArrays;
+  selectionArrays.x = p.x.data()->data();
+  for (int k = 0; k < D; ++k) selectionArrays.length[k] = box.length[k], selectionArrays.periodic[k] = box.periodic[k];
+  selectionArrays.rc2 = rc2;
 #pragma omp parallel
   {
     GodunovPairLanes lanes;
@@ -59,11 +66,68 @@ void fillGodunovPairEntries(const PassContext<D>& ctx, const ParticleSet<D>& p, 
       }
       n = 0;
     };
+    // The pair (i, j) of entry e with mirror m, x_ab = x_a - x_b with a the lower index.
+    auto add = [&](std::size_t i, std::uint32_t j, std::uint64_t e, std::uint64_t m, const Vec<D>& xab, double r2) {
+      if (r2 == 0.0) {  // coincident: no pair axis
+        out[e] = coincident;
+        if (m != NeighborList<D>::kNoMirror) out[m] = coincident;
+        return;
+      }
+      const bool lowerFirst = i < j;
+      const PairParticle<D>& a = s[lowerFirst ? i : j];
+      const PairParticle<D>& b = s[lowerFirst ? j : i];
+      for (int d = 0; d < D; ++d) {
+        lanes.x[d][n] = xab[d];
+        lanes.va[d][n] = a.v[d];
+        lanes.vb[d][n] = b.v[d];
+        lanes.gradVa[d][n] = a.gradV[d];
+        lanes.gradVb[d][n] = b.gradV[d];
+      }
+      lanes.r2[n] = r2;
+      lanes.rhoA[n] = a.rho, lanes.rhoB[n] = b.rho, lanes.Pa[n] = a.P, lanes.Pb[n] = b.P;
+      lanes.logRhoA[n] = a.logRho, lanes.logRhoB[n] = b.logRho, lanes.Va[n] = a.V, lanes.Vb[n] = b.V;
+      if (withHessian || c.secondOrder) {  // e and ds as godunovPairState forms them
+        const double ds = std::sqrt(r2);
+        const Vec<D> unit = xab * (1.0 / ds);
+        if (withHessian) {  // e.(grad grad V) e as godunovPairV2 forms it
+          lanes.d2Va[n] = unit.dot(a.hessV * unit);
+          lanes.d2Vb[n] = unit.dot(b.hessV * unit);
+        }
+        if (c.secondOrder) {  // the slopes of reconstructedRiemannStates (4.10); the lanes do the rest
+          lanes.dyA[n] = logDensitySlope<D>(a, unit), lanes.duA[n] = velocitySlope<D>(a, unit);
+          lanes.dyB[n] = logDensitySlope<D>(b, unit), lanes.duB[n] = velocitySlope<D>(b, unit);
+        }
+      }
+      entry[n] = e;
+      mirror[n] = m;
+      if (++n == kPairLanes) flush();
+    };
+    std::vector<std::int64_t> selectedK;
+    std::vector<double> selectedX[D], selectedR2;
 #pragma omp for schedule(static)
     for (std::size_t i = 0; i < N; ++i) {
       if (!rowNeeded(ctx.rows, i)) continue;  // as fillPairEntries with rows
       const auto nbrs = nl.of(i);
       const std::size_t base = nl.offset(i);
+      if (ctx.rows == nullptr) {  // the row's pairs chosen in lanes (simd/pair_selection_lanes.hpp)
+        const std::size_t room = nbrs.size() + kPairSelectionSlack;
+        if (selectedK.size() < room) {
+          selectedK.resize(room), selectedR2.resize(room);
+          for (auto& x : selectedX) x.resize(room);
+        }
+        PairSelection sel;
+        sel.k = selectedK.data(), sel.r2 = selectedR2.data();
+        for (int d = 0; d < D; ++d) sel.x[d] = selectedX[d].data();
+        const std::uint64_t* mirrors = nl.mirrorsOf(i);
+        const std::size_t count = selectRowPairs(D, selectionArrays, i, nbrs.data(), mirrors, nbrs.size(), sel);
+        for (std::size_t q = 0; q < count; ++q) {
+          const std::size_t k = static_cast<std::size_t>(selectedK[q]);
+          Vec<D> xab;
+          for (int d = 0; d < D; ++d) xab[d] = selectedX[d][q];
+          add(i, nbrs[k], base + k, mirrors[k], xab, selectedR2[q]);
+        }
+        continue;
+      }
       for (std::size_t k = 0; k < nbrs.size(); ++k) {
         const std::uint32_t j = nbrs[k];
         const std::uint64_t m = nl.mirror(base + k);
@@ -71,40 +135,7 @@ void fillGodunovPairEntries(const PassContext<D>& ctx, const ParticleSet<D>& p, 
         const Vec<D> xij = box.minimumImage(p.x[i] - p.x[j]);
         const double r2 = squaredLength<D>(xij);
         if (r2 > rc2) continue;  // in the Verlet skin
-        if (r2 == 0.0) {         // coincident: no pair axis
-          out[base + k] = coincident;
-          if (m != NeighborList<D>::kNoMirror) out[m] = coincident;
-          continue;
-        }
-        const bool lowerFirst = i < j;
-        const PairParticle<D>& a = s[lowerFirst ? i : j];
-        const PairParticle<D>& b = s[lowerFirst ? j : i];
-        for (int d = 0; d < D; ++d) {
-          lanes.x[d][n] = lowerFirst ? xij[d] : -xij[d];
-          lanes.va[d][n] = a.v[d];
-          lanes.vb[d][n] = b.v[d];
-          lanes.gradVa[d][n] = a.gradV[d];
-          lanes.gradVb[d][n] = b.gradV[d];
-        }
-        lanes.r2[n] = r2;
-        lanes.rhoA[n] = a.rho, lanes.rhoB[n] = b.rho, lanes.Pa[n] = a.P, lanes.Pb[n] = b.P;
-        lanes.logRhoA[n] = a.logRho, lanes.logRhoB[n] = b.logRho, lanes.Va[n] = a.V, lanes.Vb[n] = b.V;
-        if (withHessian || c.secondOrder) {  // e and ds as godunovPairState forms them
-          const Vec<D> xab = lowerFirst ? xij : Vec<D>(-xij);
-          const double ds = std::sqrt(r2);
-          const Vec<D> e = xab * (1.0 / ds);
-          if (withHessian) {  // e.(grad grad V) e as godunovPairV2 forms it
-            lanes.d2Va[n] = e.dot(a.hessV * e);
-            lanes.d2Vb[n] = e.dot(b.hessV * e);
-          }
-          if (c.secondOrder) {  // the slopes of reconstructedRiemannStates (4.10); the lanes do the rest
-            lanes.dyA[n] = logDensitySlope<D>(a, e), lanes.duA[n] = velocitySlope<D>(a, e);
-            lanes.dyB[n] = logDensitySlope<D>(b, e), lanes.duB[n] = velocitySlope<D>(b, e);
-          }
-        }
-        entry[n] = base + k;
-        mirror[n] = m;
-        if (++n == kPairLanes) flush();
+        add(i, j, base + k, m, i < j ? xij : Vec<D>(-xij), r2);
       }
     }
     if (n) flush();

@@ -1,0 +1,34 @@
+// The entries of one row that a once-per-pair pass evaluates (passes/godunov_pair_entries.hpp),
+// chosen in SIMD lanes at run time (core/src/simd/pair_selection_lanes.cpp): entry k = (i, j) of
+// the row, x_ij = minimumImage(x_i - x_j) (Box::component's operations) and r2 = |x_ij|^2 (left to
+// right, as squaredLength), is selected where
+//   (j >= i or mirror[k] == kNoMirror)   the pair is written from this row (pair_entries.hpp), and
+//   r2 <= rc2                            not in the Verlet skin;
+// for each, in list order: k, x_ab with the lower index a first (x_ij if i < j, else -x_ij), r2.
+// Blocks of entries all below i with mirrors are passed over without reading the particles.
+#pragma once
+#include <cstddef>
+#include <cstdint>
+
+namespace gsph {
+
+struct PairSelectionArrays {
+  const double* x = nullptr;  // D doubles per particle
+  double length[3] = {1, 1, 1};
+  bool periodic[3] = {false, false, false};
+  double rc2 = 0;
+};
+
+// Outputs, each with room for n + kPairSelectionSlack values (the lanes store whole vectors).
+inline constexpr std::size_t kPairSelectionSlack = 16;
+struct PairSelection {
+  std::int64_t* k = nullptr;
+  double* x[3] = {nullptr, nullptr, nullptr};
+  double* r2 = nullptr;
+};
+
+// The number of entries selected from row i's entries nbrs[0, n) with their mirrors.
+std::size_t selectRowPairs(int dimension, const PairSelectionArrays& a, std::size_t i, const std::uint32_t* nbrs,
+                           const std::uint64_t* mirror, std::size_t n, const PairSelection& out);
+
+}  // namespace gsph
