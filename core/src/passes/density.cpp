@@ -61,10 +61,11 @@ void densityAt(ParticleSet<D>& p, std::size_t i, std::span<const std::uint32_t> 
 
 namespace {
 
-// The density pass with the Hessian of rho (quintic): kernel values in lanes over chunks of rows
-// whose entries are consecutive in the list, then densityAt for each needed row.
+// The density pass by densityAt's scalar sums (the Hessian of rho, quintic; short rows, 1-D and
+// 2-D): kernel values in lanes over chunks of rows whose entries are consecutive in the list,
+// then densityAt for each needed row.
 template <int D>
-void computeDensityWithHessian(ParticleSet<D>& p, const PassContext<D>& ctx, DensityDerivatives which,
+void computeDensityByScalarSums(ParticleSet<D>& p, const PassContext<D>& ctx, DensityDerivatives which,
                                std::vector<double>& kernelValues, std::vector<Mat<D>>* velocityGradient) {
   const GaussianKernel<D> W = ctx.kernelH();
   const NeighborList<D>& nl = ctx.neighbors;
@@ -104,8 +105,8 @@ void computeDensity(ParticleSet<D>& p, const PassContext<D>& ctx, DensityDerivat
   const std::size_t N = p.size();
   kernelValues.resize(nl.totalPairs());
   if (velocityGradient) velocityGradient->resize(N);
-  if (which.hessian) {  // quintic: densityAt's scalar sums, from the lanes' kernel values
-    computeDensityWithHessian(p, ctx, which, kernelValues, velocityGradient);
+  if (which.hessian || !kRowPassesInLanes<D>) {
+    computeDensityByScalarSums(p, ctx, which, kernelValues, velocityGradient);
     return;
   }
   DensityRowArrays arrays;

@@ -28,16 +28,42 @@ ForceStats gatherFluidAccelerations(ParticleSet<D>& p, const PassContext<D>& ctx
   std::uint64_t pairs = 0;
   // acc_i = sum_j m_j c_ij x_ij (c_ij the pair scalar, lower index first: schemes/pair_forces.hpp);
   // div v_i = sum_j m_j / rho_j (v_j - v_i) . grad_i W(x_ij, h), for the time step (§8).
+  if constexpr (!kRowPassesInLanes<D>) {
+    const double rc2 = arrays.rc2;
 #pragma omp parallel for schedule(static) reduction(+ : pairs) reduction(min : minDist2)
-  for (std::size_t i = 0; i < N; ++i) {
-    if (!rowNeeded(ctx.rows, i)) continue;
-    const auto nbrs = ctx.neighbors.of(i);
-    FluidGatherRowSums row;
-    gatherFluidRow(D, arrays, i, nbrs.data(), nbrs.size(), ctx.neighbors.offset(i), row);
-    for (int k = 0; k < D; ++k) p.a[i][k] = row.acc[k];
-    p.divV[i] = row.div;
-    pairs += row.pairs;
-    minDist2 = std::min(minDist2, row.minR2);
+    for (std::size_t i = 0; i < N; ++i) {
+      if (!rowNeeded(ctx.rows, i)) continue;
+      Vec<D> acc = Vec<D>::Zero();
+      double div = 0.0, dmin2 = std::numeric_limits<double>::infinity();
+      forEachPairOf<D>(i, ctx.neighbors, ctx.box, p, rc2, [&](std::size_t e, std::uint32_t j, const Vec<D>& r, double r2) GSPH_ALWAYS_INLINE {
+        ++pairs;
+        dmin2 = std::min(dmin2, r2);
+        const double c = pairScalar[e];
+        if (i < j) {
+          const Vec<D> f = c * r;
+          acc += p.m[j] * f;
+        } else {
+          const Vec<D> f = c * Vec<D>(-r);
+          acc -= p.m[j] * f;
+        }
+        if (r2 <= Wh.cutoff2()) div += p.m[j] / p.rho[j] * Wh.gradFactorOfW(ctx.kernelValues[e]) * (p.v[j] - p.v[i]).dot(r);
+      });
+      p.a[i] = acc;
+      p.divV[i] = div;
+      minDist2 = std::min(minDist2, dmin2);
+    }
+  } else {  // each entry's terms in lanes (simd/fluid_gather_lanes.hpp)
+#pragma omp parallel for schedule(static) reduction(+ : pairs) reduction(min : minDist2)
+    for (std::size_t i = 0; i < N; ++i) {
+      if (!rowNeeded(ctx.rows, i)) continue;
+      const auto nbrs = ctx.neighbors.of(i);
+      FluidGatherRowSums row;
+      gatherFluidRow(D, arrays, i, nbrs.data(), nbrs.size(), ctx.neighbors.offset(i), row);
+      for (int k = 0; k < D; ++k) p.a[i][k] = row.acc[k];
+      p.divV[i] = row.div;
+      pairs += row.pairs;
+      minDist2 = std::min(minDist2, row.minR2);
+    }
   }
   ForceStats st;
   st.pairEvaluations = pairs;

@@ -2,9 +2,9 @@
 // simd/godunov_pair_lanes.hpp: the pairs of each thread's rows are gathered, kPairLanes at a time,
 // with the lower index a first and x_ab = x_a - x_b, computed together, and written to both
 // entries. Values are those of the scalar pair functions bit for bit, so the pass gives the
-// results of fillPairEntries with godunovPairState, only faster. A single process's rows choose
-// their pairs in lanes too (simd/pair_selection_lanes.hpp); a distributed run's, which test the
-// other row's ownership, by the scalar scan.
+// results of fillPairEntries with godunovPairState, only faster. A single process's 3-D rows
+// choose their pairs in lanes too (simd/pair_selection_lanes.hpp, kRowPassesInLanes); a
+// distributed run's, which test the other row's ownership, and shorter rows by the scalar scan.
 #pragma once
 #include <cstdint>
 #include <vector>
@@ -67,7 +67,7 @@ void fillGodunovPairEntries(const PassContext<D>& ctx, const ParticleSet<D>& p, 
       n = 0;
     };
     // The pair (i, j) of entry e with mirror m, x_ab = x_a - x_b with a the lower index.
-    auto add = [&](std::size_t i, std::uint32_t j, std::uint64_t e, std::uint64_t m, const Vec<D>& xab, double r2) {
+    auto add = [&](std::size_t i, std::uint32_t j, std::uint64_t e, std::uint64_t m, const Vec<D>& xab, double r2) GSPH_ALWAYS_INLINE {
       if (r2 == 0.0) {  // coincident: no pair axis
         out[e] = coincident;
         if (m != NeighborList<D>::kNoMirror) out[m] = coincident;
@@ -109,7 +109,7 @@ void fillGodunovPairEntries(const PassContext<D>& ctx, const ParticleSet<D>& p, 
       if (!rowNeeded(ctx.rows, i)) continue;  // as fillPairEntries with rows
       const auto nbrs = nl.of(i);
       const std::size_t base = nl.offset(i);
-      if (ctx.rows == nullptr) {  // the row's pairs chosen in lanes (simd/pair_selection_lanes.hpp)
+      if (kRowPassesInLanes<D> && ctx.rows == nullptr) {  // the row's pairs chosen in lanes (simd/pair_selection_lanes.hpp)
         const std::size_t room = nbrs.size() + kPairSelectionSlack;
         if (selectedK.size() < room) {
           selectedK.resize(room), selectedR2.resize(room);

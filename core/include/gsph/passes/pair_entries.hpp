@@ -33,6 +33,13 @@ GSPH_ALWAYS_INLINE inline void forEachPairOf(std::size_t i, const NeighborList<D
   }
 }
 
+// Whether the row passes take their per-entry work in SIMD lanes (simd/fluid_gather_lanes.hpp,
+// density_lanes.hpp, pair_selection_lanes.hpp) or in the scalar loops, which give the same bits:
+// the lanes where rows are long (3-D, some 300 entries); in 1-D and 2-D, rows of 10 to 70
+// entries, the scalar loops were faster (docs/performance.md, "Row passes in lanes").
+template <int D>
+inline constexpr bool kRowPassesInLanes = D == 3;
+
 // Rows whose outputs a pass must produce (PassContext::rows): all where `rows` is null, else
 // those with rows[i] != 0 (a distributed run's owned particles, docs/scaling.md).
 inline bool rowNeeded(const std::uint8_t* rows, std::size_t i) { return rows == nullptr || rows[i] != 0; }

@@ -18,12 +18,13 @@ namespace gsph {
 
 template <int D>
 struct PairParticle {
+  // What every pair state reads first, together (80 bytes in 3-D), then the Hessian (quintic).
   Vec<D> v;
   double rho, P;
   Vec<D> gradV;  // grad(1/rho)
-  Mat<D> hessV;  // grad grad(1/rho)
   double logRho; // ln rho, for the Riemann solver
   double V;      // 1 / rho
+  Mat<D> hessV;  // grad grad(1/rho)
   // (grad v)^ab = d v^a / d x^b where second-order states (4.10) need it, else null: a pointer
   // into the evaluator's array, so the states the pair loops read stay small.
   const Mat<D>* gradVel = nullptr;
@@ -36,7 +37,7 @@ struct PairParticle {
 template <int D>
 PairParticle<D> makePairParticle(const Vec<D>& v, double rho, double P, const Vec<D>& gradV, const Mat<D>& hessV,
                                  const Mat<D>* gradVel = nullptr, const Vec<D>* gradLogRho = nullptr) {
-  return {v, rho, P, gradV, hessV, std::log(rho), 1.0 / rho, gradVel, gradLogRho};
+  return {v, rho, P, gradV, std::log(rho), 1.0 / rho, hessV, gradVel, gradLogRho};
 }
 
 // P*_ij with left state j and right state i along e_ij (docs/equations.md §4). The Riemann P* is
