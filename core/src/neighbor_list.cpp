@@ -2,6 +2,7 @@
 #include "gsph/neighbors/neighbor_list.hpp"
 
 #include "gsph/neighbors/cell_counts.hpp"
+#include "gsph/simd/pair_selection_lanes.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -54,9 +55,10 @@ inline int axisNeighbors(int c, int n, bool periodic, std::array<int, 3>& out) {
   return m;
 }
 
+// cell(begin, end) for the ranges [begin, end) of cellParticles of the cells around cell c.
 template <int D, class F>
-void forEachCandidate(const Grid<D>& g, const std::array<int, D>& c, const std::vector<std::uint32_t>& cellStart,
-                      const std::vector<std::uint32_t>& cellParticles, F&& f) {
+void forEachCandidateCell(const Grid<D>& g, const std::array<int, D>& c, const std::vector<std::uint32_t>& cellStart,
+                          F&& cell) {
   std::array<std::array<int, 3>, D> nb{};
   std::array<int, D> nn{};
   for (int k = 0; k < D; ++k) nn[k] = axisNeighbors(c[k], g.n[k], g.periodic[k], nb[k]);
@@ -64,12 +66,20 @@ void forEachCandidate(const Grid<D>& g, const std::array<int, D>& c, const std::
   while (true) {
     std::array<int, D> cc{};
     for (int k = 0; k < D; ++k) cc[k] = nb[k][idx[k]];
-    const std::size_t cell = g.flat(cc);
-    for (std::uint32_t p = cellStart[cell]; p < cellStart[cell + 1]; ++p) f(cellParticles[p]);
+    const std::size_t flat = g.flat(cc);
+    cell(cellStart[flat], cellStart[flat + 1]);
     int k = 0;
     while (k < D && ++idx[k] == nn[k]) idx[k++] = 0;
     if (k == D) break;
   }
+}
+
+template <int D, class F>
+void forEachCandidate(const Grid<D>& g, const std::array<int, D>& c, const std::vector<std::uint32_t>& cellStart,
+                      const std::vector<std::uint32_t>& cellParticles, F&& f) {
+  forEachCandidateCell<D>(g, c, cellStart, [&](std::uint32_t begin, std::uint32_t end) {
+    for (std::uint32_t p = begin; p < end; ++p) f(cellParticles[p]);
+  });
 }
 
 // The cell grid of side >= radius over the box (open axes: over the particles' extent), and the
@@ -127,6 +137,10 @@ void NeighborList<D>::build(std::span<const Vec<D>> x, const Box<D>& box, double
   xBuilt_.assign(x.begin(), x.end());
   const Grid<D> g = sortIntoCells<D>(x, box, radius, cellStart_, cellParticles_, cellOf_);
   const double rc2 = radius * radius;
+  PairSelectionArrays arrays;  // the same test in lanes (simd/pair_selection_lanes.hpp)
+  arrays.x = x.data()->data();
+  for (int k = 0; k < D; ++k) arrays.length[k] = box.length[k], arrays.periodic[k] = box.periodic[k];
+  arrays.rc2 = rc2;
   offsets_.assign(N + 1, 0);
   // One pass: each thread gathers a contiguous block of particles into its own buffer, each
   // list sorted by j; the blocks are then concatenated in particle order.
@@ -136,6 +150,7 @@ void NeighborList<D>::build(std::span<const Vec<D>> x, const Box<D>& box, double
 #pragma omp single
     blocks.resize(omp_get_num_threads());
     std::vector<std::uint32_t>& buf = blocks[omp_get_thread_num()];
+    std::vector<std::int64_t> within;  // a cell's candidates within the radius (the lanes' test)
 #pragma omp for schedule(static)
     for (std::size_t i = 0; i < N; ++i) {
       const std::size_t start = buf.size();
@@ -144,9 +159,17 @@ void NeighborList<D>::build(std::span<const Vec<D>> x, const Box<D>& box, double
         continue;
       }
       const Vec<D> xi = x[i];
-      forEachCandidate<D>(g, g.coords(xi), cellStart_, cellParticles_, [&](std::uint32_t j) {
-        if (j != i && squaredLength<D>(box.minimumImage(xi - x[j])) <= rc2) buf.push_back(j);
-      });
+      if constexpr (kRowPassesInLanes<D>) {
+        forEachCandidateCell<D>(g, g.coords(xi), cellStart_, [&](std::uint32_t begin, std::uint32_t end) {
+          within.resize(std::max<std::size_t>(within.size(), end - begin + kPairSelectionSlack));
+          const std::size_t n = candidatesWithin(D, arrays, i, cellParticles_.data() + begin, end - begin, within.data());
+          for (std::size_t q = 0; q < n; ++q) buf.push_back(static_cast<std::uint32_t>(within[q]));
+        });
+      } else {
+        forEachCandidate<D>(g, g.coords(xi), cellStart_, cellParticles_, [&](std::uint32_t j) {
+          if (j != i && squaredLength<D>(box.minimumImage(xi - x[j])) <= rc2) buf.push_back(j);
+        });
+      }
       std::sort(buf.begin() + start, buf.end());
       offsets_[i + 1] = buf.size() - start;
     }
@@ -155,17 +178,19 @@ void NeighborList<D>::build(std::span<const Vec<D>> x, const Box<D>& box, double
   indices_.clear();
   indices_.reserve(offsets_[N]);
   for (const auto& b : blocks) indices_.insert(indices_.end(), b.begin(), b.end());
-  // Mirror entries by binary search in the sorted lists. The pair test above is symmetric
-  // (minimumImage(-d) = -minimumImage(d) exactly), so every entry between two listed rows has its
-  // mirror.
+  // Mirror entries: the entry of i in j's list. The rows are visited in increasing i, and each
+  // list is sorted, so a cursor per row that only moves forward finds it (entries passed over
+  // have no mirror). The pair test above is symmetric (minimumImage(-d) = -minimumImage(d)
+  // exactly), so every entry between two listed rows has its mirror.
   mirror_.resize(indices_.size());
-#pragma omp parallel for schedule(static)
+  std::vector<std::uint64_t> cursor(offsets_.begin(), offsets_.end() - 1);
   for (std::size_t i = 0; i < N; ++i)
     for (std::uint64_t e = offsets_[i]; e < offsets_[i + 1]; ++e) {
       const std::uint32_t j = indices_[e];
-      const auto first = indices_.begin() + offsets_[j], last = indices_.begin() + offsets_[j + 1];
-      const auto it = std::lower_bound(first, last, static_cast<std::uint32_t>(i));
-      mirror_[e] = it != last && *it == i ? std::uint64_t(it - indices_.begin()) : kNoMirror;
+      std::uint64_t& c = cursor[j];
+      const std::uint64_t last = offsets_[j + 1];
+      while (c < last && indices_[c] < i) ++c;
+      mirror_[e] = c < last && indices_[c] == i ? c : kNoMirror;
     }
 }
 

@@ -10,6 +10,7 @@
 #include "gsph/box.hpp"
 #include "gsph/neighbors/neighbor_list.hpp"
 #include "gsph/particles.hpp"
+#include "gsph/simd/pair_selection_lanes.hpp"
 
 // The pair loops below and the lambdas the passes give them are inlined into each pass's
 // parallel loop: left to the compiler's budget they were called per pair, through the closure.
@@ -32,13 +33,6 @@ GSPH_ALWAYS_INLINE inline void forEachPairOf(std::size_t i, const NeighborList<D
     pair(base + k, j, xij, r2);
   }
 }
-
-// Whether the row passes take their per-entry work in SIMD lanes (simd/fluid_gather_lanes.hpp,
-// density_lanes.hpp, pair_selection_lanes.hpp) or in the scalar loops, which give the same bits:
-// the lanes where rows are long (3-D, some 300 entries); in 1-D and 2-D, rows of 10 to 70
-// entries, the scalar loops were faster (docs/performance.md, "Row passes in lanes").
-template <int D>
-inline constexpr bool kRowPassesInLanes = D == 3;
 
 // Rows whose outputs a pass must produce (PassContext::rows): all where `rows` is null, else
 // those with rows[i] != 0 (a distributed run's owned particles, docs/scaling.md).
