@@ -11,6 +11,7 @@
 #include "gsph/kernel/portable_exp.hpp"
 #include "gsph/simd/density_lanes.hpp"
 #include "simd/portable_exp_lanes-inl.h"
+#include "simd/row_geometry_lanes-inl.h"
 
 HWY_BEFORE_NAMESPACE();
 namespace gsph {
@@ -21,21 +22,14 @@ template <int D>
 void densityRowOf(const DensityRowArrays& a, std::size_t i, const std::uint32_t* nbrs, std::size_t n,
                   DensityRowWanted wanted, double* kernelValues, DensityRowSums& sums) {
   const hn::ScalableTag<double> d;
-  const hn::Rebind<std::int64_t, decltype(d)> di;
-  const hn::Rebind<std::int32_t, decltype(d)> d32;
   using V = hn::Vec<decltype(d)>;
   constexpr std::size_t kMax = HWY_MAX_BYTES / sizeof(double);
   const std::size_t N = hn::Lanes(d);
-  V xi[D], vi[D], length[D], half[D], minusHalf[D];
-  for (int k = 0; k < D; ++k) {
-    xi[k] = hn::Set(d, a.x[D * i + k]), vi[k] = hn::Set(d, a.v[D * i + k]);
-    length[k] = hn::Set(d, a.length[k]);
-    const double h = 0.5 * a.length[k];  // Box::component's half length
-    half[k] = hn::Set(d, h), minusHalf[k] = hn::Set(d, -h);
-  }
+  const RowGeometry<D, decltype(d)> row(d, a.x, i, a.length, a.periodic);
+  V vi[D];
+  for (int k = 0; k < D; ++k) vi[k] = hn::Set(d, a.v[D * i + k]);
   const V cut = hn::Set(d, a.cutoff2), scale = hn::Set(d, a.invH2), w0 = hn::Set(d, a.norm);
   const V lowest = hn::Set(d, PortableExpConstants::kMin), factor = hn::Set(d, -2.0 * a.invH2);
-  alignas(64) std::int32_t jTail[kMax];
   alignas(64) double w[kMax], r2s[kMax], rhoTerm[kMax], gradTerm[D][kMax] = {}, lTerm[D * D][kMax] = {};
   // The sums in locals (in the caller's struct they would go through memory at every add).
   double rho = sums.rho, gradRho[D], sumL[D * D];
@@ -43,24 +37,10 @@ void densityRowOf(const DensityRowArrays& a, std::size_t i, const std::uint32_t*
   for (int e = 0; e < D * D; ++e) sumL[e] = sums.sumL[e];
   for (std::size_t at = 0; at < n; at += N) {
     const std::size_t m = std::min(N, n - at);
-    hn::Vec<decltype(di)> j;
-    if (m == N) {  // the indices as a vector (through memory lane by lane, the load would stall)
-      j = hn::PromoteTo(di, hn::LoadU(d32, reinterpret_cast<const std::int32_t*>(nbrs + at)));
-    } else {  // the row's last vector, padded with particle i and masked off
-      for (std::size_t q = 0; q < N; ++q) jTail[q] = static_cast<std::int32_t>(q < m ? nbrs[at + q] : i);
-      j = hn::PromoteTo(di, hn::Load(d32, jTail));
-    }
-    const auto oj = D == 1 ? j : (D == 2 ? hn::Add(j, j) : hn::Add(hn::Add(j, j), j));  // D j
+    const auto j = loadRowIndices(d, nbrs, at, m, i);  // lanes beyond the row: particle i, masked off
+    const auto oj = row.offsets(j);
     V x[D];
-    for (int k = 0; k < D; ++k) {
-      const V dx = hn::Sub(xi[k], hn::GatherIndex(d, a.x + k, oj));
-      // Box::component: c > L/2 ? c - L : (c < -L/2 ? c + L : c) on periodic axes.
-      x[k] = a.periodic[k] ? hn::IfThenElse(hn::Gt(dx, half[k]), hn::Sub(dx, length[k]),
-                                            hn::IfThenElse(hn::Lt(dx, minusHalf[k]), hn::Add(dx, length[k]), dx))
-                           : dx;
-    }
-    V r2 = hn::Mul(x[0], x[0]);  // squaredLength: left to right
-    for (int k = 1; k < D; ++k) r2 = hn::Add(r2, hn::Mul(x[k], x[k]));
+    const V r2 = row.displacement(d, oj, x);
     // W(r2) = r2 > cutoff2 ? 0 : norm portableExp(-r2 / h^2), as GaussianKernelValueLanes.
     const auto inside = hn::Not(hn::Gt(r2, cut));
     const V arg = hn::Mul(hn::Neg(r2), scale);

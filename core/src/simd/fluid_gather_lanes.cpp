@@ -11,6 +11,7 @@
 #include <limits>
 
 #include "gsph/simd/fluid_gather_lanes.hpp"
+#include "simd/row_geometry_lanes-inl.h"
 
 HWY_BEFORE_NAMESPACE();
 namespace gsph {
@@ -21,56 +22,34 @@ template <int D>
 void gatherRow(const FluidGatherArrays& a, std::size_t i, const std::uint32_t* nbrs, std::size_t n, std::size_t first,
                FluidGatherRowSums& out) {
   const hn::ScalableTag<double> d;
-  const hn::Rebind<std::int64_t, decltype(d)> di;
-  const hn::Rebind<std::int32_t, decltype(d)> d32;
   using V = hn::Vec<decltype(d)>;
   constexpr std::size_t kMax = HWY_MAX_BYTES / sizeof(double);
   const std::size_t N = hn::Lanes(d);
   const double* c = a.pairScalar + first;
   const double* w = a.kernelValues + first;
-  V xi[D], vi[D], length[D], half[D], minusHalf[D];
-  for (int k = 0; k < D; ++k) {
-    xi[k] = hn::Set(d, a.x[D * i + k]), vi[k] = hn::Set(d, a.v[D * i + k]);
-    length[k] = hn::Set(d, a.length[k]);
-    const double h = 0.5 * a.length[k];  // Box::component's half length
-    half[k] = hn::Set(d, h), minusHalf[k] = hn::Set(d, -h);
-  }
+  const RowGeometry<D, decltype(d)> row(d, a.x, i, a.length, a.periodic);
+  V vi[D];
+  for (int k = 0; k < D; ++k) vi[k] = hn::Set(d, a.v[D * i + k]);
   const V rc2 = hn::Set(d, a.rc2), cutW2 = hn::Set(d, a.kernelCutoff2), gf = hn::Set(d, a.gradientFactor);
   const V infinity = hn::Set(d, std::numeric_limits<double>::infinity());
   V minR2 = infinity;
-  alignas(64) std::int32_t jTail[kMax];
   alignas(64) double cTail[kMax], wTail[kMax], term[D + 1][kMax];
   double acc[D], div = 0.0;
   for (int k = 0; k < D; ++k) acc[k] = 0.0;
   std::uint64_t pairs = 0;
   for (std::size_t at = 0; at < n; at += N) {
     const std::size_t m = std::min(N, n - at);
-    // The indices as vectors (not lane by lane through memory: a vector load of scalar stores
-    // waits for them to leave the store buffer). Lanes beyond the row read particle i, masked off.
-    hn::Vec<decltype(di)> j;
+    const auto j = loadRowIndices(d, nbrs, at, m, i);  // lanes beyond the row: particle i, masked off
     V ce, we;
     if (m == N) {
-      j = hn::PromoteTo(di, hn::LoadU(d32, reinterpret_cast<const std::int32_t*>(nbrs + at)));
       ce = hn::LoadU(d, c + at), we = hn::LoadU(d, w + at);
     } else {  // the row's last vector: from padded copies, never past the arrays' end
-      for (std::size_t q = 0; q < N; ++q) {
-        jTail[q] = static_cast<std::int32_t>(q < m ? nbrs[at + q] : i);
-        cTail[q] = q < m ? c[at + q] : 0.0, wTail[q] = q < m ? w[at + q] : 0.0;
-      }
-      j = hn::PromoteTo(di, hn::Load(d32, jTail));
+      for (std::size_t q = 0; q < N; ++q) cTail[q] = q < m ? c[at + q] : 0.0, wTail[q] = q < m ? w[at + q] : 0.0;
       ce = hn::Load(d, cTail), we = hn::Load(d, wTail);
     }
-    const auto oj = D == 1 ? j : (D == 2 ? hn::Add(j, j) : hn::Add(hn::Add(j, j), j));  // D j
+    const auto oj = row.offsets(j);
     V x[D];
-    for (int k = 0; k < D; ++k) {
-      const V dx = hn::Sub(xi[k], hn::GatherIndex(d, a.x + k, oj));
-      // Box::component: c > L/2 ? c - L : (c < -L/2 ? c + L : c) on periodic axes.
-      x[k] = a.periodic[k] ? hn::IfThenElse(hn::Gt(dx, half[k]), hn::Sub(dx, length[k]),
-                                            hn::IfThenElse(hn::Lt(dx, minusHalf[k]), hn::Add(dx, length[k]), dx))
-                           : dx;
-    }
-    V r2 = hn::Mul(x[0], x[0]);  // squaredLength: left to right
-    for (int k = 1; k < D; ++k) r2 = hn::Add(r2, hn::Mul(x[k], x[k]));
+    const V r2 = row.displacement(d, oj, x);
     const auto inside = hn::And(hn::FirstN(d, m), hn::Not(hn::Gt(r2, rc2)));
     const auto inKernel = hn::And(inside, hn::Not(hn::Gt(r2, cutW2)));
     const V mj = hn::GatherIndex(d, a.m, j), rhoj = hn::GatherIndex(d, a.rho, j);

@@ -1,11 +1,13 @@
 // The fluid gather and the density pass's row sums in SIMD lanes (simd/fluid_gather_lanes.hpp,
 // simd/density_lanes.hpp) against the scalar loops they replace, written here with Box and Eigen
 // as the passes wrote them: bit for bit on every instruction set this CPU supports (each forced
-// through the dispatcher), and the selection of a once-per-pair pass's entries
-// (simd/pair_selection_lanes.hpp) against the scalar scan, for rows of every length up to 41 (every remainder of every lane
-// count), periodic and open axes, entries beyond each cut-off and a coincident pair.
+// through the dispatcher), and the selection of a once-per-pair pass's entries and the neighbour
+// search's test (simd/pair_selection_lanes.hpp) against the scalar scan and test, for rows of
+// every length up to 41 (every remainder of every lane count), periodic and open axes, entries
+// beyond each cut-off and a coincident pair.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstring>
 #include <limits>
 #include <random>
@@ -270,6 +272,45 @@ TEST(PairSelectionLanes, EqualTheScalarScanOnEveryTarget) {
   expectSelectionEqualsScalarScan<1>(31);
   expectSelectionEqualsScalarScan<2>(32);
   expectSelectionEqualsScalarScan<3>(33);
+}
+
+// NeighborList::build's test of a cell's candidates: j != i and |minimumImage(x_i - x_j)|^2 <= r^2,
+// in the candidates' order (candidatesWithin), against the scalar test, on every target.
+template <int D>
+void expectCandidatesEqualScalarTest(std::uint64_t seed) {
+  const RandomRows<D> R = randomRows<D>(seed);
+  PairSelectionArrays a;
+  a.x = R.x.data()->data();
+  for (int k = 0; k < D; ++k) a.length[k] = R.box.length[k], a.periodic[k] = R.box.periodic[k];
+  a.rc2 = R.rc2;
+  std::vector<std::int64_t> found(64);
+  for (const std::int64_t target : supportedSimdTargets()) {
+    restrictSimdTo(target);
+    std::size_t mismatches = 0, within = 0, beyond = 0;
+    for (std::size_t i = 0; i < R.x.size(); ++i) {
+      std::vector<std::uint32_t> candidates = R.nbrs[i];
+      candidates.push_back(static_cast<std::uint32_t>(i));  // itself: never within
+      std::vector<std::int64_t> ref;
+      for (std::uint32_t j : candidates)
+        if (j != i && squaredLength<D>(R.box.minimumImage(R.x[i] - R.x[j])) <= R.rc2) ref.push_back(j);
+      const std::size_t count = candidatesWithin(D, a, i, candidates.data(), candidates.size(), found.data());
+      const bool same = count == ref.size() && std::equal(ref.begin(), ref.end(), found.begin());
+      if (!same && ++mismatches <= 3)
+        ADD_FAILURE() << simdTargetName(target) << " particle " << i << ": " << count << " within, " << ref.size()
+                      << " by the scalar test";
+      within += ref.size(), beyond += candidates.size() - ref.size();
+    }
+    EXPECT_EQ(mismatches, 0u) << simdTargetName(target);
+    EXPECT_GT(within, 100u);
+    EXPECT_GT(beyond, 100u);
+  }
+  restrictSimdTo(0);
+}
+
+TEST(PairSelectionLanes, CandidatesWithinEqualTheScalarTestOnEveryTarget) {
+  expectCandidatesEqualScalarTest<1>(41);
+  expectCandidatesEqualScalarTest<2>(42);
+  expectCandidatesEqualScalarTest<3>(43);
 }
 
 }  // namespace
