@@ -3,7 +3,8 @@
 // Counters: pairs_per_s (pair evaluations of the acceleration pass per second of one
 // ForceEvaluator::evaluate with current neighbour lists: density sums, derivatives and
 // accelerations); neighbours per particle within the cut-off; bytes per particle (particle
-// arrays + neighbour lists with their Verlet skin). BM_NeighborBuild times a list build.
+// arrays + neighbour lists with their Verlet skin). BM_NeighborBuild times a list build,
+// BM_SolidSteps a step of the plate scene (particle-steps per CPU second).
 #include <benchmark/benchmark.h>
 #include <omp.h>
 
@@ -11,6 +12,7 @@
 
 #include "gsph/engine.hpp"
 #include "gsph/cpu_time.hpp"
+#include "gsph/simulation.hpp"
 
 namespace {
 
@@ -83,6 +85,36 @@ void BM_NeighborBuild(benchmark::State& state) {
       benchmark::Counter(static_cast<double>(state.iterations() * setup.particles.size()), benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_NeighborBuild<3>)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime()->UseRealTime();
+
+// Steps of the plate scene (the 2-D plate or the 3-D periodic strip, n particles across the
+// thickness; Godunov SPH, `auto`, Riemann P*, first-order states, the solid defaults): the solid
+// passes and the step's other work as a job runs them, after the job start.
+template <int D>
+void BM_SolidSteps(benchmark::State& state) {
+  RunSpec spec;
+  spec.scene = "plate";
+  spec.dimension = D;
+  spec.sceneParameters = {{"n_thickness", static_cast<double>(state.range(0))}};
+  if (D == 2) spec.sceneParameters["vf"] = 0.05;
+  omp_set_num_threads(static_cast<int>(state.range(1)));
+  Simulation<D> sim(std::get<SimulationSetup<D>>(buildSetup(spec)));
+  sim.advance();  // builds the lists
+  const std::size_t builds0 = sim.forces().neighbors().builds();
+  std::uint64_t steps = 0;
+  const double cpu0 = processCpuSeconds();
+  for (auto _ : state) {
+    sim.advance();
+    ++steps;
+  }
+  const double cpu = processCpuSeconds() - cpu0;
+  const double particleSteps = static_cast<double>(steps) * static_cast<double>(sim.particles().size());
+  state.counters["particle_steps_per_cpu_s"] = particleSteps / cpu;
+  state.counters["particles"] = static_cast<double>(sim.particles().size());
+  state.counters["list_builds_per_step"] =
+      static_cast<double>(sim.forces().neighbors().builds() - builds0) / static_cast<double>(steps);
+}
+BENCHMARK(BM_SolidSteps<2>)->Args({10, 1})->Iterations(600)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime()->UseRealTime();
+BENCHMARK(BM_SolidSteps<3>)->Args({10, 1})->Args({10, 2})->Iterations(20)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime()->UseRealTime();
 
 void schemes(benchmark::internal::Benchmark* b) {
   for (int t : {1, 2}) {
