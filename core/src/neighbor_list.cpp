@@ -2,6 +2,7 @@
 #include "gsph/neighbors/neighbor_list.hpp"
 
 #include "gsph/neighbors/cell_counts.hpp"
+#include "gsph/neighbors/index_sort.hpp"
 #include "gsph/simd/pair_selection_lanes.hpp"
 
 #include <algorithm>
@@ -136,12 +137,21 @@ void NeighborList<D>::build(std::span<const Vec<D>> x, const Box<D>& box, double
   ++builds_;
   xBuilt_.assign(x.begin(), x.end());
   const Grid<D> g = sortIntoCells<D>(x, box, radius, cellStart_, cellParticles_, cellOf_);
+  CandidatePositions cellPositions;  // the lanes' test loads the candidates' positions as vectors
+  if constexpr (kRowPassesInLanes<D>) {
+    for (int c = 0; c < D; ++c) {
+      cellX_[c].assign(N + kCandidatePadding, 0.0);
+      for (std::size_t q = 0; q < N; ++q) cellX_[c][q] = x[cellParticles_[q]][c];
+      cellPositions.x[c] = cellX_[c].data();
+    }
+  }
   const double rc2 = radius * radius;
   PairSelectionArrays arrays;  // the same test in lanes (simd/pair_selection_lanes.hpp)
   arrays.x = x.data()->data();
   for (int k = 0; k < D; ++k) arrays.length[k] = box.length[k], arrays.periodic[k] = box.periodic[k];
   arrays.rc2 = rc2;
   offsets_.assign(N + 1, 0);
+  const std::uint32_t maxIndex = N ? static_cast<std::uint32_t>(N - 1) : 0;
   // One pass: each thread gathers a contiguous block of particles into its own buffer, each
   // list sorted by j; the blocks are then concatenated in particle order.
   std::vector<std::vector<std::uint32_t>> blocks;
@@ -151,6 +161,7 @@ void NeighborList<D>::build(std::span<const Vec<D>> x, const Box<D>& box, double
     blocks.resize(omp_get_num_threads());
     std::vector<std::uint32_t>& buf = blocks[omp_get_thread_num()];
     std::vector<std::int64_t> within;  // a cell's candidates within the radius (the lanes' test)
+    IndexSortWork sortWork;
 #pragma omp for schedule(static)
     for (std::size_t i = 0; i < N; ++i) {
       const std::size_t start = buf.size();
@@ -160,17 +171,32 @@ void NeighborList<D>::build(std::span<const Vec<D>> x, const Box<D>& box, double
       }
       const Vec<D> xi = x[i];
       if constexpr (kRowPassesInLanes<D>) {
+        // Cells visited one after another whose particles lie together in cellParticles (the
+        // neighbours along axis 0) are tested as one span: the same candidates in the same order.
+        std::uint32_t spanBegin = 0, spanEnd = 0;
+        auto testSpan = [&] {
+          const std::size_t n = spanEnd - spanBegin;
+          within.resize(std::max<std::size_t>(within.size(), n + kPairSelectionSlack));
+          CandidatePositions xc;
+          for (int c = 0; c < D; ++c) xc.x[c] = cellPositions.x[c] + spanBegin;
+          const std::size_t found =
+              candidatesWithin(D, arrays, i, cellParticles_.data() + spanBegin, xc, n, within.data());
+          for (std::size_t q = 0; q < found; ++q) buf.push_back(static_cast<std::uint32_t>(within[q]));
+        };
         forEachCandidateCell<D>(g, g.coords(xi), cellStart_, [&](std::uint32_t begin, std::uint32_t end) {
-          within.resize(std::max<std::size_t>(within.size(), end - begin + kPairSelectionSlack));
-          const std::size_t n = candidatesWithin(D, arrays, i, cellParticles_.data() + begin, end - begin, within.data());
-          for (std::size_t q = 0; q < n; ++q) buf.push_back(static_cast<std::uint32_t>(within[q]));
+          if (begin != spanEnd) {
+            if (spanEnd != spanBegin) testSpan();
+            spanBegin = begin;
+          }
+          spanEnd = end;
         });
+        if (spanEnd != spanBegin) testSpan();
       } else {
         forEachCandidate<D>(g, g.coords(xi), cellStart_, cellParticles_, [&](std::uint32_t j) {
           if (j != i && squaredLength<D>(box.minimumImage(xi - x[j])) <= rc2) buf.push_back(j);
         });
       }
-      std::sort(buf.begin() + start, buf.end());
+      sortNeighbourIndices(buf.data() + start, buf.size() - start, maxIndex, sortWork);
       offsets_[i + 1] = buf.size() - start;
     }
   }

@@ -60,8 +60,8 @@ std::size_t selectRowPairsOf(const PairSelectionArrays& a, std::size_t i, const 
 }
 
 template <int D>
-std::size_t candidatesWithinOf(const PairSelectionArrays& a, std::size_t i, const std::uint32_t* candidates, std::size_t n,
-                               std::int64_t* out) {
+std::size_t candidatesWithinOf(const PairSelectionArrays& a, std::size_t i, const std::uint32_t* candidates,
+                               const CandidatePositions& xc, std::size_t n, std::int64_t* out) {
   const hn::ScalableTag<double> d;
   const hn::Rebind<std::int64_t, decltype(d)> di;
   using V = hn::Vec<decltype(d)>;
@@ -74,18 +74,19 @@ std::size_t candidatesWithinOf(const PairSelectionArrays& a, std::size_t i, cons
     const std::size_t m = std::min(N, n - at);
     const auto j = loadRowIndices(d, candidates, at, m, i);  // padded with particle i, never selected
     V x[D];
-    const V r2 = row.displacement(d, row.offsets(j), x);
-    const auto within = hn::And(hn::RebindMask(di, hn::Not(hn::Gt(r2, rc2))), hn::Not(hn::Eq(j, self)));
+    const V r2 = row.displacementOf(d, xc.x, at, x);  // lanes past n: padding, masked by j = i
+    const auto within = hn::And(hn::RebindMask(di, hn::Le(r2, rc2)), hn::Not(hn::Eq(j, self)));  // as the scalar <=, NaN too
     found += hn::CompressStore(j, within, di, out + found);
   }
   return found;
 }
 
 std::size_t CandidatesWithinLanes(int dimension, const PairSelectionArrays& a, std::size_t i,
-                                  const std::uint32_t* candidates, std::size_t n, std::int64_t* out) {
-  if (dimension == 1) return candidatesWithinOf<1>(a, i, candidates, n, out);
-  if (dimension == 2) return candidatesWithinOf<2>(a, i, candidates, n, out);
-  return candidatesWithinOf<3>(a, i, candidates, n, out);
+                                  const std::uint32_t* candidates, const CandidatePositions& xc, std::size_t n,
+                                  std::int64_t* out) {
+  if (dimension == 1) return candidatesWithinOf<1>(a, i, candidates, xc, n, out);
+  if (dimension == 2) return candidatesWithinOf<2>(a, i, candidates, xc, n, out);
+  return candidatesWithinOf<3>(a, i, candidates, xc, n, out);
 }
 
 std::size_t SelectRowPairsLanes(int dimension, const PairSelectionArrays& a, std::size_t i, const std::uint32_t* nbrs,
@@ -105,8 +106,8 @@ HWY_EXPORT(SelectRowPairsLanes);
 HWY_EXPORT(CandidatesWithinLanes);
 
 std::size_t candidatesWithin(int dimension, const PairSelectionArrays& a, std::size_t i, const std::uint32_t* candidates,
-                             std::size_t n, std::int64_t* out) {
-  return HWY_DYNAMIC_DISPATCH(CandidatesWithinLanes)(dimension, a, i, candidates, n, out);
+                             const CandidatePositions& xc, std::size_t n, std::int64_t* out) {
+  return HWY_DYNAMIC_DISPATCH(CandidatesWithinLanes)(dimension, a, i, candidates, xc, n, out);
 }
 
 std::size_t selectRowPairs(int dimension, const PairSelectionArrays& a, std::size_t i, const std::uint32_t* nbrs,

@@ -65,8 +65,24 @@ struct RowGeometry {
   // x_ij = minimumImage(x_i - x_j) for the lanes' offsets D j, and r2 = |x_ij|^2 summed left to right.
   V displacement(Tag d, VI offsetsOfJ, V (&xij)[D]) const {
     namespace hn = hwy::HWY_NAMESPACE;
+    V xj[D];
+    for (int c = 0; c < D; ++c) xj[c] = hn::GatherIndex(d, x + c, offsetsOfJ);
+    return displacementTo(d, xj, xij);
+  }
+
+  // The same for x_j given axis by axis, lanes [at, at + N) of xs[c].
+  V displacementOf(Tag d, const double* const* xs, std::size_t at, V (&xij)[D]) const {
+    namespace hn = hwy::HWY_NAMESPACE;
+    V xj[D];
+    for (int c = 0; c < D; ++c) xj[c] = hn::LoadU(d, xs[c] + at);
+    return displacementTo(d, xj, xij);
+  }
+
+  V displacementTo(Tag d, const V (&xj)[D], V (&xij)[D]) const {
+    namespace hn = hwy::HWY_NAMESPACE;
+    (void)d;
     for (int c = 0; c < D; ++c) {
-      const V dx = hn::Sub(xi[c], hn::GatherIndex(d, x + c, offsetsOfJ));
+      const V dx = hn::Sub(xi[c], xj[c]);
       // Box::component: c > L/2 ? c - L : (c < -L/2 ? c + L : c) on periodic axes.
       xij[c] = periodic[c] ? hn::IfThenElse(hn::Gt(dx, half[c]), hn::Sub(dx, length[c]),
                                             hn::IfThenElse(hn::Lt(dx, minusHalf[c]), hn::Add(dx, length[c]), dx))

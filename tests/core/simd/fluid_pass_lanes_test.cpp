@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <limits>
 #include <random>
@@ -293,7 +294,14 @@ void expectCandidatesEqualScalarTest(std::uint64_t seed) {
       std::vector<std::int64_t> ref;
       for (std::uint32_t j : candidates)
         if (j != i && squaredLength<D>(R.box.minimumImage(R.x[i] - R.x[j])) <= R.rc2) ref.push_back(j);
-      const std::size_t count = candidatesWithin(D, a, i, candidates.data(), candidates.size(), found.data());
+      std::vector<double> positions[3];  // the candidates' positions axis by axis, padded
+      CandidatePositions xc;
+      for (int k = 0; k < D; ++k) {
+        positions[k].assign(candidates.size() + kCandidatePadding, std::nan(""));
+        for (std::size_t q = 0; q < candidates.size(); ++q) positions[k][q] = R.x[candidates[q]][k];
+        xc.x[k] = positions[k].data();
+      }
+      const std::size_t count = candidatesWithin(D, a, i, candidates.data(), xc, candidates.size(), found.data());
       const bool same = count == ref.size() && std::equal(ref.begin(), ref.end(), found.begin());
       if (!same && ++mismatches <= 3)
         ADD_FAILURE() << simdTargetName(target) << " particle " << i << ": " << count << " within, " << ref.size()

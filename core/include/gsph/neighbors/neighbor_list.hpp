@@ -49,7 +49,8 @@ class NeighborList {
     return indices_.capacity() * sizeof(std::uint32_t) + offsets_.capacity() * sizeof(std::uint64_t) +
            mirror_.capacity() * sizeof(std::uint64_t) +
            cellStart_.capacity() * sizeof(std::uint32_t) + cellParticles_.capacity() * sizeof(std::uint32_t) +
-           cellOf_.capacity() * sizeof(std::uint32_t) + xBuilt_.capacity() * sizeof(Vec<D>);
+           cellOf_.capacity() * sizeof(std::uint32_t) + xBuilt_.capacity() * sizeof(Vec<D>) +
+           D * cellX_[0].capacity() * sizeof(double);
   }
 
  private:
@@ -57,6 +58,7 @@ class NeighborList {
   std::vector<std::uint32_t> indices_;
   std::vector<std::uint64_t> mirror_;
   std::vector<std::uint32_t> cellStart_, cellParticles_, cellOf_;
+  std::vector<double> cellX_[D];  // cellX_[c][q]: component c of cellParticles_[q]'s position (3-D lanes' search)
   std::vector<Vec<D>> xBuilt_;  // positions at the last build (Verlet criterion)
   double radius_ = 0, cutoffBuilt_ = -1, skinBuilt_ = -1;
   const std::uint8_t* rowsBuilt_ = nullptr;

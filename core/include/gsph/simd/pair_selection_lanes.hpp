@@ -40,11 +40,19 @@ struct PairSelection {
 std::size_t selectRowPairs(int dimension, const PairSelectionArrays& a, std::size_t i, const std::uint32_t* nbrs,
                            const std::uint64_t* mirror, std::size_t n, const PairSelection& out);
 
+// The positions of the candidates, axis by axis: x[c][q] is component c of candidate q's position,
+// readable to q < n + kCandidatePadding (the lanes load whole vectors; the padding's values are
+// never selected).
+inline constexpr std::size_t kCandidatePadding = 16;
+struct CandidatePositions {
+  const double* x[3] = {nullptr, nullptr, nullptr};
+};
+
 // The candidates j of particle i's neighbour search (NeighborList::build) with j != i and
 // r2 = |minimumImage(x_i - x_j)|^2 <= a.rc2, the same test as the scalar search's: of
-// candidates[0, n), appended to out in their order (room for n + kPairSelectionSlack); returns
-// how many.
+// candidates[0, n) with their positions xc (contiguous, so loaded as vectors), appended to out in
+// their order (room for n + kPairSelectionSlack); returns how many.
 std::size_t candidatesWithin(int dimension, const PairSelectionArrays& a, std::size_t i, const std::uint32_t* candidates,
-                             std::size_t n, std::int64_t* out);
+                             const CandidatePositions& xc, std::size_t n, std::int64_t* out);
 
 }  // namespace gsph
