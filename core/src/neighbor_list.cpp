@@ -208,16 +208,30 @@ void NeighborList<D>::build(std::span<const Vec<D>> x, const Box<D>& box, double
   // list is sorted, so a cursor per row that only moves forward finds it (entries passed over
   // have no mirror). The pair test above is symmetric (minimumImage(-d) = -minimumImage(d)
   // exactly), so every entry between two listed rows has its mirror.
+  // Each thread sweeps its own block of rows, its cursors starting at the block's first row
+  // (found by a binary search per row; the first block's are the rows' starts).
   mirror_.resize(indices_.size());
-  std::vector<std::uint64_t> cursor(offsets_.begin(), offsets_.end() - 1);
-  for (std::size_t i = 0; i < N; ++i)
-    for (std::uint64_t e = offsets_[i]; e < offsets_[i + 1]; ++e) {
-      const std::uint32_t j = indices_[e];
-      std::uint64_t& c = cursor[j];
-      const std::uint64_t last = offsets_[j + 1];
-      while (c < last && indices_[c] < i) ++c;
-      mirror_[e] = c < last && indices_[c] == i ? c : kNoMirror;
+#pragma omp parallel
+  {
+    std::vector<std::uint64_t> cursor;
+#pragma omp for schedule(static)
+    for (std::size_t i = 0; i < N; ++i) {
+      if (cursor.empty()) {
+        cursor.assign(offsets_.begin(), offsets_.end() - 1);
+        if (i > 0)
+          for (std::size_t j = 0; j < N; ++j)
+            cursor[j] = static_cast<std::uint64_t>(
+                std::lower_bound(indices_.begin() + offsets_[j], indices_.begin() + offsets_[j + 1], i) - indices_.begin());
+      }
+      for (std::uint64_t e = offsets_[i]; e < offsets_[i + 1]; ++e) {
+        const std::uint32_t j = indices_[e];
+        std::uint64_t& c = cursor[j];
+        const std::uint64_t last = offsets_[j + 1];
+        while (c < last && indices_[c] < i) ++c;
+        mirror_[e] = c < last && indices_[c] == i ? c : kNoMirror;
+      }
     }
+  }
 }
 
 template <int D>

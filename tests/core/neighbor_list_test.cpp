@@ -1,6 +1,7 @@
-// Cell-list neighbours equal the brute-force O(N^2) search, periodic and open; mirror entries
-// pair up.
+// Cell-list neighbours equal the brute-force O(N^2) search, periodic and open, each row sorted by
+// j; mirror entries pair up; the same for 1 and 3 threads.
 #include <gtest/gtest.h>
+#include <omp.h>
 
 #include <algorithm>
 #include <random>
@@ -28,37 +29,42 @@ void compareWithBruteForce(bool periodic, int N, double L, double cutoff, unsign
   box.periodic.fill(periodic);
   if (!periodic)  // open boundaries: some particles outside the nominal box
     for (int q = 0; q < N / 10; ++q) x[q] *= 1.3;
-  NeighborList<D> nl;
-  nl.build(x, box, cutoff);
   const auto ref = bruteForceNeighbors<D>(x, box, cutoff);
-  ASSERT_EQ(nl.size(), x.size());
-  std::size_t total = 0;
-  for (int i = 0; i < N; ++i) {
-    std::vector<std::uint32_t> got(nl.of(i).begin(), nl.of(i).end());
-    std::sort(got.begin(), got.end());
-    EXPECT_EQ(got, ref[i]) << "D=" << D << " periodic=" << periodic << " i=" << i;
-    total += ref[i].size();
-  }
-  EXPECT_EQ(nl.totalPairs(), total);
-  EXPECT_GT(total, 0u);
-  // Every entry's mirror is the same pair seen from the other particle.
-  for (int i = 0; i < N; ++i)
-    for (std::size_t k = 0; k < nl.of(i).size(); ++k) {
-      const std::size_t e = nl.offset(i) + k;
-      const std::uint32_t j = nl.of(i)[k];
-      const std::uint64_t m = nl.mirror(e);
-      ASSERT_NE(m, NeighborList<D>::kNoMirror) << "i=" << i << " j=" << j;
-      ASSERT_GE(m, nl.offset(j));
-      ASSERT_LT(m, nl.offset(j) + nl.of(j).size());
-      EXPECT_EQ(nl.of(j)[m - nl.offset(j)], std::uint32_t(i));
-      EXPECT_EQ(nl.mirror(m), e);
+  const int threadsBefore = omp_get_max_threads();
+  for (int threads : {1, 3}) {
+    omp_set_num_threads(threads);
+    NeighborList<D> nl;
+    nl.build(x, box, cutoff);
+    ASSERT_EQ(nl.size(), x.size());
+    std::size_t total = 0;
+    for (int i = 0; i < N; ++i) {
+      const std::vector<std::uint32_t> got(nl.of(i).begin(), nl.of(i).end());  // sorted by j, as the brute force
+      EXPECT_EQ(got, ref[i]) << "D=" << D << " periodic=" << periodic << " i=" << i << " threads " << threads;
+      total += ref[i].size();
     }
+    EXPECT_EQ(nl.totalPairs(), total);
+    EXPECT_GT(total, 0u);
+    // Every entry's mirror is the same pair seen from the other particle.
+    for (int i = 0; i < N; ++i)
+      for (std::size_t k = 0; k < nl.of(i).size(); ++k) {
+        const std::size_t e = nl.offset(i) + k;
+        const std::uint32_t j = nl.of(i)[k];
+        const std::uint64_t m = nl.mirror(e);
+        ASSERT_NE(m, NeighborList<D>::kNoMirror) << "i=" << i << " j=" << j;
+        ASSERT_GE(m, nl.offset(j));
+        ASSERT_LT(m, nl.offset(j) + nl.of(j).size());
+        EXPECT_EQ(nl.of(j)[m - nl.offset(j)], std::uint32_t(i));
+        EXPECT_EQ(nl.mirror(m), e);
+      }
+  }
+  omp_set_num_threads(threadsBefore);
 }
 
 TEST(NeighborList, EqualsBruteForcePeriodic) {
   compareWithBruteForce<1>(true, 300, 10.0, 1.3, 1);
   compareWithBruteForce<2>(true, 600, 10.0, 1.3, 2);
   compareWithBruteForce<3>(true, 800, 6.0, 1.3, 3);
+  compareWithBruteForce<3>(true, 4000, 6.0, 1.3, 8);  // some 170 neighbours: the rows' radix sort
   // Box of only two cells per axis: neighbouring cells coincide and must not be visited twice.
   compareWithBruteForce<2>(true, 200, 2.7, 1.3, 4);
 }
