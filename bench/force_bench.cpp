@@ -4,7 +4,8 @@
 // ForceEvaluator::evaluate with current neighbour lists: density sums, derivatives and
 // accelerations); neighbours per particle within the cut-off; bytes per particle (particle
 // arrays + neighbour lists with their Verlet skin). BM_NeighborBuild times a list build,
-// BM_SolidSteps a step of the plate scene (particle-steps per CPU second).
+// BM_SolidSteps a step of the plate scene (particle-steps per CPU second), BM_SolidForces its
+// solid passes alone.
 #include <benchmark/benchmark.h>
 #include <omp.h>
 
@@ -115,6 +116,38 @@ void BM_SolidSteps(benchmark::State& state) {
 }
 BENCHMARK(BM_SolidSteps<2>)->Args({10, 1})->Iterations(600)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime()->UseRealTime();
 BENCHMARK(BM_SolidSteps<3>)->Args({10, 1})->Args({10, 2})->Iterations(20)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime()->UseRealTime();
+
+// The solid passes alone (rates and forces: both pair states, the rates, the accelerations, the
+// clamp ghosts) on the plate scene's initial state, the lists current: one step's evaluation.
+template <int D>
+void BM_SolidForces(benchmark::State& state) {
+  RunSpec spec;
+  spec.scene = "plate";
+  spec.dimension = D;
+  spec.sceneParameters = {{"n_thickness", static_cast<double>(state.range(0))}};
+  if (D == 2) spec.sceneParameters["vf"] = 0.05;
+  omp_set_num_threads(static_cast<int>(state.range(1)));
+  const auto setup = std::get<SimulationSetup<D>>(buildSetup(spec));
+  ForceEvaluator<D> fe(setup.box, setup.kernel, setup.eos, setup.scheme,
+                       setup.material ? setup.material->shearModulus() : 0.0, setup.velocityGradientCorrection);
+  ParticleSet<D> p = setup.particles;
+  p.resizeDerived();
+  for (auto& x : p.x) setup.box.wrap(x);
+  fe.setClampGhosts(setup.clampGhosts);
+  fe.evaluate(p);  // builds the lists
+  std::uint64_t pairs = 0;
+  const double cpu0 = processCpuSeconds();
+  for (auto _ : state) {
+    pairs += fe.evaluateSolidRates(p).pairEvaluations;
+    pairs += fe.evaluateSolidForces(p).pairEvaluations;
+    benchmark::DoNotOptimize(p.a.data());
+  }
+  const double cpu = processCpuSeconds() - cpu0;
+  state.counters["pairs_per_cpu_s"] = static_cast<double>(pairs) / cpu;
+  state.counters["particles"] = static_cast<double>(p.size());
+}
+BENCHMARK(BM_SolidForces<2>)->Args({10, 1})->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime()->UseRealTime();
+BENCHMARK(BM_SolidForces<3>)->Args({10, 1})->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime()->UseRealTime();
 
 void schemes(benchmark::internal::Benchmark* b) {
   for (int t : {1, 2}) {
