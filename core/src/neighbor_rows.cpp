@@ -8,6 +8,7 @@
 #include <array>
 #include <cmath>
 
+#include "gsph/neighbors/index_sort.hpp"
 #include "gsph/neighbors/neighbor_list.hpp"
 
 namespace gsph {
@@ -83,43 +84,48 @@ void NeighborList<D>::buildRows(std::span<const Vec<D>> x, const Box<D>& box, do
     }
   }
   std::vector<std::vector<std::uint32_t>> lists(rows.size());
-#pragma omp parallel for schedule(dynamic, 16)
-  for (std::size_t q = 0; q < rows.size(); ++q) {
-    const std::uint32_t i = rows[q];
-    const Vec<D>& c = local[q];
-    std::vector<std::uint32_t>& out = lists[q];
-    const int span = static_cast<int>(std::ceil(search / cell));
-    std::array<int, D> lo, hi, cc;
-    for (int a = 0; a < D; ++a) {
-      lo[a] = std::max(0, cellOf(c[a]) - span);
-      hi[a] = std::min(nc - 1, cellOf(c[a]) + span);
-      cc[a] = lo[a];
-    }
-    const double s2 = search * search;
-    double r2[64];
-    while (true) {
-      std::array<int, D> first = cc, last = cc;  // cells contiguous along axis 0: one run
-      first[0] = lo[0];
-      last[0] = hi[0];
-      const std::uint32_t b = start[flat(first)], e = start[flat(last) + 1];
-      for (std::uint32_t q0 = b; q0 < e; q0 += 64) {
-        const std::uint32_t n = std::min<std::uint32_t>(64, e - q0);
-        for (std::uint32_t t = 0; t < n; ++t) r2[t] = 0;
-        for (int a = 0; a < D; ++a) {
-          const double* xa = ix[a].data() + q0;
-          for (std::uint32_t t = 0; t < n; ++t) r2[t] += (xa[t] - c[a]) * (xa[t] - c[a]);
-        }
-        for (std::uint32_t t = 0; t < n; ++t) {
-          const std::uint32_t j = iid[q0 + t];
-          if (r2[t] <= s2 && j != i && squaredLength<D>(box.minimumImage(x[i] - x[j])) <= rc2) out.push_back(j);
-        }
+  const std::uint32_t maxIndex = N ? static_cast<std::uint32_t>(N - 1) : 0;
+#pragma omp parallel
+  {
+    IndexSortWork sortWork;
+#pragma omp for schedule(dynamic, 16)
+    for (std::size_t q = 0; q < rows.size(); ++q) {
+      const std::uint32_t i = rows[q];
+      const Vec<D>& c = local[q];
+      std::vector<std::uint32_t>& out = lists[q];
+      const int span = static_cast<int>(std::ceil(search / cell));
+      std::array<int, D> lo, hi, cc;
+      for (int a = 0; a < D; ++a) {
+        lo[a] = std::max(0, cellOf(c[a]) - span);
+        hi[a] = std::min(nc - 1, cellOf(c[a]) + span);
+        cc[a] = lo[a];
       }
-      int a = 1;
-      while (a < D && ++cc[a] > hi[a]) cc[a] = lo[a], ++a;
-      if (a >= D) break;
+      const double s2 = search * search;
+      double r2[64];
+      while (true) {
+        std::array<int, D> first = cc, last = cc;  // cells contiguous along axis 0: one run
+        first[0] = lo[0];
+        last[0] = hi[0];
+        const std::uint32_t b = start[flat(first)], e = start[flat(last) + 1];
+        for (std::uint32_t q0 = b; q0 < e; q0 += 64) {
+          const std::uint32_t n = std::min<std::uint32_t>(64, e - q0);
+          for (std::uint32_t t = 0; t < n; ++t) r2[t] = 0;
+          for (int a = 0; a < D; ++a) {
+            const double* xa = ix[a].data() + q0;
+            for (std::uint32_t t = 0; t < n; ++t) r2[t] += (xa[t] - c[a]) * (xa[t] - c[a]);
+          }
+          for (std::uint32_t t = 0; t < n; ++t) {
+            const std::uint32_t j = iid[q0 + t];
+            if (r2[t] <= s2 && j != i && squaredLength<D>(box.minimumImage(x[i] - x[j])) <= rc2) out.push_back(j);
+          }
+        }
+        int a = 1;
+        while (a < D && ++cc[a] > hi[a]) cc[a] = lo[a], ++a;
+        if (a >= D) break;
+      }
+      sortNeighbourIndices(out.data(), out.size(), maxIndex, sortWork);
+      out.erase(std::unique(out.begin(), out.end()), out.end());  // several images of j within reach
     }
-    std::sort(out.begin(), out.end());
-    out.erase(std::unique(out.begin(), out.end()), out.end());  // several images of j within reach
   }
   std::vector<std::int64_t> listOf(N, -1);
   for (std::size_t q = 0; q < rows.size(); ++q)
