@@ -86,7 +86,7 @@ ForceStats accelerationRows(ParticleSet<D>& p, const PassContext<D>& ctx, const 
     if (lanes) {
       SolidAccelerationBatch& B = batches[omp_get_thread_num()];
       SolidAccelerationLaneSums& sums = laneSums[omp_get_thread_num()];
-      clearSolidAccelerationSums(sums);
+      clearSolidAccelerationSums(sums, D, NC);
       SolidAccelerationRow row;
       for (int a = 0; a < D; ++a)
         for (int b = 0; b < D; ++b) row.gradVel[a * D + b] = p.gradVel[i](a, b);

@@ -71,7 +71,7 @@ ForceStats rateRows(ParticleSet<D>& p, const PassContext<D>& ctx, const SolidPas
       // Godunov with the correction: the pairs in batches through the lanes (simd/solid_rate_lanes.hpp).
       SolidRateBatch& B = batches[omp_get_thread_num()];
       SolidRateLaneSums& sums = laneSums[omp_get_thread_num()];
-      clearSolidRateSums(sums);
+      clearSolidRateSums(sums, D, NC);
       forEachPairOf<D>(i, ctx.neighbors, ctx.box, p, rc2, [&](std::size_t e, std::uint32_t j, const Vec<D>& xij, double r2) GSPH_ALWAYS_INLINE {
         ++pairs;
         const std::int32_t slot = seesGhosts ? ghosts.slot(j) : -1;

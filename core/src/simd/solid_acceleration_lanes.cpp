@@ -118,6 +118,15 @@ HWY_EXPORT(AccumulateSolidAccelerationLanes);
 
 void clearSolidAccelerationSums(SolidAccelerationLaneSums& sums) { std::memset(&sums, 0, sizeof sums); }
 
+void clearSolidAccelerationSums(SolidAccelerationLaneSums& sums, int dimension, int columns) {
+  for (int c = 0; c < columns; ++c) std::memset(sums.own[c], 0, sizeof sums.own[c]);
+  for (int a = 0; a < dimension; ++a) {
+    std::memset(sums.neighbour[a], 0, sizeof sums.neighbour[a]);
+    std::memset(sums.pressure[a], 0, sizeof sums.pressure[a]);
+    std::memset(sums.damping[a], 0, sizeof sums.damping[a]);
+  }
+}
+
 void accumulateSolidAccelerationBatch(SolidAccelerationBatch& batch, int dimension, int columns,
                                       const SolidAccelerationRow& row, SolidAccelerationLaneSums& sums) {
   const std::size_t n = batch.size;

@@ -96,6 +96,13 @@ HWY_EXPORT(AccumulateSolidRateLanes);
 
 void clearSolidRateSums(SolidRateLaneSums& sums) { std::memset(&sums, 0, sizeof sums); }
 
+void clearSolidRateSums(SolidRateLaneSums& sums, int dimension, int columns) {
+  std::memset(sums.moments, 0, sizeof sums.moments[0] * static_cast<std::size_t>(columns * (columns + 1) / 2));
+  for (int a = 0; a < dimension; ++a) std::memset(sums.Y[a], 0, sizeof sums.Y[a][0] * static_cast<std::size_t>(columns));
+  std::memset(sums.Yrho, 0, sizeof sums.Yrho[0] * static_cast<std::size_t>(columns));
+  std::memset(sums.div, 0, sizeof sums.div);
+}
+
 void accumulateSolidRateBatch(SolidRateBatch& batch, int dimension, int columns, double invH, bool withDensityGradient,
                               SolidRateLaneSums& sums) {
   const std::size_t n = batch.size;

@@ -46,7 +46,9 @@ struct SolidAccelerationLaneSums {
   alignas(64) double damping[3][kSolidLanes];
 };
 
+// All the sums, or those a row of this dimension and number of basis columns uses.
 void clearSolidAccelerationSums(SolidAccelerationLaneSums& sums);
+void clearSolidAccelerationSums(SolidAccelerationLaneSums& sums, int dimension, int columns);
 
 // Adds the batch's pairs to the lane sums and empties the batch (padding with zero masses).
 // dimension 2 or 3; columns as for accumulateSolidRateBatch.

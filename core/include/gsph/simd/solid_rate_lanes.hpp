@@ -60,8 +60,10 @@ inline double solidLaneTotal(const double* partialSums) {
   return total;
 }
 
-// Zeroes the sums (before a row).
+// Zeroes the sums (before a row): all of them, or those a row of this dimension and number of
+// basis columns uses (the others are neither read nor written by its batches).
 void clearSolidRateSums(SolidRateLaneSums& sums);
+void clearSolidRateSums(SolidRateLaneSums& sums, int dimension, int columns);
 
 // Adds the batch's pairs to the lane sums and empties the batch; the batch is padded to a multiple
 // of kSolidLanes with zero weights. dimension 2 or 3; columns: the basis columns the order uses,
