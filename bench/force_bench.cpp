@@ -87,18 +87,25 @@ void BM_NeighborBuild(benchmark::State& state) {
 }
 BENCHMARK(BM_NeighborBuild<3>)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime()->UseRealTime();
 
-// Steps of the plate scene (the 2-D plate or the 3-D periodic strip, n particles across the
-// thickness; Godunov SPH, `auto`, Riemann P*, first-order states, the solid defaults): the solid
-// passes and the step's other work as a job runs them, after the job start.
+// The plate scene (the 2-D plate or the 3-D periodic strip, n = range(0) particles across the
+// thickness; Godunov SPH, `auto`, Riemann P*, first-order states, the solid defaults) on
+// range(1) threads.
 template <int D>
-void BM_SolidSteps(benchmark::State& state) {
+SimulationSetup<D> plateSetup(const benchmark::State& state) {
   RunSpec spec;
   spec.scene = "plate";
   spec.dimension = D;
   spec.sceneParameters = {{"n_thickness", static_cast<double>(state.range(0))}};
   if (D == 2) spec.sceneParameters["vf"] = 0.05;
   omp_set_num_threads(static_cast<int>(state.range(1)));
-  Simulation<D> sim(std::get<SimulationSetup<D>>(buildSetup(spec)));
+  return std::get<SimulationSetup<D>>(buildSetup(spec));
+}
+
+// Steps of the plate scene: the solid passes and the step's other work as a job runs them, after
+// the job start.
+template <int D>
+void BM_SolidSteps(benchmark::State& state) {
+  Simulation<D> sim(plateSetup<D>(state));
   sim.advance();  // builds the lists
   const std::size_t builds0 = sim.forces().neighbors().builds();
   std::uint64_t steps = 0;
@@ -121,13 +128,7 @@ BENCHMARK(BM_SolidSteps<3>)->Args({10, 1})->Args({10, 2})->Iterations(20)->Unit(
 // clamp ghosts) on the plate scene's initial state, the lists current: one step's evaluation.
 template <int D>
 void BM_SolidForces(benchmark::State& state) {
-  RunSpec spec;
-  spec.scene = "plate";
-  spec.dimension = D;
-  spec.sceneParameters = {{"n_thickness", static_cast<double>(state.range(0))}};
-  if (D == 2) spec.sceneParameters["vf"] = 0.05;
-  omp_set_num_threads(static_cast<int>(state.range(1)));
-  const auto setup = std::get<SimulationSetup<D>>(buildSetup(spec));
+  const SimulationSetup<D> setup = plateSetup<D>(state);
   ForceEvaluator<D> fe(setup.box, setup.kernel, setup.eos, setup.scheme,
                        setup.material ? setup.material->shearModulus() : 0.0, setup.velocityGradientCorrection);
   ParticleSet<D> p = setup.particles;
