@@ -148,7 +148,7 @@ void NeighborList<D>::build(std::span<const Vec<D>> x, const Box<D>& box, double
   const double rc2 = radius * radius;
   PairSelectionArrays arrays;  // the same test in lanes (simd/pair_selection_lanes.hpp)
   arrays.x = x.data()->data();
-  for (int k = 0; k < D; ++k) arrays.length[k] = box.length[k], arrays.periodic[k] = box.periodic[k];
+  arrays.box = laneBoxOf(box);
   arrays.rc2 = rc2;
   offsets_.assign(N + 1, 0);
   const std::uint32_t maxIndex = N ? static_cast<std::uint32_t>(N - 1) : 0;

@@ -52,14 +52,15 @@ typename CorrectedGradient<D>::Weights CorrectedGradient<D>::weights(const Momen
     for (int r = 0; r < KB; ++r)
       for (int c = 0; c < KB; ++c) MB(r, c) = M(index[r], index[c]);
     const MomentLU<KB> lu(MB);
-    const Eigen::Matrix<double, KB, KB> inverse = lu.rank() == KB ? Eigen::Matrix<double, KB, KB>(lu.inverse())
-                                                                 : Eigen::Matrix<double, KB, KB>::Zero();
-    if (lu.rank() == KB && rcondAbove<KB>(lu, MB, inverse, 1e-4)) {  // threshold as for order 2 below
-      const Eigen::Matrix<double, D, KB> QB = inverse.template topRows<D>() / (s * h);
-      Q.setZero();
-      for (int c = 0; c < KB; ++c) Q.col(index[c]) = QB.col(c);
-      report(GradientCorrection::Bilinear);
-      return Q;
+    if (lu.rank() == KB) {
+      const Eigen::Matrix<double, KB, KB> inverse = lu.inverse();
+      if (rcondAbove<KB>(lu, MB, inverse, 1e-4)) {  // threshold as for order 2 below
+        const Eigen::Matrix<double, D, KB> QB = inverse.template topRows<D>() / (s * h);
+        Q.setZero();
+        for (int c = 0; c < KB; ++c) Q.col(index[c]) = QB.col(c);
+        report(GradientCorrection::Bilinear);
+        return Q;
+      }
     }
   } else if (order == GradientCorrection::Quadratic || (order == GradientCorrection::SignAware && pressure > 0.0)) {
     const MomentLU<K> lu(M);

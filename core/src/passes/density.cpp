@@ -111,7 +111,7 @@ void computeDensity(ParticleSet<D>& p, const PassContext<D>& ctx, DensityDerivat
   }
   DensityRowArrays arrays;
   arrays.x = p.x.data()->data(), arrays.v = p.v.data()->data(), arrays.m = p.m.data();
-  for (int k = 0; k < D; ++k) arrays.length[k] = ctx.box.length[k], arrays.periodic[k] = ctx.box.periodic[k];
+  arrays.box = laneBoxOf(ctx.box);
   arrays.cutoff2 = W.cutoff2(), arrays.invH2 = W.invH2(), arrays.norm = W.W0();
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < N; ++i) {

@@ -20,7 +20,7 @@ ForceStats gatherFluidAccelerations(ParticleSet<D>& p, const PassContext<D>& ctx
   arrays.x = p.x.data()->data(), arrays.v = p.v.data()->data();
   arrays.m = p.m.data(), arrays.rho = p.rho.data();
   arrays.pairScalar = pairScalar.data(), arrays.kernelValues = ctx.kernelValues.data();
-  for (int k = 0; k < D; ++k) arrays.length[k] = ctx.box.length[k], arrays.periodic[k] = ctx.box.periodic[k];
+  arrays.box = laneBoxOf(ctx.box);
   arrays.rc2 = ctx.cutoff * ctx.cutoff;
   arrays.kernelCutoff2 = Wh.cutoff2();
   arrays.gradientFactor = -2.0 * Wh.invH2();  // GaussianKernel::gradFactorOfW

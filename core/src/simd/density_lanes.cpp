@@ -25,7 +25,7 @@ void densityRowOf(const DensityRowArrays& a, std::size_t i, const std::uint32_t*
   using V = hn::Vec<decltype(d)>;
   constexpr std::size_t kMax = HWY_MAX_BYTES / sizeof(double);
   const std::size_t N = hn::Lanes(d);
-  const RowGeometry<D, decltype(d)> row(d, a.x, i, a.length, a.periodic);
+  const RowGeometry<D, decltype(d)> row(d, a.x, i, a.box.length, a.box.periodic);
   V vi[D];
   for (int k = 0; k < D; ++k) vi[k] = hn::Set(d, a.v[D * i + k]);
   const V cut = hn::Set(d, a.cutoff2), scale = hn::Set(d, a.invH2), w0 = hn::Set(d, a.norm);

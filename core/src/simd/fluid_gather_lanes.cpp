@@ -27,7 +27,7 @@ void gatherRow(const FluidGatherArrays& a, std::size_t i, const std::uint32_t* n
   const std::size_t N = hn::Lanes(d);
   const double* c = a.pairScalar + first;
   const double* w = a.kernelValues + first;
-  const RowGeometry<D, decltype(d)> row(d, a.x, i, a.length, a.periodic);
+  const RowGeometry<D, decltype(d)> row(d, a.x, i, a.box.length, a.box.periodic);
   V vi[D];
   for (int k = 0; k < D; ++k) vi[k] = hn::Set(d, a.v[D * i + k]);
   const V rc2 = hn::Set(d, a.rc2), cutW2 = hn::Set(d, a.kernelCutoff2), gf = hn::Set(d, a.gradientFactor);

@@ -25,7 +25,7 @@ std::size_t selectRowPairsOf(const PairSelectionArrays& a, std::size_t i, const 
   using V = hn::Vec<decltype(d)>;
   constexpr std::size_t kMax = HWY_MAX_BYTES / sizeof(double);
   const std::size_t N = hn::Lanes(d);
-  const RowGeometry<D, decltype(d)> row(d, a.x, i, a.length, a.periodic);
+  const RowGeometry<D, decltype(d)> row(d, a.x, i, a.box.length, a.box.periodic);
   const V rc2 = hn::Set(d, a.rc2);
   const auto self = hn::Set(di, static_cast<std::int64_t>(i));
   const auto none = hn::Set(du, ~std::uint64_t(0));  // NeighborList::kNoMirror
@@ -66,7 +66,7 @@ std::size_t candidatesWithinOf(const PairSelectionArrays& a, std::size_t i, cons
   const hn::Rebind<std::int64_t, decltype(d)> di;
   using V = hn::Vec<decltype(d)>;
   const std::size_t N = hn::Lanes(d);
-  const RowGeometry<D, decltype(d)> row(d, a.x, i, a.length, a.periodic);
+  const RowGeometry<D, decltype(d)> row(d, a.x, i, a.box.length, a.box.periodic);
   const V rc2 = hn::Set(d, a.rc2);
   const auto self = hn::Set(di, static_cast<std::int64_t>(i));
   std::size_t found = 0;

@@ -138,7 +138,7 @@ void expectGatherLanesEqualScalar(std::uint64_t seed) {
   const RandomRows<D> R = randomRows<D>(seed);
   FluidGatherArrays a;
   a.x = R.x.data()->data(), a.v = R.v.data()->data(), a.m = R.m.data(), a.rho = R.rho.data();
-  for (int k = 0; k < D; ++k) a.length[k] = R.box.length[k], a.periodic[k] = R.box.periodic[k];
+  a.box = laneBoxOf(R.box);
   a.rc2 = R.rc2, a.kernelCutoff2 = R.W.cutoff2(), a.gradientFactor = -2.0 * R.W.invH2();
   for (const std::int64_t target : supportedSimdTargets()) {
     restrictSimdTo(target);
@@ -168,7 +168,7 @@ void expectDensityLanesEqualScalar(std::uint64_t seed) {
   const RandomRows<D> R = randomRows<D>(seed);
   DensityRowArrays a;
   a.x = R.x.data()->data(), a.v = R.v.data()->data(), a.m = R.m.data();
-  for (int k = 0; k < D; ++k) a.length[k] = R.box.length[k], a.periodic[k] = R.box.periodic[k];
+  a.box = laneBoxOf(R.box);
   a.cutoff2 = R.W.cutoff2(), a.invH2 = R.W.invH2(), a.norm = R.W.W0();
   std::vector<double> refValues;
   for (const std::int64_t target : supportedSimdTargets()) {
@@ -226,7 +226,7 @@ void expectSelectionEqualsScalarScan(std::uint64_t seed) {
     }
   PairSelectionArrays a;
   a.x = R.x.data()->data();
-  for (int k = 0; k < D; ++k) a.length[k] = R.box.length[k], a.periodic[k] = R.box.periodic[k];
+  a.box = laneBoxOf(R.box);
   a.rc2 = R.rc2;
   std::vector<std::int64_t> ks(64);
   std::vector<double> xs[3], r2s(64);
@@ -282,7 +282,7 @@ void expectCandidatesEqualScalarTest(std::uint64_t seed) {
   const RandomRows<D> R = randomRows<D>(seed);
   PairSelectionArrays a;
   a.x = R.x.data()->data();
-  for (int k = 0; k < D; ++k) a.length[k] = R.box.length[k], a.periodic[k] = R.box.periodic[k];
+  a.box = laneBoxOf(R.box);
   a.rc2 = R.rc2;
   std::vector<std::int64_t> found(64);
   for (const std::int64_t target : supportedSimdTargets()) {

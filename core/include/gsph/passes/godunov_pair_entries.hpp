@@ -50,7 +50,7 @@ void fillGodunovPairEntries(const PassContext<D>& ctx, const ParticleSet<D>& p, 
   out.resize(nl.totalPairs());
   PairSelectionArrays selectionArrays;
   selectionArrays.x = p.x.data()->data();
-  for (int k = 0; k < D; ++k) selectionArrays.length[k] = box.length[k], selectionArrays.periodic[k] = box.periodic[k];
+  selectionArrays.box = laneBoxOf(box);
   selectionArrays.rc2 = rc2;
 #pragma omp parallel
   {

@@ -11,14 +11,15 @@
 #include <cstddef>
 #include <cstdint>
 
+#include "gsph/simd/lane_box.hpp"
+
 namespace gsph {
 
 struct DensityRowArrays {
   const double* x = nullptr;  // D doubles per particle
   const double* v = nullptr;
   const double* m = nullptr;
-  double length[3] = {1, 1, 1};
-  bool periodic[3] = {false, false, false};
+  LaneBox box;
   double cutoff2 = 0, invH2 = 1, norm = 1;  // GaussianKernel's (kappa h)^2, 1/h^2, W(0)
 };
 

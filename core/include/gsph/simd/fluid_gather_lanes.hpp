@@ -13,6 +13,8 @@
 #include <cstddef>
 #include <cstdint>
 
+#include "gsph/simd/lane_box.hpp"
+
 namespace gsph {
 
 // What the rows of one gather share: particle arrays (x and v with D doubles per particle), the
@@ -24,8 +26,7 @@ struct FluidGatherArrays {
   const double* rho = nullptr;
   const double* pairScalar = nullptr;
   const double* kernelValues = nullptr;
-  double length[3] = {1, 1, 1};
-  bool periodic[3] = {false, false, false};
+  LaneBox box;
   double rc2 = 0;              // the interaction radius squared
   double kernelCutoff2 = 0;    // (kappa h)^2: where W(x_ij, h) and div v take part
   double gradientFactor = 0;   // -2/h^2, as GaussianKernel::gradFactorOfW forms it

@@ -11,6 +11,8 @@
 #include <cstddef>
 #include <cstdint>
 
+#include "gsph/simd/lane_box.hpp"
+
 namespace gsph {
 
 // Whether the row passes take their per-entry work in SIMD lanes (simd/fluid_gather_lanes.hpp,
@@ -23,8 +25,7 @@ inline constexpr bool kRowPassesInLanes = D == 3;
 
 struct PairSelectionArrays {
   const double* x = nullptr;  // D doubles per particle
-  double length[3] = {1, 1, 1};
-  bool periodic[3] = {false, false, false};
+  LaneBox box;
   double rc2 = 0;
 };
 
