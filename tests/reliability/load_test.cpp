@@ -27,7 +27,10 @@ struct LoadResult {
   double seconds = 0;
 };
 
-// Streams the job to its end; checks order and returns the final state seen.
+// Streams the job to its end; checks order and returns the final state seen. The stream starts
+// with the job's state, or, for a job that had already ended when the watch began, with its
+// newest progress (and final frame) right before the final state, its only state and last
+// event (docs/service.md, WatchJob).
 v1::JobState watchToEnd(v1::Gsph::Stub& s, const std::string& id, Latencies& lat, std::string* error) {
   grpc::ClientContext ctx;
   deadline(ctx, 300s);
@@ -37,19 +40,23 @@ v1::JobState watchToEnd(v1::Gsph::Stub& s, const std::string& id, Latencies& lat
   auto reader = s.WatchJob(&ctx, req);
   v1::JobEvent ev;
   std::uint64_t lastSeq = 0;
-  bool first = true;
+  bool first = true, lastWasState = false;
+  int beforeFirstState = 0, states = 0;
   v1::JobState last = v1::JOB_STATE_UNSPECIFIED;
   while (reader->Read(&ev)) {
     if (first) {
-      lat.add("WatchJob", msSince(t0));  // time to the first event (the current state)
-      if (!ev.has_job()) *error = "first watch event of " + id + " is not the job state";
+      lat.add("WatchJob", msSince(t0));  // time to the first event
       first = false;
     } else if (ev.seq() <= lastSeq) {
       *error = "watch events of " + id + " out of order";
     }
     lastSeq = ev.seq();
-    if (ev.has_job()) last = ev.job().state();
+    if (ev.has_job()) last = ev.job().state(), ++states;
+    if (states == 0) ++beforeFirstState;
+    lastWasState = ev.has_job();
   }
+  if (beforeFirstState > 0 && !(states == 1 && lastWasState && isTerminal(last)))
+    *error = "watch of " + id + " does not start with the job state, nor is it an ended job's progress and final state";
   const grpc::Status st = reader->Finish();
   if (!st.ok()) *error = "watch of " + id + " ended with " + st.error_message();
   if (!isTerminal(last)) *error = "watch of " + id + " closed before the job ended";
