@@ -7,15 +7,21 @@
 # N: lattice points per axis of the 3-D perturbed lattice (59: 205 379 particles), T_END its end
 # time (0.9: 4 steps), REPS repetitions of each configuration (the median is what to report).
 # RECONSTRUCTION=first|second in the environment names the Riemann states (unset: the default);
-# SKIP_DEEP_HALO=1 leaves out the deep-halo run (whose memory does not fit for N >= 90 on 24 GiB).
+# SKIP_DEEP_HALO=1 leaves out the deep-halo run (whose memory does not fit for N >= 90 on 24 GiB);
+# SPEC=FILE runs that spec instead of the lattice (N, T_END and RECONSTRUCTION are then unused).
 set -euo pipefail
 build="$1" out="$2" n="${3:-59}" tend="${4:-0.9}" reps="${5:-1}"
 here="$(cd "$(dirname "$0")/../.." && pwd)"
 mkdir -p "$out"
 spec="$out/lattice.json"
 states="${RECONSTRUCTION:+,\"reconstruction\":\"$RECONSTRUCTION\"}"
-printf '{"scene":"perturbed_lattice","dimension":3,"sceneParameters":{"n":%s},"scheme":{"method":"godunov","interpolation":"auto"%s},"tEnd":%s}\n' \
-  "$n" "$states" "$tend" > "$spec"
+if [ -n "${SPEC:-}" ]; then
+  spec="$out/spec.json"
+  cp "$SPEC" "$spec"
+else
+  printf '{"scene":"perturbed_lattice","dimension":3,"sceneParameters":{"n":%s},"scheme":{"method":"godunov","interpolation":"auto"%s},"tEnd":%s}\n' \
+    "$n" "$states" "$tend" > "$spec"
+fi
 mpiexec="$(command -v mpiexec)"
 run() {  # name ranks threads worker-args...
   local name="$1" ranks="$2" threads="$3"; shift 3

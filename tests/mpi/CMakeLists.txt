@@ -38,8 +38,19 @@ if(GSPH_BUILD_SERVICE)
   set(plate_out "{\"scene\":\"plate\",\"dimension\":2,\"sceneParameters\":{\"n_thickness\":6},\"scheme\":{\"method\":\"godunov\",\"interpolation\":\"auto\"},\"tEnd\":0.0013,\"outputInterval\":0.0005}")
   gsph_mpi_run(plate2d_n6_resume_on_3 "${plate_out}" 2 --resume-on 3 1)
   gsph_mpi_run(plate2d_n6_resume_on_1 "${plate_out}" 2 --resume-on 1 1)
-  # A halo of one cut-off is too shallow for the solid's chained passes: the comparison must fail.
-  gsph_mpi_run(plate2d_n6_shallow_halo "${plate}" 2 --expect-difference -- --halo-depth 1)
+  # Solids on the per-pass halo (one cut-off; the rates' L, Q, S, rhoEvolved of the halo from their
+  # owners): the deep halo gives the same bits, and its code with one cut-off must differ (the
+  # solid's chained passes). Second-order states (the halo's grad ln rho and L), standard SPH with
+  # its clamp at rest, and the plate at n = 8 on 8 ranks, whose cuts pass through the clamp ghosts'
+  # stencils (without the ranks' clamp zone, docs/scaling.md, it differs from one process).
+  gsph_mpi_run(plate2d_n6_deep "${plate}" 2 -- --deep-halo)
+  gsph_mpi_run(plate2d_n6_shallow_halo "${plate}" 2 --expect-difference -- --deep-halo --halo-depth 1)
+  set(plate2 "{\"scene\":\"plate\",\"dimension\":2,\"sceneParameters\":{\"n_thickness\":6},\"scheme\":{\"method\":\"godunov\",\"interpolation\":\"auto\",\"reconstruction\":\"second\"},\"tEnd\":0.0013}")
+  gsph_mpi_run(plate2d_n6_second "${plate2}" 3)
+  set(plateStd "{\"scene\":\"plate\",\"dimension\":2,\"sceneParameters\":{\"n_thickness\":6},\"scheme\":{\"method\":\"standard\"},\"tEnd\":0.0013}")
+  gsph_mpi_run(plate2d_n6_standard "${plateStd}" 3)
+  set(plate8 "{\"scene\":\"plate\",\"dimension\":2,\"sceneParameters\":{\"n_thickness\":8},\"scheme\":{\"method\":\"godunov\",\"interpolation\":\"auto\"},\"tEnd\":0.0008}")
+  gsph_mpi_run(plate2d_n8_clamp_cuts "${plate8}" 8)
   # A Godunov fluid (cubic V at P0 < 0, so grad V of the halo is read) with first-order states and
   # the per-pass halo of one cut-off: the same bits on 2 and 3 ranks; the deep halo's code with one
   # cut-off must differ. The same with second-order states (the default), whose velocity gradient

@@ -33,18 +33,21 @@ struct ExchangeTimer {
 // Solids add the corrected gradient's weights Q_j to the force (three); clamp ghosts add the
 // mirrored view, interpolated from the free particles around the mirror point, whose force goes
 // back to those particles (four).
-// With the per-pass halo (fluids with the summation density), the density-pass results of the
-// halo (with the velocity gradient of second-order states) come from their owners between the
+// With the per-pass halo (fluids with the summation density, solids), each pass's results of the
+// halo (density pass; a solid's rates: L, Q, S, rhoEvolved) come from their owners between the
 // passes, so a particle's force needs only its neighbours' positions and velocities: one cut-off.
+// The clamp ghosts' views and their forces' scatter reach further; a rank near them holds the
+// particles around the ghosts and their anchors and evaluates those rows itself (clampZoneCells).
 template <int D>
 bool coveredByPerPassHalo(const SimulationSetup<D>& s) {
   const ParticleSet<D>& p = s.particles;
-  return p.S.empty() && p.rhoEvolved.empty();
+  return !p.S.empty() || p.rhoEvolved.empty();
 }
 
 template <int D>
 int requiredHaloDepth(const SimulationSetup<D>& s, bool perPass) {
-  if (s.particles.S.empty()) return perPass ? 1 : 2;
+  if (perPass) return 1;
+  if (s.particles.S.empty()) return 2;
   return s.clampGhosts.empty() ? 3 : 4;
 }
 
@@ -90,7 +93,7 @@ DistributedSimulation<D>::DistributedSimulation(SimulationSetup<D> setup, MPI_Co
     heldGid[i - first] = i;
   }
   distribute(held, heldGid);
-  forces_->evaluate(p_);
+  evaluateFirst();
   maxDivV_ = maxOverRanks(comm_, ownedMaxDivV());
   // Restart state (SimulationSetup): by global index, as Simulation<D> takes it.
   const std::size_t n = p_.size();
@@ -134,6 +137,11 @@ void DistributedSimulation<D>::distribute(const ParticleSet<D>& held, const std:
   // Halo: every owned particle in another rank's halo cells goes to that rank.
   std::vector<std::vector<std::uint8_t>> halo(ranks_);
   for (int q = 0; q < ranks_; ++q) halo[q] = haloCells<D>(grid_, owner, q, reach_);
+  if (perPass_ && !setup_.clampGhosts.empty()) {
+    const std::vector<std::vector<std::uint8_t>> zone = clampZoneCells(owner, held, heldGid);
+    for (int q = 0; q < ranks_; ++q)
+      for (std::size_t c = 0; c < zone[q].size(); ++c) halo[q][c] |= zone[q][c];
+  }
   const std::size_t stride = sizeof(std::uint64_t) + recordBytes(shape_, Fields::All);
   for (auto& o : out) o.clear();
   for (std::size_t at = 0; at < owned.bytes.size(); at += stride) {
@@ -202,36 +210,107 @@ void DistributedSimulation<D>::assemble(const Received& owned, const Received& h
 }
 
 template <int D>
-void DistributedSimulation<D>::refreshHalo(Fields which, std::vector<Mat<D>>* extra) {
+void DistributedSimulation<D>::refreshHalo(Fields which, const std::vector<HaloArray>& extra) {
   if (ranks_ == 1) return;
   const ExchangeTimer timer(counters_);
-  constexpr std::size_t extraBytes = sizeof(Mat<D>);  // one matrix per record after its fields
+  std::size_t extraBytes = 0;  // the arrays' elements follow each record's fields
+  for (const HaloArray& a : extra) extraBytes += a.bytes;
   std::vector<std::vector<char>> out(ranks_);
   for (int q = 0; q < ranks_; ++q)
     for (std::uint32_t i : sendIdx_[q]) {
       appendRecord(p_, i, which, out[q]);
-      if (extra) {
-        const std::size_t at = out[q].size();
-        out[q].resize(at + extraBytes);
-        std::memcpy(out[q].data() + at, (*extra)[i].data(), extraBytes);
+      std::size_t at = out[q].size();
+      out[q].resize(at + extraBytes);
+      for (const HaloArray& a : extra) {
+        std::memcpy(out[q].data() + at, a.data + i * a.bytes, a.bytes);
+        at += a.bytes;
       }
     }
   for (int q = 0; q < ranks_; ++q) counters_.bytesSent += out[q].size();
   const Received in = allToAll(comm_, out);
-  const std::size_t stride = recordBytes(shape_, which) + (extra ? extraBytes : 0);
+  const std::size_t stride = recordBytes(shape_, which) + extraBytes;
   for (int q = 0; q < ranks_; ++q) {
     if (in.offset[q + 1] - in.offset[q] != stride * recvSlot_[q].size())
       throw std::logic_error("distributed run: halo refresh from rank " + std::to_string(q) + " has the wrong size");
     const char* at = in.bytes.data() + in.offset[q];
     for (std::uint32_t i : recvSlot_[q]) {
       at = readRecord(p_, i, which, at);
-      if (extra) {
-        std::memcpy((*extra)[i].data(), at, extraBytes);
-        at += extraBytes;
+      for (const HaloArray& a : extra) {
+        std::memcpy(a.data + i * a.bytes, at, a.bytes);
+        at += a.bytes;
       }
     }
   }
   ++counters_.refreshes;
+}
+
+template <int D>
+void DistributedSimulation<D>::refreshSolidRates() {
+  if (!perPass_) {
+    refreshHalo(Fields::Evolved);
+    return;
+  }
+  const auto outputs = forces_->solidRateOutputs();
+  std::vector<HaloArray> extra;
+  if (outputs.correction->size() == p_.size()) extra.push_back(HaloArray::of(*outputs.correction));
+  if (outputs.logDensityGradient->size() == p_.size()) extra.push_back(HaloArray::of(*outputs.logDensityGradient));
+  refreshHalo(Fields::SolidRates, extra);
+}
+
+template <int D>
+void DistributedSimulation<D>::evaluateFirst() {
+  if (!p_.isSolid() || !perPass_) {
+    forces_->evaluate(p_);
+    return;
+  }
+  const ForceStats rates = forces_->evaluateSolidRates(p_);
+  refreshSolidRates();
+  lastStats_ = forces_->evaluateSolidForces(p_);
+  lastStats_.pairEvaluations += rates.pairEvaluations;
+  lastStats_.gradientOrderDrops = rates.gradientOrderDrops;
+}
+
+// The clamp ghosts each rank needs besides its halo (per-pass halo of a solid), as cells added
+// to its halo: an owned free particle l reads a ghost g's view v_g where g is within r_c of l (its
+// mirror point y_g is then within r_c of l too), and receives the force on the view of every ghost
+// whose stencil holds l (|l - y_g| <= 3 h, y_g at 2 d from g, d < r_c for a ghost with free
+// neighbours): so every ghost within 2 r_c + 3 h of the rank's cells, plus the rebuild margin 2 delta.
+// The rank evaluates those ghosts' rows (their view forces) and their anchors' rows (the stencils
+// come from the anchors' neighbour rows, elastic/clamp_ghost_field.cpp) itself, so it holds the
+// particles within the halo reach of each such ghost, anchor and mirror point.
+template <int D>
+std::vector<std::vector<std::uint8_t>> DistributedSimulation<D>::clampZoneCells(
+    const std::vector<int>& owner, const ParticleSet<D>& held, const std::vector<std::uint64_t>& heldGid) const {
+  const ClampGhosts<D>& cg = setup_.clampGhosts;
+  const std::size_t G = cg.ghost.size();
+  std::vector<std::pair<std::uint64_t, std::size_t>> slotOf;  // (global index, 2 q) ghosts, (., 2 q + 1) anchors
+  slotOf.reserve(2 * G);
+  for (std::size_t q = 0; q < G; ++q) slotOf.emplace_back(cg.ghost[q], 2 * q), slotOf.emplace_back(cg.anchor[q], 2 * q + 1);
+  std::sort(slotOf.begin(), slotOf.end());
+  std::vector<std::uint64_t> cellPlusOne(2 * G, 0);  // of each ghost and anchor, from its holder
+  for (std::size_t i = 0; i < held.size(); ++i) {
+    auto it = std::lower_bound(slotOf.begin(), slotOf.end(), std::make_pair(heldGid[i], std::size_t{0}));
+    for (; it != slotOf.end() && it->first == heldGid[i]; ++it) cellPlusOne[it->second] = grid_.cellOf(held.x[i]) + 1;
+  }
+  sumOverRanks(comm_, cellPlusOne);
+  const double h = setup_.kernel.h;
+  const double near = 2.0 * cutoff_ + ClampGhostField<D>::stencilRadius(h) + 2.0 * options_.rebuildDisplacement * cutoff_;
+  std::array<int, D> nearReach;
+  for (int k = 0; k < D; ++k) nearReach[k] = static_cast<int>(std::ceil(near / grid_.cell[k]));
+  std::vector<std::vector<std::uint8_t>> zone(ranks_);
+  for (int r = 0; r < ranks_; ++r) {
+    const std::vector<std::uint8_t> nearCells = haloCells<D>(grid_, owner, r, nearReach);
+    std::vector<int> marked(grid_.count(), -1);  // 0: a needed ghost's, anchor's or mirror point's cell
+    bool any = false;
+    for (std::size_t q = 0; q < G; ++q) {
+      const std::size_t ghostCell = cellPlusOne[2 * q] - 1;
+      if (!nearCells[ghostCell]) continue;
+      marked[ghostCell] = marked[cellPlusOne[2 * q + 1] - 1] = marked[grid_.cellOf(cg.mirrorPoint[q])] = 0;
+      any = true;
+    }
+    if (any) zone[r] = haloCells<D>(grid_, marked, 0, reach_);
+  }
+  return zone;
 }
 
 template <int D>
@@ -282,10 +361,15 @@ void DistributedSimulation<D>::makeEvaluator() {
     ghosts.anchor.push_back(static_cast<std::uint32_t>(a));
     ghosts.mirrorPoint.push_back(s.clampGhosts.mirrorPoint[q]);
   }
+  // The per-pass halo's rows: the owned ones, and every local ghost and anchor (clampZoneCells).
+  neededRows_ = owned_;
+  for (std::size_t q = 0; q < ghosts.ghost.size(); ++q) neededRows_[ghosts.ghost[q]] = neededRows_[ghosts.anchor[q]] = 1;
   if (!s.clampGhosts.empty()) forces_->setClampGhosts(std::move(ghosts));
   if (perPass_)
-    forces_->setNeededRows(owned_.data(), [this](ParticleSet<D>&, std::vector<Mat<D>>* velocityGradient) {
-      refreshHalo(Fields::DensityPass, velocityGradient);
+    forces_->setNeededRows(neededRows_.data(), [this](ParticleSet<D>&, std::vector<Mat<D>>* velocityGradient) {
+      std::vector<HaloArray> extra;
+      if (velocityGradient) extra.push_back(HaloArray::of(*velocityGradient));
+      refreshHalo(Fields::DensityPass, extra);
     });
 }
 

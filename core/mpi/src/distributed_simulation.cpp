@@ -58,7 +58,7 @@ double DistributedSimulation<D>::advance(double maxDt) {
     timed([&] { rates = forces_->evaluateSolidRates(p_); });
     maxDivV_ = maxOverRanks(comm_, ownedMaxDivV());
     advanceRates();
-    refreshHalo(Fields::Evolved);
+    refreshSolidRates();
     timed([&] { lastStats_ = forces_->evaluateSolidForces(p_); });
     lastStats_.pairEvaluations += rates.pairEvaluations;
     lastStats_.gradientOrderDrops = rates.gradientOrderDrops;  // of the owned rows (setCountedRows)

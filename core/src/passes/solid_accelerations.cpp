@@ -77,6 +77,7 @@ ForceStats accelerationRows(ParticleSet<D>& p, const PassContext<D>& ctx, const 
   // less, and lie together. Each row's sums are its own, so the results do not depend on it.
 #pragma omp parallel for schedule(dynamic, 64) reduction(+ : pairs) reduction(min : minDist2)
   for (std::size_t i = 0; i < N; ++i) {
+    if (!rowNeeded(ctx.rows, i)) continue;  // a distributed run's halo row
     Vec<D> acc = Vec<D>::Zero(), rowViewAcc = Vec<D>::Zero();
     Vec<D> neighbourSum = Vec<D>::Zero(), pressureSum = Vec<D>::Zero();  // sum m gamma B_j phi; sum m (P_i+P_j-2P*) F x
     Columns ownSum = Columns::Zero();                                     // b_i

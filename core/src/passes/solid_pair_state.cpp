@@ -42,7 +42,7 @@ void computeSolidPairState(const ParticleSet<D>& p, const PassContext<D>& ctx, c
                        if (r2 == 0.0) c.scalars = {0.0, 0.0};
                        else c.scalars = i < j ? scalars(i, j, xij) : scalars(j, i, Vec<D>(-xij));
                        return c;
-                     });
+                     }, ctx.rows);
 }
 
 #define GSPH_INSTANTIATE(D)                                                                                     \

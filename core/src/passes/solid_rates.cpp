@@ -57,6 +57,7 @@ ForceStats rateRows(ParticleSet<D>& p, const PassContext<D>& ctx, const SolidPas
   std::uint64_t pairs = 0, orderDrops = 0;
 #pragma omp parallel for schedule(static) reduction(+ : pairs, orderDrops)
   for (std::size_t i = 0; i < N; ++i) {
+    if (!rowNeeded(ctx.rows, i)) continue;  // a distributed run's halo row: from its owner
     const bool seesGhosts = withGhosts && !p.isFixed(i);  // a free particle sees the ghosts' view
     Mat<D> L = Mat<D>::Zero();
     // The moments' upper triangle on the used columns, packed row by row (mirrored below).

@@ -127,6 +127,7 @@ void ForceEvaluator<D>::prepareSolidPairs(const ParticleSet<D>& p, bool secondOr
 template <int D>
 ForceStats ForceEvaluator<D>::evaluateSolidRates(ParticleSet<D>& p) {
   prepare(p);
+  if (afterDensity_) afterDensity_(p, nullptr);
   ghosts_.update(p, neighbors_, box_, kernel_.h);
   prepareSolidPairs(p, false);
   return computeSolidRates(p, context(), solidInputs(), solidPairCache_, correctionQ_,

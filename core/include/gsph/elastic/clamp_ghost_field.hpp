@@ -25,6 +25,9 @@ class ClampGhostField {
   // mirror point, among its anchor and the anchor's neighbours), then the views v_g.
   void update(const ParticleSet<D>& p, const NeighborList<D>& neighbors, const Box<D>& box, double h);
 
+  // Radius around a mirror point within which the free particles form its stencil (3 h).
+  static constexpr double stencilRadius(double h) { return 3.0 * h; }
+
   // Ghost index of particle i, -1 for every other particle.
   std::int32_t slot(std::size_t i) const { return slot_[i]; }
   const Vec<D>& velocity(std::int32_t q) const { return velocity_[q]; }

@@ -2,9 +2,11 @@
 // simd/godunov_pair_lanes.hpp: the pairs of each thread's rows are gathered, kPairLanes at a time,
 // with the lower index a first and x_ab = x_a - x_b, computed together, and written to both
 // entries. Values are those of the scalar pair functions bit for bit, so the pass gives the
-// results of fillPairEntries with godunovPairState, only faster. A single process's 3-D rows
-// choose their pairs in lanes too (simd/pair_selection_lanes.hpp, kRowPassesInLanes); a
-// distributed run's, which test the other row's ownership, and shorter rows by the scalar scan.
+// results of fillPairEntries with godunovPairState, only faster. 3-D rows choose their pairs in
+// lanes too (simd/pair_selection_lanes.hpp, kRowPassesInLanes), shorter rows by the scalar scan.
+// The lanes test the mirror only, not rowNeeded(j): with needed rows the lists are built for those
+// rows (ForceEvaluator; NeighborList::build, buildRows), so an entry towards a row that is not
+// needed has no mirror and the two tests agree.
 #pragma once
 #include <cstdint>
 #include <vector>
@@ -109,7 +111,7 @@ void fillGodunovPairEntries(const PassContext<D>& ctx, const ParticleSet<D>& p, 
       if (!rowNeeded(ctx.rows, i)) continue;  // as fillPairEntries with rows
       const auto nbrs = nl.of(i);
       const std::size_t base = nl.offset(i);
-      if (kRowPassesInLanes<D> && ctx.rows == nullptr) {  // the row's pairs chosen in lanes (simd/pair_selection_lanes.hpp)
+      if (kRowPassesInLanes<D>) {  // the row's pairs chosen in lanes (simd/pair_selection_lanes.hpp)
         const std::size_t room = nbrs.size() + kPairSelectionSlack;
         if (selectedK.size() < room) {
           selectedK.resize(room), selectedR2.resize(room);

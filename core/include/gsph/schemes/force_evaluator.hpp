@@ -71,15 +71,25 @@ class ForceEvaluator {
   // pass (the density slope of the acceleration pass's states, §5); empty otherwise.
   const std::vector<Vec<D>>& logDensityGradient() const { return logDensityGradient_; }
 
-  // A distributed run's fluid evaluation (docs/scaling.md, "Per-pass halo"): the passes produce
+  // A distributed run's evaluation (docs/scaling.md, "Per-pass halo"): the passes produce
   // the outputs of the rows with rows[i] != 0 only (rows: one flag per particle, kept alive by
   // the caller), and afterDensity(p, L) runs between the density pass and the pair passes, where it
   // brings rho, P, grad V, grad grad V of the other rows from their owners, and the velocity
-  // gradient L of second-order states (4.10) where L is not null. Fluids with the summation
-  // density only (perPassHaloCovers); null rows: every row.
+  // gradient L of second-order fluid states (4.10) where L is not null. Solids: the caller brings
+  // the rates' outputs of the other rows (gradVel, S, rhoEvolved, solidRateOutputs) between
+  // evaluateSolidRates and evaluateSolidForces. Fluids with the summation density and solids
+  // (perPassHaloCovers); null rows: every row.
   using AfterDensity = std::function<void(ParticleSet<D>&, std::vector<Mat<D>>* velocityGradient)>;
   void setNeededRows(const std::uint8_t* rows, AfterDensity afterDensity);
-  bool perPassHaloCovers(const ParticleSet<D>& p) const { return !p.isSolid() && !p.evolvesDensity(); }
+  bool perPassHaloCovers(const ParticleSet<D>& p) const { return p.isSolid() || !p.evolvesDensity(); }
+  // The per-particle outputs of the last solid rates pass that the force pass reads from the
+  // neighbours and the ParticleSet does not hold: Q_i (corrected gradients; else empty) and
+  // grad ln rho (second-order states; else empty). For a distributed run's halo refresh.
+  struct SolidRateOutputs {
+    std::vector<typename CorrectedGradient<D>::Weights>* correction;
+    std::vector<Vec<D>>* logDensityGradient;
+  };
+  SolidRateOutputs solidRateOutputs() { return {&correctionQ_, &logDensityGradient_}; }
   // Solids: count the gradient-order drops (ForceStats) of the rows with rows[i] != 0 only (a
   // distributed run's owned particles); null: of every row. The results are unchanged.
   void setCountedRows(const std::uint8_t* rows) { countedRows_ = rows; }

@@ -32,10 +32,10 @@ struct DistributedOptions {
   // Cut-offs of halo around the owned particles; 0: what the scheme's passes need (docs/scaling.md).
   // Less gives wrong owned results near the cuts, which the tests use to show they can fail.
   int haloDepth = 0;
-  // Fluids with the summation density and first-order states: the passes work on the owned
-  // rows only and the density-pass results of the halo come from their owners between the
-  // passes, so the halo is one cut-off deep (docs/scaling.md, "Per-pass halo"). false: the deep
-  // halo, every pass on every local particle.
+  // Fluids with the summation density, and solids: the passes work on the owned rows only and
+  // the results of each pass for the halo come from their owners between the passes, so the halo
+  // is one cut-off deep (docs/scaling.md, "Per-pass halo"). false: the deep halo, every pass on
+  // every local particle.
   bool perPassHalo = true;
 };
 
@@ -111,9 +111,26 @@ class DistributedSimulation {
   void distribute(const ParticleSet<D>& held, const std::vector<std::uint64_t>& heldGid);
   void assemble(const Received& owned, const Received& halo);
   ParticleSet<D> unpackRecords(const Received& r, std::uint64_t first, std::uint64_t count) const;
-  // The halo's fields `which` from their owners; `extra`: also that per-particle array (the
-  // velocity gradient of second-order states, which the evaluator holds).
-  void refreshHalo(Fields which, std::vector<Mat<D>>* extra = nullptr);
+  // A per-particle array outside the ParticleSet (held by the evaluator) that a refresh carries.
+  struct HaloArray {
+    char* data;         // element i at data + i * bytes
+    std::size_t bytes;  // per element
+    template <class T>
+    static HaloArray of(std::vector<T>& v) {
+      return {reinterpret_cast<char*>(v.data()), sizeof(T)};
+    }
+  };
+  // The halo's fields `which` from their owners, and the arrays `extra` (the velocity gradient of
+  // second-order fluid states; a solid's Q_i and grad ln rho).
+  void refreshHalo(Fields which, const std::vector<HaloArray>& extra = {});
+  // The solid rates' outputs of the halo after S and rhoEvolved advance (per-pass halo).
+  void refreshSolidRates();
+  // Both solid halves with the refresh between them, at a set-up (Simulation<D>'s first evaluate).
+  void evaluateFirst();
+  // Per rank, the cells it holds besides its halo for the clamp ghosts near it (per-pass halo of
+  // a solid; docs/scaling.md); empty for a rank far from them. Collective.
+  std::vector<std::vector<std::uint8_t>> clampZoneCells(const std::vector<int>& owner, const ParticleSet<D>& held,
+                                                         const std::vector<std::uint64_t>& heldGid) const;
   bool needsRebuild() const;
   void rebuild();
   void makeEvaluator();
@@ -128,6 +145,7 @@ class DistributedSimulation {
   ParticleSet<D> p_;      // owned and halo particles, by global index
   std::vector<std::uint64_t> gid_;
   std::vector<std::uint8_t> owned_;
+  std::vector<std::uint8_t> neededRows_;  // per-pass halo: owned, and the clamp ghosts and anchors
   std::size_t ownedCount_ = 0;
   std::vector<Vec<D>> xBuilt_;  // positions at the last rebuild (owned particles; others unused)
   DecompositionGrid<D> grid_;

@@ -4,7 +4,8 @@
 // Motion: what changes in a step and the passes read, x, v, S, rhoEvolved (halo refresh after
 // the drift); Evolved: S and rhoEvolved (halo refresh after they are advanced, §8);
 // DensityPass: rho, P, grad V, grad grad V (the per-pass halo's refresh between the density pass
-// and the pair passes of a fluid, docs/scaling.md).
+// and the pair passes, docs/scaling.md); SolidRates: S, rhoEvolved and the velocity gradient (the
+// per-pass halo's refresh of a solid after S and rhoEvolved are advanced).
 #pragma once
 #include <cstring>
 #include <type_traits>
@@ -14,13 +15,17 @@
 
 namespace gsph::mpi {
 
-enum class Fields { All, Motion, Evolved, DensityPass };
+enum class Fields { All, Motion, Evolved, DensityPass, SolidRates };
 
 // f(vector) for every field of the set, in a fixed order.
 template <int D, class P, class F>
 void forEachField(P& p, Fields which, F&& f) {
   if (which == Fields::DensityPass) {
     f(p.rho), f(p.P), f(p.gradV), f(p.hessV);
+    return;
+  }
+  if (which == Fields::SolidRates) {
+    f(p.S), f(p.rhoEvolved), f(p.gradVel);
     return;
   }
   if (which == Fields::Motion) f(p.x), f(p.v);
