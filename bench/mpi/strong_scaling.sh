@@ -23,28 +23,28 @@ else
     "$n" "$states" "$tend" > "$spec"
 fi
 mpiexec="$(command -v mpiexec)"
-run() {  # name ranks threads worker-args...
-  local name="$1" ranks="$2" threads="$3"; shift 3
-  for rep in $(seq 1 "$reps"); do
-    local dir="$out/${name}_$rep" load
-    rm -rf "$dir"
-    load="$(cut -d' ' -f1 /proc/loadavg)"
-    /usr/bin/time -f '%e %U %S %M' -o "$dir.time" env OMP_NUM_THREADS="$threads" \
-      bash "$here/tests/mpi/mpirun.sh" "$mpiexec" "$ranks" "$build/server/gsph-mpi-worker" "$spec" "$dir" \
-      --threads "$threads" --stats "$dir.stats.json" "$@" > "$dir.log" 2>&1
-    read -r wall user sys rss < "$dir.time"
-    printf '{"run": "%s", "rep": %s, "load_before": %s, "command_wall_s": %s, "command_cpu_s": %s, "peak_rss_kb_one_process": %s, "stats": %s}\n' \
-      "$name" "$rep" "$load" "$wall" "$(awk -v u="$user" -v s="$sys" 'BEGIN { print u + s }')" "$rss" "$(cat "$dir.stats.json")"
-  done
+run() {  # name rep ranks threads worker-args...
+  local name="$1" rep="$2" ranks="$3" threads="$4"; shift 4
+  local dir="$out/${name}_$rep" load
+  rm -rf "$dir"
+  load="$(cut -d' ' -f1 /proc/loadavg)"
+  /usr/bin/time -f '%e %U %S %M' -o "$dir.time" env OMP_NUM_THREADS="$threads" \
+    bash "$here/tests/mpi/mpirun.sh" "$mpiexec" "$ranks" "$build/server/gsph-mpi-worker" "$spec" "$dir" \
+    --threads "$threads" --stats "$dir.stats.json" "$@" > "$dir.log" 2>&1
+  read -r wall user sys rss < "$dir.time"
+  printf '{"run": "%s", "rep": %s, "load_before": %s, "command_wall_s": %s, "command_cpu_s": %s, "peak_rss_kb_one_process": %s, "stats": %s}\n' \
+    "$name" "$rep" "$load" "$wall" "$(awk -v u="$user" -v s="$sys" 'BEGIN { print u + s }')" "$rss" "$(cat "$dir.stats.json")"
 }
-run one_rank 1 1
-run two_ranks 2 1
 compared="two_ranks one_rank_two_threads"
-if [ "${SKIP_DEEP_HALO:-0}" != 1 ]; then
-  run two_ranks_deep_halo 2 1 --deep-halo
-  compared="$compared two_ranks_deep_halo"
-fi
-run one_rank_two_threads 1 2
+[ "${SKIP_DEEP_HALO:-0}" != 1 ] && compared="$compared two_ranks_deep_halo"
+# The configurations alternate within each repetition, so a change of the machine's speed
+# between minutes falls on all of them alike.
+for rep in $(seq 1 "$reps"); do
+  run one_rank "$rep" 1 1
+  run two_ranks "$rep" 2 1
+  [ "${SKIP_DEEP_HALO:-0}" != 1 ] && run two_ranks_deep_halo "$rep" 2 1 --deep-halo
+  run one_rank_two_threads "$rep" 1 2
+done
 for name in $compared; do
   /usr/bin/python3 "$here/tests/golden/compare_h5.py" "$out/one_rank_1" "$out/${name}_1" > "$out/$name.cmp" 2>&1 &&
     echo "{\"bit_identical\": \"$name\", \"result\": \"same\"}" || echo "{\"bit_identical\": \"$name\", \"result\": \"DIFFERENT\"}"
