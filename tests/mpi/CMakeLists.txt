@@ -51,6 +51,18 @@ if(GSPH_BUILD_SERVICE)
   gsph_mpi_run(plate2d_n6_standard "${plateStd}" 3)
   set(plate8 "{\"scene\":\"plate\",\"dimension\":2,\"sceneParameters\":{\"n_thickness\":8},\"scheme\":{\"method\":\"godunov\",\"interpolation\":\"auto\"},\"tEnd\":0.0008}")
   gsph_mpi_run(plate2d_n8_clamp_cuts "${plate8}" 8)
+  # A fluid with a continuity density (an initial_conditions file written by h5py), particles
+  # crossing the cuts: the same bits on 2 and 3 ranks; the deep halo's code with one cut-off differs.
+  set(cfluid ${CMAKE_CURRENT_SOURCE_DIR}/continuity_fluid.sh)
+  add_test(NAME mpi.continuity_fluid.2ranks
+           COMMAND bash ${cfluid} ${CMAKE_BINARY_DIR} ${MPIEXEC_EXECUTABLE} 2 --output ${output} --min-migrated 1)
+  add_test(NAME mpi.continuity_fluid.3ranks COMMAND bash ${cfluid} ${CMAKE_BINARY_DIR} ${MPIEXEC_EXECUTABLE} 3 --output ${output})
+  add_test(NAME mpi.continuity_fluid_shallow_deep.2ranks
+           COMMAND bash ${cfluid} ${CMAKE_BINARY_DIR} ${MPIEXEC_EXECUTABLE} 2 --output ${output} --expect-difference
+                   -- --deep-halo --halo-depth 1)
+  set_tests_properties(mpi.continuity_fluid_shallow_deep.2ranks PROPERTIES ENVIRONMENT NAME_SUFFIX=_shallow_deep)
+  set_tests_properties(mpi.continuity_fluid.2ranks mpi.continuity_fluid.3ranks mpi.continuity_fluid_shallow_deep.2ranks
+                       PROPERTIES LABELS mpi TIMEOUT 300 RUN_SERIAL TRUE)
   # A Godunov fluid (cubic V at P0 < 0, so grad V of the halo is read) with first-order states and
   # the per-pass halo of one cut-off: the same bits on 2 and 3 ranks; the deep halo's code with one
   # cut-off must differ. The same with second-order states (the default), whose velocity gradient

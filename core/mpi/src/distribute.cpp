@@ -33,17 +33,12 @@ struct ExchangeTimer {
 // Solids add the corrected gradient's weights Q_j to the force (three); clamp ghosts add the
 // mirrored view, interpolated from the free particles around the mirror point, whose force goes
 // back to those particles (four).
-// With the per-pass halo (fluids with the summation density, solids), each pass's results of the
-// halo (density pass; a solid's rates: L, Q, S, rhoEvolved) come from their owners between the
-// passes, so a particle's force needs only its neighbours' positions and velocities: one cut-off.
-// The clamp ghosts' views and their forces' scatter reach further; a rank near them holds the
-// particles around the ghosts and their anchors and evaluates those rows itself (clampZoneCells).
-template <int D>
-bool coveredByPerPassHalo(const SimulationSetup<D>& s) {
-  const ParticleSet<D>& p = s.particles;
-  return !p.S.empty() || p.rhoEvolved.empty();
-}
-
+// With the per-pass halo (the default for every run), each pass's results of the halo (density
+// pass; a solid's rates: L, Q, S, rhoEvolved; a continuity density's rhoEvolved) come from their
+// owners between the passes, so a particle's force needs only its neighbours' positions and
+// velocities: one cut-off. The clamp ghosts' views and their forces' scatter reach further; a rank
+// near them holds the particles around the ghosts and their anchors and evaluates those rows
+// itself (clampZoneCells).
 template <int D>
 int requiredHaloDepth(const SimulationSetup<D>& s, bool perPass) {
   if (perPass) return 1;
@@ -69,7 +64,7 @@ DistributedSimulation<D>::DistributedSimulation(SimulationSetup<D> setup, MPI_Co
   lastDt_ = setup_.scheme.reconstructionDt;
   if (options_.haloDepth < 0 || options_.haloDepth > 16)
     throw std::invalid_argument("halo depth must be in [0, 16] cut-offs, got " + std::to_string(options_.haloDepth));
-  perPass_ = options_.perPassHalo && coveredByPerPassHalo(setup_);
+  perPass_ = options_.perPassHalo;
   depth_ = options_.haloDepth > 0 ? options_.haloDepth : requiredHaloDepth(setup_, perPass_);
   // Cells of half a cut-off over the box (open axes: the particles' extent and a margin of the
   // halo reach; particles that leave it are clamped into the edge cells, which stays correct).

@@ -96,8 +96,6 @@ ForceStats ForceEvaluator<D>::evaluate(ParticleSet<D>& p) {
     st.maxDivV = rates.maxDivV;
     return st;
   }
-  if (rows_ && !perPassHaloCovers(p))
-    throw std::logic_error("needed rows: only for fluids with the summation density");
   prepare(p);
   if (afterDensity_) afterDensity_(p, secondOrderStates() ? &velocityGradient_ : nullptr);
   const PassContext<D> ctx = context();

@@ -77,11 +77,10 @@ class ForceEvaluator {
   // brings rho, P, grad V, grad grad V of the other rows from their owners, and the velocity
   // gradient L of second-order fluid states (4.10) where L is not null. Solids: the caller brings
   // the rates' outputs of the other rows (gradVel, S, rhoEvolved, solidRateOutputs) between
-  // evaluateSolidRates and evaluateSolidForces. Fluids with the summation density and solids
-  // (perPassHaloCovers); null rows: every row.
+  // evaluateSolidRates and evaluateSolidForces; a continuity density's rhoEvolved between two
+  // evaluations (Simulation::advance). Null rows: every row.
   using AfterDensity = std::function<void(ParticleSet<D>&, std::vector<Mat<D>>* velocityGradient)>;
   void setNeededRows(const std::uint8_t* rows, AfterDensity afterDensity);
-  bool perPassHaloCovers(const ParticleSet<D>& p) const { return p.isSolid() || !p.evolvesDensity(); }
   // The per-particle outputs of the last solid rates pass that the force pass reads from the
   // neighbours and the ParticleSet does not hold: Q_i (corrected gradients; else empty) and
   // grad ln rho (second-order states; else empty). For a distributed run's halo refresh.

@@ -32,10 +32,9 @@ struct DistributedOptions {
   // Cut-offs of halo around the owned particles; 0: what the scheme's passes need (docs/scaling.md).
   // Less gives wrong owned results near the cuts, which the tests use to show they can fail.
   int haloDepth = 0;
-  // Fluids with the summation density, and solids: the passes work on the owned rows only and
-  // the results of each pass for the halo come from their owners between the passes, so the halo
-  // is one cut-off deep (docs/scaling.md, "Per-pass halo"). false: the deep halo, every pass on
-  // every local particle.
+  // The passes work on the owned rows only and the results of each pass for the halo come from
+  // their owners between the passes, so the halo is one cut-off deep (docs/scaling.md, "Per-pass
+  // halo"). false: the deep halo, every pass on every local particle.
   bool perPassHalo = true;
 };
 
