@@ -10,7 +10,9 @@ RMS of (x_{q+1} - 2 x_q + x_{q-1}) / (x_{q+1} - x_{q-1}) over the particles in t
 state at least 3 h from the fans' tails (x = 1/2 -+ Cs t, u* = 0), over the same measure of the
 whole initial lattice.
 
-  bench/study/plot_pullapart.py BUILD OUTDIR [--n 400]
+  bench/study/plot_pullapart.py BUILD OUTDIR [--n 400] [--u 0.5] [--eta 1] [--width W]
+
+--width W smooths the velocity jumps by a tanh of width W dx (the scene's velocity_width).
 """
 import argparse, json, math, os, subprocess, sys, tempfile
 import h5py
@@ -43,17 +45,18 @@ def main():
     ap.add_argument("--samples", type=int, default=80)
     ap.add_argument("--u", type=float, default=0.5, help="u_R = -u_L in Cs")
     ap.add_argument("--eta", type=float, default=1.0, help="the scene's eta (h over the middle state's spacing)")
+    ap.add_argument("--width", type=float, default=0.0, help="the scene's velocity_width (tanh profile, in dx; 0: sharp)")
     a = ap.parse_args()
     os.makedirs(a.out, exist_ok=True)
     tend = 100.0 / a.n
     rho_star = math.exp(-a.u)
-    tag = f"n{a.n}_u{a.u:g}_eta{a.eta:g}"
+    tag = f"n{a.n}_u{a.u:g}_eta{a.eta:g}" + (f"_w{a.width:g}" if a.width > 0 else "")
     series, finals, lines = {}, {}, []
     work = tempfile.mkdtemp(prefix="gsph-pullapart-")  # snapshots; only the figure and summary stay
     for name, scheme, label in METHODS:
         spec = {"scene": "riemann_problem", "dimension": 1,
                 "sceneParameters": {"n": a.n, "rho_l": 1, "rho_r": 1, "u_l": -a.u, "u_r": a.u, "p0": 0, "noise": 1e-3,
-                                    "eta": a.eta},
+                                    "eta": a.eta, "velocity_width": a.width},
                 "scheme": scheme, "tEnd": tend, "outputInterval": tend / a.samples}
         path = os.path.join(work, f"{tag}_{name}.json")
         with open(path, "w") as f:

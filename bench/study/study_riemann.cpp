@@ -32,7 +32,8 @@ RunSpec riemannSpec(const RunRequest& r, RunSpec s) {
   s.sceneParameters = {{"n", r.resolution}};
   if (r.scene == SceneKind::Collision) s.sceneParameters.insert({{"rho_l", 1.0}, {"u_l", 1.0}, {"u_r", -1.0}});
   if (r.scene == SceneKind::PullApart)
-    s.sceneParameters.insert({{"rho_l", 1.0}, {"u_l", -0.5}, {"u_r", 0.5}, {"p0", 0.0}, {"noise", kPullApartNoise}});
+    s.sceneParameters.insert({{"rho_l", 1.0}, {"u_l", -0.5}, {"u_r", 0.5}, {"p0", 0.0}, {"noise", kPullApartNoise},
+                              {"velocity_width", kPullApartVelocityWidth}});
   s.artificialViscosity = r.variant.method != Method::GodunovSPH;  // the standard schemes' shock capturing
   return s;
 }

@@ -39,6 +39,9 @@ bool isRiemannScene(SceneKind s);
 // The pull-apart's position noise (riemann_problem `noise`, in the local spacing): a grid-scale
 // density perturbation of ~1e-3, far above round-off and far below the flow's own variation.
 inline constexpr double kPullApartNoise = 1e-3;
+// The pull-apart's velocity jumps smoothed by a tanh of this width in dx (the scene's
+// velocity_width): with a sharp jump every method breaks open at the centre (docs/riemann_study.md).
+inline constexpr double kPullApartVelocityWidth = 2.0;
 std::string sceneName(SceneKind s);
 
 struct RunRequest {

@@ -36,6 +36,8 @@ const std::vector<ParameterInfo>& riemannProblemParameters() {
       {"cs", 1.0, 1e-6, 1e6, "length/time", "sound speed Cs"},
       {"noise", 0.0, 0, 0.1, "Delta x", "random position noise, uniform in +-noise times the local spacing"},
       {"seed", 1, 0, 4294967295.0, "", "random seed of the noise", true},
+      {"velocity_width", 0.0, 0.0, 100.0, "Delta x",
+       "width w of a tanh profile of the velocity across both discontinuities (0: a sharp jump; the densities stay sharp)"},
   };
   return p;
 }
@@ -132,12 +134,21 @@ SceneEntry riemannProblemScene() {
     std::uniform_real_distribution<double> unit(-1.0, 1.0);
     // Masses from the SPH sum of a uniform lattice, so that each half's density is its state's
     // exactly away from the discontinuities.
+    // Velocity across the jumps at 1/2 and at the ends: the right state's weight
+    // sigma((x - 1/2)/w) - sigma((x - 1)/w) + 1 - sigma(x/w), sigma(z) = (1 + tanh z)/2.
+    const double width = p.at("velocity_width") * dx;
+    auto velocityAt = [&](double x, const RiemannState& state) {
+      if (width == 0.0) return state.u;
+      auto sigma = [&](double z) { return 0.5 * (1.0 + std::tanh(z / width)); };
+      const double right = sigma(x - 0.5) - sigma(x - 1.0) + 1.0 - sigma(x);
+      return L.u + (R.u - L.u) * right;
+    };
     auto addHalf = [&](int count, double x0, double spacing, const RiemannState& state) {
       const double m = state.rho / latticeDensity(1, spacing, 1.0, s.kernel.h, s.kernel.kappa);
       for (int i = 0; i < count; ++i) {
         const double jitter = noise > 0.0 ? noise * spacing * unit(rng) : 0.0;
         s.particles.x.push_back(Vec<1>(x0 + (i + 0.5) * spacing + jitter));
-        s.particles.v.push_back(Vec<1>(state.u));
+        s.particles.v.push_back(Vec<1>(velocityAt(s.particles.x.back()[0], state)));
         s.particles.m.push_back(m);
         s.particles.id.push_back(static_cast<std::int64_t>(s.particles.id.size()));
       }

@@ -26,10 +26,12 @@ struct PullApartRun {
   double rhoPlateau = 0;  // median density of the plateau particles at the end
 };
 
-RunSpec pullApartSpec(int n, double u, Method method, Reconstruction reconstruction, bool viscosity) {
+RunSpec pullApartSpec(int n, double u, Method method, Reconstruction reconstruction, bool viscosity,
+                      double velocityWidth = 0.0) {
   RunSpec spec;
   spec.scene = "riemann_problem";
-  spec.sceneParameters = {{"n", n}, {"rho_l", 1.0}, {"u_l", -u}, {"u_r", u}, {"p0", 0.0}, {"noise", 1e-3}};
+  spec.sceneParameters = {{"n", n},   {"rho_l", 1.0}, {"u_l", -u},           {"u_r", u},
+                          {"p0", 0.0}, {"noise", 1e-3}, {"velocity_width", velocityWidth}};
   spec.method = method;
   spec.reconstruction = reconstruction;
   spec.artificialViscosity = viscosity;
@@ -97,6 +99,27 @@ void expectGodunovHoldsAndStandardBreaks(int n) {
 TEST(PullApartIntegration, GodunovHoldsTheTensionStandardSphBreaksAtTheCentre) { expectGodunovHoldsAndStandardBreaks(500); }
 
 TEST(PullApartSlow, GodunovHoldsTheTensionStandardSphBreaksAtTheCentreN2000) { expectGodunovHoldsAndStandardBreaks(2000); }
+
+// u = 0.5 Cs, P* = -0.39 rho0 Cs^2, with the velocity jumps smoothed by a tanh of width 2 dx. With a
+// sharp jump the central pair separates at Cs at once and every method breaks open at the centre
+// (docs/riemann_study.md); smoothed, the stretch starts over a few particles and Godunov SPH holds
+// the middle state, with first- and second-order states below 10x throughout, while standard SPH
+// still breaks open.
+TEST(PullApartIntegration, SmoothedJumpAtHalfCsGodunovHoldsStandardSphBreaks) {
+  const int n = 500;
+  const double u = 0.5, rhoStar = std::exp(-u);
+  for (Reconstruction states : {Reconstruction::Second, Reconstruction::First}) {
+    const PullApartRun g = runPullApart(pullApartSpec(n, u, Method::GodunovSPH, states, false, 2.0));
+    EXPECT_LT(g.noiseMax, 10.0);
+    EXPECT_LT(std::abs(g.gapEnd - 1.0), 0.1);
+    EXPECT_NEAR(g.rhoPlateau, rhoStar, 0.01 * rhoStar);
+  }
+  for (bool viscosity : {true, false}) {
+    const PullApartRun standard = runPullApart(pullApartSpec(n, u, Method::StandardSPH, Reconstruction::First, viscosity, 2.0));
+    EXPECT_GT(standard.noiseEnd, 10.0) << "viscosity " << viscosity;
+    EXPECT_GT(standard.gapEnd, 2.0) << "viscosity " << viscosity;
+  }
+}
 
 // The plateau's measure on lattices whose answer is known: 0 on a uniformly stretched lattice in
 // the middle state, and nothing counted before the middle state exists (t = 0).
