@@ -6,7 +6,7 @@
 //   mpirun -n R gsph-mpi-worker SPEC.json OUTDIR [--threads T] [--rebuild-displacement F]
 //                               [--halo-depth K] [--deep-halo] [--checkpoint FILE] [--stop-after-output K]
 //                               [--stats FILE] [--progress] [--progress-period S] [--checkpoint-interval S]
-//                               [--gathered-output]
+//                               [--gathered-output] [--balance work|particles]
 //
 // --checkpoint FILE continues a run from a checkpoint of any rank count (or of gsphd);
 // --stop-after-output K writes OUTDIR/checkpoint.h5 after snapshot K and stops (exit 5);
@@ -58,6 +58,7 @@ struct WorkerOptions {
   int threads = 1;
   double rebuildDisplacement = 0.1;
   int haloDepth = 0;
+  bool balanceParticles = false;  // the bisection by particle count instead of the particles' work
   bool deepHalo = false;  // every pass on every local particle (the halo of docs/scaling.md before the per-pass one)
   std::int64_t stopAfterOutput = -1;
   bool progress = false;
@@ -102,6 +103,11 @@ WorkerOptions parse(int argc, char** argv) {
     else if (a == "--checkpoint-interval") o.checkpointInterval = number(real);
     else if (a == "--stats") o.stats = value();
     else if (a == "--deep-halo") o.deepHalo = true;
+    else if (a == "--balance") {
+      const std::string v = value();
+      if (v != "work" && v != "particles") throw std::invalid_argument("--balance must be work or particles, got '" + v + "'");
+      o.balanceParticles = v == "particles";
+    }
     else if (a == "--gathered-output") o.gatheredOutput = true;
     else if (!a.empty() && a[0] == '-') throw std::invalid_argument("unknown option " + a);
     else if (positional == 0) o.spec = a, ++positional;
@@ -111,7 +117,8 @@ WorkerOptions parse(int argc, char** argv) {
   if (positional != 2)
     throw std::invalid_argument("usage: gsph-mpi-worker SPEC.json OUTDIR [--threads T] [--rebuild-displacement F] "
                                 "[--halo-depth K] [--deep-halo] [--checkpoint FILE] [--stop-after-output K] [--stats FILE] "
-                                "[--progress] [--progress-period S] [--checkpoint-interval S] [--gathered-output]");
+                                "[--progress] [--progress-period S] [--checkpoint-interval S] [--gathered-output] "
+                                "[--balance work|particles]");
   if (o.threads < 1 || o.threads > 1024) throw std::invalid_argument("--threads must be in [1, 1024]");
   if (!(o.rebuildDisplacement > 0 && o.rebuildDisplacement <= 1))
     throw std::invalid_argument("--rebuild-displacement must be in (0, 1] cut-offs");
@@ -145,7 +152,9 @@ int runOn(SimulationSetup<D> setup, const RunSpec& spec, const WorkerOptions& o,
   std::optional<HealthMonitor<D>> monitor;
   if (root && sampleHealth)
     monitor.emplace(Simulation<D>(o.checkpoint.empty() ? setup : std::get<SimulationSetup<D>>(buildSetup(spec))));
-  mpi::DistributedSimulation<D> sim(std::move(setup), MPI_COMM_WORLD, {o.rebuildDisplacement, o.haloDepth, !o.deepHalo});
+  mpi::DistributedOptions options{o.rebuildDisplacement, o.haloDepth, !o.deepHalo};
+  if (o.balanceParticles) options.balance = mpi::DistributedOptions::Balance::Particles;
+  mpi::DistributedSimulation<D> sim(std::move(setup), MPI_COMM_WORLD, options);
   const fs::path dir = o.out;
   std::int64_t index = firstIndex;
   const fs::path checkpoint = dir / "checkpoint.h5";  // the job runner's name (docs/hdf5_schema.md)
@@ -269,6 +278,11 @@ int runOn(SimulationSetup<D> setup, const RunSpec& spec, const WorkerOptions& o,
   const double evalMax = mpi::maxOverRanks(MPI_COMM_WORLD, c.evaluationCpuSeconds);
   double evalSum = 0;
   MPI_Allreduce(&c.evaluationCpuSeconds, &evalSum, 1, MPI_DOUBLE, MPI_SUM, MPI_COMM_WORLD);
+  // The pair evaluations of each rank's last step (halo pairs included): the work balance.
+  const auto pairs = static_cast<double>(sim.lastPairEvaluations());
+  const double pairsMax = mpi::maxOverRanks(MPI_COMM_WORLD, pairs);
+  double pairsSum = 0;
+  MPI_Allreduce(&pairs, &pairsSum, 1, MPI_DOUBLE, MPI_SUM, MPI_COMM_WORLD);
   const double exchangeWallMax = mpi::maxOverRanks(MPI_COMM_WORLD, c.exchangeWallSeconds);
   const double exchangeCpuMax = mpi::maxOverRanks(MPI_COMM_WORLD, c.exchangeCpuSeconds);
   const double stepWallMax = mpi::maxOverRanks(MPI_COMM_WORLD, c.stepWallSeconds);
@@ -292,6 +306,8 @@ int runOn(SimulationSetup<D> setup, const RunSpec& spec, const WorkerOptions& o,
      << ", \"exchange_cpu_seconds_max_rank\": " << exchangeCpuMax
      << ", \"steps_wall_seconds_max_rank\": " << stepWallMax
      << ", \"steps_exchange_wall_seconds_max_rank\": " << stepExchangeMax
+     << ", \"balance\": \"" << (o.balanceParticles ? "particles" : "work") << "\""
+     << ", \"pair_evaluations_max_over_mean\": " << (pairsSum > 0 ? pairsMax * sim.ranks() / pairsSum : 0.0)
      << ", \"step_cpu_seconds_max_rank\": " << evalMax << ", \"step_cpu_seconds_all_ranks\": " << evalSum
      << ", \"health_samples\": " << health.samples() << ", \"health_wall_seconds\": " << health.sampleSeconds()
      << ", \"parallel_output\": " << (parallelOutput ? "true" : "false")

@@ -51,6 +51,15 @@ if(GSPH_BUILD_SERVICE)
   gsph_mpi_run(plate2d_n6_standard "${plateStd}" 3)
   set(plate8 "{\"scene\":\"plate\",\"dimension\":2,\"sceneParameters\":{\"n_thickness\":8},\"scheme\":{\"method\":\"godunov\",\"interpolation\":\"auto\"},\"tEnd\":0.0008}")
   gsph_mpi_run(plate2d_n8_clamp_cuts "${plate8}" 8)
+  # Load balance: a shock tube of densities 8 and 1 with equal masses and one h, so a particle on
+  # the left has 8 times the neighbours. Balanced by particle count, every rank but the last lies
+  # on the left, and the busiest does 8 / (8 x 8/9 + 1 x 1/9) = 72/65 = 1.108 of the mean pair work;
+  # balanced by the measured work, 1 within a cell plane and the pairs across the cuts (about 35 of
+  # the 6700 particles of a rank each, docs/scaling.md "Load balance"). Both are the same bits as
+  # one process.
+  set(tube "{\"scene\":\"riemann_problem\",\"dimension\":1,\"sceneParameters\":{\"rho_l\":8,\"rho_r\":1,\"n\":20000},\"scheme\":{\"method\":\"godunov\",\"interpolation\":\"auto\"},\"tEnd\":0.0002}")
+  gsph_mpi_run(shock_tube_work_balance "${tube}" 3 --pair-imbalance 1.0 1.01)
+  gsph_mpi_run(shock_tube_particle_balance "${tube}" 2 --pair-imbalance 1.09 1.13 -- --balance particles)
   # A fluid with a continuity density (an initial_conditions file written by h5py), particles
   # crossing the cuts: the same bits on 2 and 3 ranks; the deep halo's code with one cut-off differs.
   set(cfluid ${CMAKE_CURRENT_SOURCE_DIR}/continuity_fluid.sh)

@@ -3,17 +3,19 @@
 # snapshot must be the same bit for bit (tests/golden/compare_h5.py, every dataset and attribute).
 #   tests/mpi/bit_identity.sh BUILD MPIEXEC NAME SPEC_JSON RANKS [--min-migrated N] [--max-halo F]
 #                             [--expect-difference] [--resume-on R2 K] [--output parallel|gathered]
-#                             [-- WORKER_ARGS...]
+#                             [--pair-imbalance LO HI] [-- WORKER_ARGS...]
 # --min-migrated N: the run must move at least N particles between ranks (particles cross the cuts);
 # --max-halo F: the halo must hold at most F particles per owned one (it does not cover everything);
 # --expect-difference: the files must differ (a halo too shallow on purpose: the comparison can fail).
 # --resume-on R2 K: the R-rank run stops with a checkpoint after snapshot K and R2 ranks finish it.
 # --output M: how the (last) worker wrote its files: parallel (every rank, parallel HDF5; expected
 # of more than one rank where the build has it) or gathered (rank 0).
+# --pair-imbalance LO HI: the busiest rank's pair evaluations of the last step over the ranks' mean
+# must lie in [LO, HI] (the load balance).
 set -uo pipefail
 here="$(cd "$(dirname "$0")" && pwd)"
 build="$1" mpiexec="$2" name="$3" spec="$4" ranks="$5"; shift 5
-minMigrated=-1 maxHalo="" expectDiff=0 resumeRanks="" stopAfter="" output="" worker=()
+minMigrated=-1 maxHalo="" imbalance="" expectDiff=0 resumeRanks="" stopAfter="" output="" worker=()
 while [ $# -gt 0 ]; do
   case "$1" in
     --min-migrated) minMigrated="$2"; shift 2 ;;
@@ -21,6 +23,7 @@ while [ $# -gt 0 ]; do
     --expect-difference) expectDiff=1; shift ;;
     --resume-on) resumeRanks="$2"; stopAfter="$3"; shift 3 ;;
     --output) output="$2"; shift 2 ;;
+    --pair-imbalance) imbalance="$2 $3"; shift 3 ;;
     --) shift; worker=("$@"); break ;;
     *) echo "unknown option $1" >&2; exit 2 ;;
   esac
@@ -54,7 +57,7 @@ if [ "$expectDiff" = 1 ]; then
 else
   [ $same = 0 ] || { echo "FAIL: $ranks ranks differ from one process"; exit 1; }
 fi
-/usr/bin/python3 - "$out/stats.json" "$minMigrated" "$maxHalo" "$output" <<'PY' || exit 1
+/usr/bin/python3 - "$out/stats.json" "$minMigrated" "$maxHalo" "$output" "$imbalance" <<'PY' || exit 1
 import json, sys
 s = json.load(open(sys.argv[1]))
 if sys.argv[4]:
@@ -65,5 +68,9 @@ if int(sys.argv[2]) >= 0 and s["migrated"] < int(sys.argv[2]):
     sys.exit(f"FAIL: {s['migrated']} particles migrated, expected at least {sys.argv[2]}")
 if sys.argv[3] and s["halo_per_owned"] > float(sys.argv[3]):
     sys.exit(f"FAIL: halo {s['halo_per_owned']} per owned particle, expected at most {sys.argv[3]}")
+if sys.argv[5]:
+    lo, hi = map(float, sys.argv[5].split())
+    if not lo <= s["pair_evaluations_max_over_mean"] <= hi:
+        sys.exit(f"FAIL: busiest rank's pairs {s['pair_evaluations_max_over_mean']} of the mean, expected in [{lo}, {hi}]")
 PY
 echo "ok: $name on $ranks ranks"

@@ -3,6 +3,7 @@
 // records against the fields they were read from. No MPI is started here.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <random>
 
 #include "gsph/mpi/cell_decomposition.hpp"
@@ -45,6 +46,29 @@ TEST(CellDecomposition, ConcentratedWeightIsSplitToo) {
   for (std::size_t c = 0; c < g.count(); ++c) (owner[c] == 0 ? left : right) += w[c];
   EXPECT_EQ(left, 8u);
   EXPECT_EQ(right, 8u);
+}
+
+TEST(CellDecomposition, WorkWeightsMoveTheCutsAndTheLoadsAddUp) {
+  // A 1-D row of 90 cells: the first 40 weigh 8 (a dense half's particles and neighbours), the
+  // rest 1. By particle-like unit weights 2 ranks cut at cell 45; by these weights the loads of
+  // the cut they pick differ by at most one cell's weight (8), and rankLoads sums each rank's cells.
+  Box<1> box;
+  box.length = Vec<1>(90);
+  const auto g = makeGrid<1>(box, Vec<1>(0), Vec<1>(90), 1.0, 1 << 20);
+  ASSERT_EQ(g.count(), 90u);
+  std::vector<std::uint64_t> work(90), unit(90, 1);
+  for (int c = 0; c < 90; ++c) work[c] = c < 40 ? 8 : 1;
+  for (int ranks : {2, 3}) {
+    const std::vector<int> byCount = bisectCells<1>(g, unit, ranks), byWork = bisectCells<1>(g, work, ranks);
+    const std::vector<std::uint64_t> load = rankLoads(byWork, work, ranks), countLoad = rankLoads(byCount, work, ranks);
+    std::vector<std::uint64_t> brute(ranks, 0);
+    for (int c = 0; c < 90; ++c) brute[byWork[c]] += work[c];
+    EXPECT_EQ(load, brute);
+    EXPECT_EQ(load[0] + load[1] + (ranks == 3 ? load[2] : 0), 40u * 8 + 50u);
+    const auto busiest = *std::max_element(load.begin(), load.end());
+    EXPECT_LE(busiest * ranks, 40u * 8 + 50u + 8u * ranks) << ranks;
+    EXPECT_GT(*std::max_element(countLoad.begin(), countLoad.end()), busiest + 8) << ranks;
+  }
 }
 
 TEST(CellDecomposition, HaloCellsAreThoseWithinReachOfOwnedCells) {

@@ -124,6 +124,12 @@ std::vector<int> bisectCells(const DecompositionGrid<D>& g, std::span<const std:
   return owner;
 }
 
+std::vector<std::uint64_t> rankLoads(std::span<const int> owner, std::span<const std::uint64_t> weight, int ranks) {
+  std::vector<std::uint64_t> load(static_cast<std::size_t>(ranks), 0);
+  for (std::size_t c = 0; c < owner.size(); ++c) load[static_cast<std::size_t>(owner[c])] += weight[c];
+  return load;
+}
+
 template <int D>
 std::vector<std::uint8_t> haloCells(const DecompositionGrid<D>& g, std::span<const int> owner, int rank,
                                     const std::array<int, D>& reach) {

@@ -89,6 +89,7 @@ DistributedSimulation<D>::DistributedSimulation(SimulationSetup<D> setup, MPI_Co
   }
   distribute(held, heldGid);
   evaluateFirst();
+  rebalanceByWork();
   maxDivV_ = maxOverRanks(comm_, ownedMaxDivV());
   // Restart state (SimulationSetup): by global index, as Simulation<D> takes it.
   const std::size_t n = p_.size();
@@ -108,13 +109,15 @@ template <int D>
 DistributedSimulation<D>::~DistributedSimulation() = default;
 
 template <int D>
-void DistributedSimulation<D>::distribute(const ParticleSet<D>& held, const std::vector<std::uint64_t>& heldGid) {
+void DistributedSimulation<D>::distribute(const ParticleSet<D>& held, const std::vector<std::uint64_t>& heldGid,
+                                          const std::vector<std::uint64_t>& heldCost) {
   std::optional<ExchangeTimer> timer(std::in_place, counters_);
   // Cell weights over all ranks, then the same bisection everywhere.
-  std::vector<std::uint64_t> count(grid_.count(), 0);
-  for (const auto& x : held.x) ++count[grid_.cellOf(x)];
-  sumOverRanks(comm_, count);
-  const std::vector<int> owner = bisectCells(grid_, count, ranks_);
+  std::vector<std::uint64_t> weight(grid_.count(), 0);
+  for (std::size_t i = 0; i < held.size(); ++i) weight[grid_.cellOf(held.x[i])] += heldCost.empty() ? 1 : heldCost[i];
+  sumOverRanks(comm_, weight);
+  owner_ = bisectCells(grid_, weight, ranks_);
+  const std::vector<int>& owner = owner_;
   // Migration: each particle to the owner of its cell, as (global index, record).
   std::vector<std::vector<char>> out(ranks_);
   for (std::size_t i = 0; i < held.size(); ++i) {
@@ -321,8 +324,9 @@ template <int D>
 void DistributedSimulation<D>::rebuild() {
   ParticleSet<D> held;
   resizeLike(held, shape_, ownedCount_);
-  std::vector<std::uint64_t> heldGid;
+  std::vector<std::uint64_t> heldGid, heldCost;
   heldGid.reserve(ownedCount_);
+  heldCost.reserve(ownedCount_);
   std::vector<char> rec;
   for (std::size_t i = 0; i < p_.size(); ++i)
     if (owned_[i]) {
@@ -330,8 +334,32 @@ void DistributedSimulation<D>::rebuild() {
       appendRecord(p_, i, Fields::All, rec);
       readRecord(held, heldGid.size(), Fields::All, rec.data());
       heldGid.push_back(gid_[i]);
+      heldCost.push_back(ownedCost(i));
     }
-  distribute(held, heldGid);
+  distribute(held, heldGid, heldCost);
+}
+
+template <int D>
+std::uint64_t DistributedSimulation<D>::ownedCost(std::size_t i) const {
+  if (options_.balance == DistributedOptions::Balance::Particles) return 1;
+  const NeighborList<D>& nl = forces_->neighbors();
+  return nl.size() == p_.size() ? 1 + nl.of(i).size() : 1;
+}
+
+template <int D>
+void DistributedSimulation<D>::rebalanceByWork() {
+  if (ranks_ == 1 || options_.balance == DistributedOptions::Balance::Particles) return;
+  std::vector<std::uint64_t> weight(grid_.count(), 0);
+  for (std::size_t i = 0; i < p_.size(); ++i)
+    if (owned_[i]) weight[grid_.cellOf(p_.x[i])] += ownedCost(i);
+  sumOverRanks(comm_, weight);  // the same on every rank, and so is the decision
+  const std::vector<std::uint64_t> now = rankLoads(owner_, weight, ranks_);
+  const std::vector<std::uint64_t> balanced = rankLoads(bisectCells(grid_, weight, ranks_), weight, ranks_);
+  const double busiestNow = double(*std::max_element(now.begin(), now.end()));
+  const double busiestBalanced = double(*std::max_element(balanced.begin(), balanced.end()));
+  if (busiestNow <= 1.02 * busiestBalanced) return;
+  rebuild();
+  evaluateFirst();
 }
 
 // A fresh evaluator for the new local set (its neighbour lists and caches are per local index),

@@ -1,6 +1,6 @@
 // Domain decomposition over a cell grid (docs/scaling.md): cells of side >= a given length over
 // the box (open axes: over a given extent, positions outside clamped into the edge cells), an
-// orthogonal recursive bisection of the cells balanced by a weight per cell (particle count), and
+// orthogonal recursive bisection of the cells balanced by a weight per cell (the particles' work or their count), and
 // the halo region of a rank: the cells within a given distance of its own cells. No MPI here; every
 // rank computes the same decomposition from the same counts.
 #pragma once
@@ -40,6 +40,9 @@ DecompositionGrid<D> makeGrid(const Box<D>& box, const Vec<D>& lo, const Vec<D>&
 // ranks' proportion. Deterministic; a part of one cell's width goes whole to its first rank.
 template <int D>
 std::vector<int> bisectCells(const DecompositionGrid<D>& g, std::span<const std::uint64_t> weight, int ranks);
+
+// Sum of the weights of each rank's cells (owner[c] in [0, ranks)).
+std::vector<std::uint64_t> rankLoads(std::span<const int> owner, std::span<const std::uint64_t> weight, int ranks);
 
 // haloCells[c] = 1 where cell c lies within reach[k] cells along every axis k (periodic axes
 // wrapped) of a cell owned by `rank` (its own cells included).

@@ -36,6 +36,12 @@ struct DistributedOptions {
   // their owners between the passes, so the halo is one cut-off deep (docs/scaling.md, "Per-pass
   // halo"). false: the deep halo, every pass on every local particle.
   bool perPassHalo = true;
+  // What the bisection balances (docs/scaling.md, "Load balance"): the work of each particle,
+  // counted as its neighbour-list entries of the last evaluation plus one (the first
+  // decomposition, before any list, counts particles and is redone after the first evaluation
+  // where that lowers the busiest rank's work by more than 2 %), or the particle count alone.
+  enum class Balance { NeighbourEntries, Particles };
+  Balance balance = Balance::NeighbourEntries;
 };
 
 // What the exchanges cost, summed over the run on this rank.
@@ -101,13 +107,17 @@ class DistributedSimulation {
   std::size_t ownedCount() const { return ownedCount_; }
   std::size_t haloCount() const { return p_.size() - ownedCount_; }
   const ExchangeCounters& counters() const { return counters_; }
+  // Pair evaluations of this rank's last step (its halo pairs included).
+  std::uint64_t lastPairEvaluations() const { return lastStats_.pairEvaluations; }
   // Halo cells around the owned ones along each axis, and the cut-off depth they cover.
   const std::array<int, D>& haloReach() const { return reach_; }
   int haloDepth() const { return depth_; }
   bool perPassHalo() const { return perPass_; }
 
  private:
-  void distribute(const ParticleSet<D>& held, const std::vector<std::uint64_t>& heldGid);
+  // heldCost: the weight of each held particle in the bisection (empty: one each).
+  void distribute(const ParticleSet<D>& held, const std::vector<std::uint64_t>& heldGid,
+                  const std::vector<std::uint64_t>& heldCost = {});
   void assemble(const Received& owned, const Received& halo);
   ParticleSet<D> unpackRecords(const Received& r, std::uint64_t first, std::uint64_t count) const;
   // A per-particle array outside the ParticleSet (held by the evaluator) that a refresh carries.
@@ -132,6 +142,11 @@ class DistributedSimulation {
                                                          const std::vector<std::uint64_t>& heldGid) const;
   bool needsRebuild() const;
   void rebuild();
+  // The bisection's weight of owned particle i: its neighbour-list entries plus one, or one.
+  std::uint64_t ownedCost(std::size_t i) const;
+  // Collective: after the first evaluation, the decomposition by the particles' measured work
+  // where it lowers the busiest rank's work by more than 2 % (DistributedOptions::balance).
+  void rebalanceByWork();
   void makeEvaluator();
   double ownedMaxDivV() const;
   std::uint64_t firstNonFiniteGid() const;  // over all ranks; UINT64_MAX if none
@@ -148,6 +163,7 @@ class DistributedSimulation {
   std::size_t ownedCount_ = 0;
   std::vector<Vec<D>> xBuilt_;  // positions at the last rebuild (owned particles; others unused)
   DecompositionGrid<D> grid_;
+  std::vector<int> owner_;  // rank of every cell, of the last decomposition
   std::array<int, D> reach_{};
   int depth_ = 2;
   bool perPass_ = false;
