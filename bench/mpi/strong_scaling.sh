@@ -8,7 +8,8 @@
 # time (0.9: 4 steps), REPS repetitions of each configuration (the median is what to report).
 # RECONSTRUCTION=first|second in the environment names the Riemann states (unset: the default);
 # SKIP_DEEP_HALO=1 leaves out the deep-halo run (whose memory does not fit for N >= 90 on 24 GiB);
-# SPEC=FILE runs that spec instead of the lattice (N, T_END and RECONSTRUCTION are then unused).
+# SPEC=FILE runs that spec instead of the lattice (N, T_END and RECONSTRUCTION are then unused);
+# COMPARE_BALANCE=1 adds 2 ranks balanced by particle count (--balance particles) to each repetition.
 set -euo pipefail
 build="$1" out="$2" n="${3:-59}" tend="${4:-0.9}" reps="${5:-1}"
 here="$(cd "$(dirname "$0")/../.." && pwd)"
@@ -37,12 +38,14 @@ run() {  # name rep ranks threads worker-args...
 }
 compared="two_ranks one_rank_two_threads"
 [ "${SKIP_DEEP_HALO:-0}" != 1 ] && compared="$compared two_ranks_deep_halo"
+[ "${COMPARE_BALANCE:-0}" = 1 ] && compared="$compared two_ranks_particle_balance"
 # The configurations alternate within each repetition, so a change of the machine's speed
 # between minutes falls on all of them alike.
 for rep in $(seq 1 "$reps"); do
   run one_rank "$rep" 1 1
   run two_ranks "$rep" 2 1
   [ "${SKIP_DEEP_HALO:-0}" != 1 ] && run two_ranks_deep_halo "$rep" 2 1 --deep-halo
+  [ "${COMPARE_BALANCE:-0}" = 1 ] && run two_ranks_particle_balance "$rep" 2 1 --balance particles
   run one_rank_two_threads "$rep" 1 2
 done
 for name in $compared; do
