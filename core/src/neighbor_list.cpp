@@ -154,12 +154,16 @@ void NeighborList<D>::build(std::span<const Vec<D>> x, const Box<D>& box, double
   const std::uint32_t maxIndex = N ? static_cast<std::uint32_t>(N - 1) : 0;
   // One pass: each thread gathers a contiguous block of particles into its own buffer, each
   // list sorted by j; the blocks are then concatenated in particle order.
-  std::vector<std::vector<std::uint32_t>> blocks;
+  std::size_t threads = 1;
 #pragma omp parallel
   {
 #pragma omp single
-    blocks.resize(omp_get_num_threads());
-    std::vector<std::uint32_t>& buf = blocks[omp_get_thread_num()];
+    {
+      threads = static_cast<std::size_t>(omp_get_num_threads());
+      if (blocks_.size() < threads) blocks_.resize(threads);
+    }
+    std::vector<std::uint32_t>& buf = blocks_[omp_get_thread_num()];
+    buf.clear();
     std::vector<std::int64_t> within;  // a cell's candidates within the radius (the lanes' test)
     IndexSortWork sortWork;
 #pragma omp for schedule(static)
@@ -201,9 +205,13 @@ void NeighborList<D>::build(std::span<const Vec<D>> x, const Box<D>& box, double
     }
   }
   for (std::size_t i = 0; i < N; ++i) offsets_[i + 1] += offsets_[i];
-  indices_.clear();
-  indices_.reserve(offsets_[N]);
-  for (const auto& b : blocks) indices_.insert(indices_.end(), b.begin(), b.end());
+  if (threads == 1) {
+    indices_.swap(blocks_[0]);  // the one block is the list; the old list's memory is the next build's block
+  } else {
+    indices_.clear();
+    indices_.reserve(offsets_[N]);
+    for (std::size_t t = 0; t < threads; ++t) indices_.insert(indices_.end(), blocks_[t].begin(), blocks_[t].end());
+  }
   // Mirror entries: the entry of i in j's list. The rows are visited in increasing i, and each
   // list is sorted, so a cursor per row that only moves forward finds it (entries passed over
   // have no mirror). The pair test above is symmetric (minimumImage(-d) = -minimumImage(d)

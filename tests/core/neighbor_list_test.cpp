@@ -1,5 +1,5 @@
 // Cell-list neighbours equal the brute-force O(N^2) search, periodic and open, each row sorted by
-// j; mirror entries pair up; the same for 1 and 3 threads.
+// j; mirror entries pair up; the same for 1, 2 and 3 threads and for a list rebuilt.
 #include <gtest/gtest.h>
 #include <omp.h>
 
@@ -31,9 +31,13 @@ void compareWithBruteForce(bool periodic, int N, double L, double cutoff, unsign
     for (int q = 0; q < N / 10; ++q) x[q] *= 1.3;
   const auto ref = bruteForceNeighbors<D>(x, box, cutoff);
   const int threadsBefore = omp_get_max_threads();
-  for (int threads : {1, 3}) {
+  // One list rebuilt for each thread count, first on other positions: a build reuses the last
+  // one's per-thread blocks (and the thread count falls from 3 to 2 to 1).
+  NeighborList<D> nl;
+  omp_set_num_threads(3);
+  nl.build(randomPositions<D>(N + 17, L, seed + 100), box, cutoff);
+  for (int threads : {1, 3, 2, 1}) {
     omp_set_num_threads(threads);
-    NeighborList<D> nl;
     nl.build(x, box, cutoff);
     ASSERT_EQ(nl.size(), x.size());
     std::size_t total = 0;

@@ -50,7 +50,7 @@ class NeighborList {
            mirror_.capacity() * sizeof(std::uint64_t) +
            cellStart_.capacity() * sizeof(std::uint32_t) + cellParticles_.capacity() * sizeof(std::uint32_t) +
            cellOf_.capacity() * sizeof(std::uint32_t) + xBuilt_.capacity() * sizeof(Vec<D>) +
-           D * cellX_[0].capacity() * sizeof(double);
+           D * cellX_[0].capacity() * sizeof(double) + blockBytes();
   }
 
  private:
@@ -58,6 +58,14 @@ class NeighborList {
   std::vector<std::uint32_t> indices_;
   std::vector<std::uint64_t> mirror_;
   std::vector<std::uint32_t> cellStart_, cellParticles_, cellOf_;
+  // Each thread's rows of the last build before they are concatenated, kept so that the next
+  // build writes into memory already mapped (no page faults, no regrowth).
+  std::vector<std::vector<std::uint32_t>> blocks_;
+  std::size_t blockBytes() const {
+    std::size_t b = 0;
+    for (const auto& v : blocks_) b += v.capacity() * sizeof(std::uint32_t);
+    return b;
+  }
   std::vector<double> cellX_[D];  // cellX_[c][q]: component c of cellParticles_[q]'s position (3-D lanes' search)
   std::vector<Vec<D>> xBuilt_;  // positions at the last build (Verlet criterion)
   double radius_ = 0, cutoffBuilt_ = -1, skinBuilt_ = -1;
