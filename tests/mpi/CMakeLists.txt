@@ -60,6 +60,10 @@ if(GSPH_BUILD_SERVICE)
   set(tube "{\"scene\":\"riemann_problem\",\"dimension\":1,\"sceneParameters\":{\"rho_l\":8,\"rho_r\":1,\"n\":20000},\"scheme\":{\"method\":\"godunov\",\"interpolation\":\"auto\"},\"tEnd\":0.0002}")
   gsph_mpi_run(shock_tube_work_balance "${tube}" 3 --pair-imbalance 1.0 1.01)
   gsph_mpi_run(shock_tube_particle_balance "${tube}" 2 --pair-imbalance 1.09 1.13 -- --balance particles)
+  # A checkpoint of the work-balanced tube on 2 ranks finished on 3 (the re-bisection after the
+  # first evaluation, then the restart's state by global index): the uninterrupted run's bits.
+  set(tube_out "{\"scene\":\"riemann_problem\",\"dimension\":1,\"sceneParameters\":{\"rho_l\":8,\"rho_r\":1,\"n\":20000},\"scheme\":{\"method\":\"godunov\",\"interpolation\":\"auto\"},\"tEnd\":0.0006,\"outputInterval\":0.0002}")
+  gsph_mpi_run(shock_tube_resume_on_3 "${tube_out}" 2 --resume-on 3 1)
   # A fluid with a continuity density (an initial_conditions file written by h5py), particles
   # crossing the cuts: the same bits on 2 and 3 ranks; the deep halo's code with one cut-off differs.
   set(cfluid ${CMAKE_CURRENT_SOURCE_DIR}/continuity_fluid.sh)
