@@ -87,7 +87,10 @@ DistributedSimulation<D>::DistributedSimulation(SimulationSetup<D> setup, MPI_Co
     readRecord(held, i - first, Fields::All, rec.data());
     heldGid[i - first] = i;
   }
-  distribute(held, heldGid);
+  std::vector<std::uint64_t> count(grid_.count(), 0);  // no lists yet: one per particle
+  for (const auto& x : held.x) ++count[grid_.cellOf(x)];
+  sumOverRanks(comm_, count);
+  distribute(held, heldGid, count);
   evaluateFirst();
   rebalanceByWork();
   maxDivV_ = maxOverRanks(comm_, ownedMaxDivV());
@@ -110,13 +113,9 @@ DistributedSimulation<D>::~DistributedSimulation() = default;
 
 template <int D>
 void DistributedSimulation<D>::distribute(const ParticleSet<D>& held, const std::vector<std::uint64_t>& heldGid,
-                                          const std::vector<std::uint64_t>& heldCost) {
+                                          const std::vector<std::uint64_t>& weight) {
   std::optional<ExchangeTimer> timer(std::in_place, counters_);
-  // Cell weights over all ranks, then the same bisection everywhere.
-  std::vector<std::uint64_t> weight(grid_.count(), 0);
-  for (std::size_t i = 0; i < held.size(); ++i) weight[grid_.cellOf(held.x[i])] += heldCost.empty() ? 1 : heldCost[i];
-  sumOverRanks(comm_, weight);
-  owner_ = bisectCells(grid_, weight, ranks_);
+  owner_ = bisectCells(grid_, weight, ranks_);  // the same weights and bisection on every rank
   const std::vector<int>& owner = owner_;
   // Migration: each particle to the owner of its cell, as (global index, record).
   std::vector<std::vector<char>> out(ranks_);
@@ -322,11 +321,15 @@ bool DistributedSimulation<D>::needsRebuild() const {
 
 template <int D>
 void DistributedSimulation<D>::rebuild() {
+  rebuild(ownedCellWeights());
+}
+
+template <int D>
+void DistributedSimulation<D>::rebuild(const std::vector<std::uint64_t>& weight) {
   ParticleSet<D> held;
   resizeLike(held, shape_, ownedCount_);
-  std::vector<std::uint64_t> heldGid, heldCost;
+  std::vector<std::uint64_t> heldGid;
   heldGid.reserve(ownedCount_);
-  heldCost.reserve(ownedCount_);
   std::vector<char> rec;
   for (std::size_t i = 0; i < p_.size(); ++i)
     if (owned_[i]) {
@@ -334,31 +337,32 @@ void DistributedSimulation<D>::rebuild() {
       appendRecord(p_, i, Fields::All, rec);
       readRecord(held, heldGid.size(), Fields::All, rec.data());
       heldGid.push_back(gid_[i]);
-      heldCost.push_back(ownedCost(i));
     }
-  distribute(held, heldGid, heldCost);
+  distribute(held, heldGid, weight);
 }
 
 template <int D>
-std::uint64_t DistributedSimulation<D>::ownedCost(std::size_t i) const {
-  if (options_.balance == DistributedOptions::Balance::Particles) return 1;
+std::vector<std::uint64_t> DistributedSimulation<D>::ownedCellWeights() const {
+  const bool byWork = options_.balance == DistributedOptions::Balance::NeighbourEntries;
   const NeighborList<D>& nl = forces_->neighbors();
-  return nl.size() == p_.size() ? 1 + nl.of(i).size() : 1;
+  const bool listed = byWork && nl.size() == p_.size();
+  std::vector<std::uint64_t> weight(grid_.count(), 0);
+  for (std::size_t i = 0; i < p_.size(); ++i)
+    if (owned_[i]) weight[grid_.cellOf(p_.x[i])] += listed ? 1 + nl.of(i).size() : 1;
+  sumOverRanks(comm_, weight);
+  return weight;
 }
 
 template <int D>
 void DistributedSimulation<D>::rebalanceByWork() {
   if (ranks_ == 1 || options_.balance == DistributedOptions::Balance::Particles) return;
-  std::vector<std::uint64_t> weight(grid_.count(), 0);
-  for (std::size_t i = 0; i < p_.size(); ++i)
-    if (owned_[i]) weight[grid_.cellOf(p_.x[i])] += ownedCost(i);
-  sumOverRanks(comm_, weight);  // the same on every rank, and so is the decision
+  const std::vector<std::uint64_t> weight = ownedCellWeights();  // the same on every rank, so is the decision
   const std::vector<std::uint64_t> now = rankLoads(owner_, weight, ranks_);
   const std::vector<std::uint64_t> balanced = rankLoads(bisectCells(grid_, weight, ranks_), weight, ranks_);
   const double busiestNow = double(*std::max_element(now.begin(), now.end()));
   const double busiestBalanced = double(*std::max_element(balanced.begin(), balanced.end()));
   if (busiestNow <= 1.02 * busiestBalanced) return;
-  rebuild();
+  rebuild(weight);
   evaluateFirst();
 }
 

@@ -115,9 +115,9 @@ class DistributedSimulation {
   bool perPassHalo() const { return perPass_; }
 
  private:
-  // heldCost: the weight of each held particle in the bisection (empty: one each).
+  // weight: the bisection's weight of every cell, summed over the ranks.
   void distribute(const ParticleSet<D>& held, const std::vector<std::uint64_t>& heldGid,
-                  const std::vector<std::uint64_t>& heldCost = {});
+                  const std::vector<std::uint64_t>& weight);
   void assemble(const Received& owned, const Received& halo);
   ParticleSet<D> unpackRecords(const Received& r, std::uint64_t first, std::uint64_t count) const;
   // A per-particle array outside the ParticleSet (held by the evaluator) that a refresh carries.
@@ -142,8 +142,10 @@ class DistributedSimulation {
                                                          const std::vector<std::uint64_t>& heldGid) const;
   bool needsRebuild() const;
   void rebuild();
-  // The bisection's weight of owned particle i: its neighbour-list entries plus one, or one.
-  std::uint64_t ownedCost(std::size_t i) const;
+  void rebuild(const std::vector<std::uint64_t>& weight);
+  // Collective: every cell's weight from the owned particles, each its neighbour-list entries plus
+  // one (or one: Balance::Particles, or before any list), summed over the ranks.
+  std::vector<std::uint64_t> ownedCellWeights() const;
   // Collective: after the first evaluation, the decomposition by the particles' measured work
   // where it lowers the busiest rank's work by more than 2 % (DistributedOptions::balance).
   void rebalanceByWork();
