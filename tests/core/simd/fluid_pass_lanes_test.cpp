@@ -3,7 +3,7 @@
 // as the passes wrote them: bit for bit on every instruction set this CPU supports (each forced
 // through the dispatcher), and the selection of a once-per-pair pass's entries and the neighbour
 // search's test (simd/pair_selection_lanes.hpp) against the scalar scan and test, for rows of
-// every length up to 41 (every remainder of every lane count), periodic and open axes, entries
+// every length up to 41 (every remainder of every lane count) and three longer ones, periodic and open axes, entries
 // beyond each cut-off and a coincident pair.
 #include <gtest/gtest.h>
 
@@ -39,7 +39,8 @@ struct RandomRows {
 
 // 60 particles in a box of side 1 (periodic on the first axis only in 2-D and 3-D, every axis in
 // 1-D), h = 0.1, kappa = 3: the neighbours of row i are random, a third beyond the interaction
-// radius kappa sqrt(2) h, some within kappa h; row i has i % 42 entries, one coincident.
+// radius kappa sqrt(2) h, some within kappa h; row i has i % 42 entries, one coincident, but the
+// last three rows 256, 257 and 600 (longer than the density lanes' chunk of 256 entries).
 template <int D>
 RandomRows<D> randomRows(std::uint64_t seed) {
   RandomRows<D> R;
@@ -57,7 +58,8 @@ RandomRows<D> randomRows(std::uint64_t seed) {
   R.nbrs.resize(n), R.pairScalar.resize(n), R.kernelValues.resize(n);
   std::uniform_int_distribution<std::uint32_t> pick(0, n - 1);
   for (std::size_t i = 0; i < n; ++i) {
-    for (std::size_t k = 0; k < i % 42; ++k) {
+    const std::size_t length = i + 3 < n ? i % 42 : std::size_t{256} + (i == n - 2 ? 1 : 0) + (i == n - 1 ? 344 : 0);
+    for (std::size_t k = 0; k < length; ++k) {
       std::uint32_t j = pick(rng);
       if (j == i) j = (j + 1) % n;
       if (k == 0 && i == 6) j = 7;
@@ -228,9 +230,11 @@ void expectSelectionEqualsScalarScan(std::uint64_t seed) {
   a.x = R.x.data()->data();
   a.box = laneBoxOf(R.box);
   a.rc2 = R.rc2;
-  std::vector<std::int64_t> ks(64);
-  std::vector<double> xs[3], r2s(64);
-  for (auto& x : xs) x.resize(64);
+  std::size_t longest = 0;
+  for (const auto& row : R.nbrs) longest = std::max(longest, row.size());
+  std::vector<std::int64_t> ks(longest + kPairSelectionSlack);
+  std::vector<double> xs[3], r2s(longest + kPairSelectionSlack);
+  for (auto& x : xs) x.resize(longest + kPairSelectionSlack);
   PairSelection sel;
   sel.k = ks.data(), sel.r2 = r2s.data();
   for (int k = 0; k < 3; ++k) sel.x[k] = xs[k].data();
@@ -284,7 +288,7 @@ void expectCandidatesEqualScalarTest(std::uint64_t seed) {
   a.x = R.x.data()->data();
   a.box = laneBoxOf(R.box);
   a.rc2 = R.rc2;
-  std::vector<std::int64_t> found(64);
+  std::vector<std::int64_t> found;
   for (const std::int64_t target : supportedSimdTargets()) {
     restrictSimdTo(target);
     std::size_t mismatches = 0, within = 0, beyond = 0;
@@ -301,6 +305,7 @@ void expectCandidatesEqualScalarTest(std::uint64_t seed) {
         for (std::size_t q = 0; q < candidates.size(); ++q) positions[k][q] = R.x[candidates[q]][k];
         xc.x[k] = positions[k].data();
       }
+      found.resize(candidates.size() + kPairSelectionSlack);
       const std::size_t count = candidatesWithin(D, a, i, candidates.data(), xc, candidates.size(), found.data());
       const bool same = count == ref.size() && std::equal(ref.begin(), ref.end(), found.begin());
       if (!same && ++mismatches <= 3)

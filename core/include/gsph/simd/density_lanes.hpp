@@ -5,8 +5,9 @@
 //   where sums are asked for, over the entries with r2 <= (kappa h)^2, with mw = m_j W:
 //   rho += mw,  gradRho += (-2/h^2 mw) x_ij,  sumL += (v_j - v_i) (x) ((-2/h^2 mw) x_ij).
 // Each entry's terms are formed with the scalar loop's operations; the sums run over the entries
-// in list order, entries outside adding +0 (neutral in sums that never hold -0), so the results
-// are densityAt's bit for bit on every instruction set (tests/core/simd/density_lanes_test.cpp).
+// within the cut-off in list order (those outside, W = 0, would add +0, neutral in sums that never
+// hold -0, and are left out: in 3-D two thirds of a row), so the results are densityAt's bit for
+// bit on every instruction set (tests/core/simd/fluid_pass_lanes_test.cpp).
 #pragma once
 #include <cstddef>
 #include <cstdint>
