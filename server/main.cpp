@@ -84,6 +84,7 @@ int runOffline(const std::string& specFile, const std::string& outDir, int threa
 }  // namespace
 
 int main(int argc, char** argv) {
+  gsph::useTransparentHugePages(argv);
   gsph::keepFreedMemoryForReuse();
   using namespace gsph::server;
   CLI::App app{"gsphd: Godunov SPH job server (gRPC, package gsph.v1)"};

@@ -366,6 +366,7 @@ int work(const WorkerOptions& o, int rank) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  gsph::useTransparentHugePages(argv);
   gsph::keepFreedMemoryForReuse();
   // SIGTERM is taken as a stop request (termRequested): blocked before MPI starts its threads.
   sigset_t term;

@@ -76,6 +76,7 @@ std::string confirmJson(const std::vector<GrowthMeasurement>& ms) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  gsph::useTransparentHugePages(argv);
   gsph::keepFreedMemoryForReuse();
   CLI::App app{"gsph-stability: dispersion relation, stability table and its confirmation by simulation"};
   app.require_subcommand(1);
