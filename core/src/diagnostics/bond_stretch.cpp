@@ -34,7 +34,9 @@ double maxBondStretch(std::span<const Vec<D>> x, const Box<D>& box, std::span<co
 
 template <int D>
 double minPairDistance(std::span<const Vec<D>> x, const Box<D>& box, const NeighborList<D>& neighbors) {
+  // The minimum is exact, so the threads' minima combined give the serial loop's value.
   double r2 = std::numeric_limits<double>::infinity();
+#pragma omp parallel for schedule(static) reduction(min : r2)
   for (std::size_t i = 0; i < x.size(); ++i)
     for (std::uint32_t j : neighbors.of(i)) r2 = std::min(r2, box.minimumImage(x[j] - x[i]).squaredNorm());
   return std::sqrt(r2);

@@ -2,6 +2,8 @@
 #include "gsph/diagnostics/density_noise.hpp"
 
 #include <cmath>
+#include <cstdint>
+#include <vector>
 
 namespace gsph {
 
@@ -9,9 +11,13 @@ template <int D>
 DensityNoise densityNoise(std::span<const Vec<D>> x, std::span<const double> rho, const Box<D>& box,
                           const NeighborList<D>& neighbors, double radius) {
   const double R2 = radius * radius;
-  double sum = 0;
-  std::size_t counted = 0;
-  for (std::size_t i = 0; i < x.size(); ++i) {
+  // Each particle's n_i^2 in parallel (0 where no slope is found, marked as not counted), then
+  // summed in particle order: the same bits for any thread count.
+  const std::size_t N = x.size();
+  std::vector<double> squared(N, 0.0);
+  std::vector<std::uint8_t> found(N, 0);
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < N; ++i) {
     // Weighted least-squares slope g_i through (x_i, rho_i): M g = b (10.1).
     Mat<D> M = Mat<D>::Zero();
     Vec<D> b = Vec<D>::Zero();
@@ -39,7 +45,14 @@ DensityNoise densityNoise(std::span<const Vec<D>> x, std::span<const double> rho
     // rhoHat_i - rho_i = sum_j w (rho_j - rho_i - g . x_ji) / sum_j w
     const double residual = (wDrho - g.dot(wX)) / wSum;
     const double n = -residual / rho[i];
-    sum += n * n;
+    squared[i] = n * n;
+    found[i] = 1;
+  }
+  double sum = 0;
+  std::size_t counted = 0;
+  for (std::size_t i = 0; i < N; ++i) {
+    if (!found[i]) continue;
+    sum += squared[i];
     ++counted;
   }
   return {counted ? std::sqrt(sum / double(counted)) : 0.0, counted};

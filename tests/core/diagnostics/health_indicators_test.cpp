@@ -1,10 +1,12 @@
 // The run health indicators (docs/equations.md §10) against hand-computed values: the density
 // noise (10.1) of three particles, of a lattice zig-zag and of a long wave (its Taylor
 // expansion), zero for a linear density on scattered points; bonds and their stretch (10.2) and
-// the smallest pair distance (10.3) of a small square lattice.
+// the smallest pair distance (10.3) of a small square lattice; the same bits on any thread count.
 #include <gtest/gtest.h>
+#include <omp.h>
 
 #include <cmath>
+#include <cstring>
 #include <random>
 #include <vector>
 
@@ -100,6 +102,39 @@ TEST(DensityNoise, LinearDensityOnScatteredPointsHasNone) {
   const DensityNoise n = densityNoise<2>(x, rho, box, nl, 1.5);
   EXPECT_GT(n.counted, 290u);
   EXPECT_LT(n.rms, 1e-13);
+}
+
+// The noise and the smallest distance are computed over threads; the noise's squares are summed
+// in particle order and a minimum is exact, so every thread count gives the one-thread bits.
+TEST(DensityNoise, SameBitsOnAnyThreadCount) {
+  std::mt19937_64 rng(17);
+  std::uniform_real_distribution<double> u(0.0, 6.0), noise(-0.01, 0.01);
+  std::vector<Vec<3>> x;
+  std::vector<double> rho;
+  for (int i = 0; i < 2000; ++i) {
+    x.push_back(Vec<3>(u(rng), u(rng), u(rng)));
+    rho.push_back(1 + 0.1 * x.back()[0] + noise(rng));
+  }
+  Box<3> box;
+  box.length = Vec<3>(6, 6, 6);
+  box.periodic = {true, true, false};
+  NeighborList<3> nl;
+  nl.build(x, box, 1.2);
+  const int threadsBefore = omp_get_max_threads();
+  omp_set_num_threads(1);
+  const DensityNoise one = densityNoise<3>(x, rho, box, nl, 1.2);
+  const double closestOne = minPairDistance<3>(x, box, nl);
+  EXPECT_GT(one.counted, 1900u);
+  EXPECT_GT(one.rms, 1e-3);
+  for (int threads : {2, 3, 7}) {
+    omp_set_num_threads(threads);
+    const DensityNoise many = densityNoise<3>(x, rho, box, nl, 1.2);
+    EXPECT_EQ(std::memcmp(&many.rms, &one.rms, sizeof one.rms), 0) << threads << " threads";
+    EXPECT_EQ(many.counted, one.counted);
+    const double closest = minPairDistance<3>(x, box, nl);
+    EXPECT_EQ(std::memcmp(&closest, &closestOne, sizeof closest), 0) << threads << " threads";
+  }
+  omp_set_num_threads(threadsBefore);
 }
 
 // A 3 x 3 square lattice of spacing 1 (index i = 3 row + column).
