@@ -41,7 +41,7 @@ void densityRowOf(const DensityRowArrays& a, std::size_t i, const std::uint32_t*
   // The kept entries of a chunk, with a vector's room past them (CompressStore writes whole vectors).
   alignas(64) std::int64_t keptK[kChunk + kMax], keptJ[kChunk + kMax];
   alignas(64) double keptX[D][kChunk + kMax], keptR2[kChunk + kMax];
-  alignas(64) double w[kMax], r2s[kMax], rhoTerm[kMax], gradTerm[D][kMax] = {}, lTerm[D * D][kMax] = {};
+  alignas(64) double w[kMax], rhoTerm[kMax], gradTerm[D][kMax] = {}, lTerm[D * D][kMax] = {};
   // The sums in locals (in the caller's struct they would go through memory at every add).
   double rho = sums.rho, gradRho[D], sumL[D * D];
   for (int k = 0; k < D; ++k) gradRho[k] = sums.gradRho[k];
@@ -75,26 +75,26 @@ void densityRowOf(const DensityRowArrays& a, std::size_t i, const std::uint32_t*
       const V arg = hn::Mul(hn::Neg(r2), scale);
       V W = hn::IfThenElseZero(valid, hn::Mul(w0, portableExpLanes(d, arg)));
       if (!hn::AllFalse(d, hn::And(valid, hn::Lt(arg, lowest)))) {  // beyond the lanes' exp range
-        for (std::size_t q = 0; q < N; ++q) r2s[q] = q < m ? keptR2[at + q] : 0.0;
-        for (std::size_t q = 0; q < N; ++q) w[q] = q < m ? a.norm * portableExp(-r2s[q] * a.invH2) : 0.0;
+        for (std::size_t q = 0; q < N; ++q) w[q] = q < m ? a.norm * portableExp(-keptR2[at + q] * a.invH2) : 0.0;
         W = hn::Load(d, w);
       }
       hn::Store(W, d, w);
       for (std::size_t q = 0; q < m; ++q) kernelValues[keptK[at + q]] = w[q];
       if (!wanted.sums) continue;
-      const V mw = hn::IfThenElseZero(valid, hn::Mul(hn::GatherIndex(d, a.m, j), W));
+      // Lanes from m on hold the padding (particle i, W = 0) and are never summed: no masks below.
+      const V mw = hn::Mul(hn::GatherIndex(d, a.m, j), W);
       hn::Store(mw, d, rhoTerm);
       if (wanted.gradient || wanted.velocityGradient) {
         const V g = hn::Mul(factor, mw);  // (-2/h^2) mw, as (-2.0 * invH2 * mw)
         V gx[D];
-        for (int k = 0; k < D; ++k) gx[k] = hn::IfThenElseZero(valid, hn::Mul(g, hn::LoadU(d, keptX[k] + at)));
+        for (int k = 0; k < D; ++k) gx[k] = hn::Mul(g, hn::LoadU(d, keptX[k] + at));
         if (wanted.gradient)
           for (int k = 0; k < D; ++k) hn::Store(gx[k], d, gradTerm[k]);
         if (wanted.velocityGradient) {
           const auto oj = row.offsets(j);
           for (int r = 0; r < D; ++r) {
             const V dv = hn::Sub(hn::GatherIndex(d, a.v + r, oj), vi[r]);  // v_j - v_i
-            for (int c = 0; c < D; ++c) hn::Store(hn::IfThenElseZero(valid, hn::Mul(dv, gx[c])), d, lTerm[r * D + c]);
+            for (int c = 0; c < D; ++c) hn::Store(hn::Mul(dv, gx[c]), d, lTerm[r * D + c]);
           }
         }
       }
