@@ -108,7 +108,10 @@ class ClientAgainstLiveServer(unittest.TestCase):
 
         final = self.client.watch(job.id, callback=on_event)
         self.assertEqual(job_state_name(final.state), "SUCCEEDED", final.message)
-        self.assertEqual(kinds[0], "job")  # the current state first
+        # The current state first; a job that had already ended when the watch attached gives
+        # its newest progress, then the final state, and nothing else (docs/service.md, WatchJob).
+        if kinds[0] != "job":
+            self.assertEqual(kinds, ["progress", "job"])
         self.assertIn("progress", kinds)
         # The run's health comes with the progress: a small breathing disc stays intact.
         self.assertTrue(health)
