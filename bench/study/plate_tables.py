@@ -24,10 +24,7 @@ def table(rows, scene, kappa):
     if not sel:
         return ""
     ns = sorted({int(r["resolution"]) for r in sel})
-    methods = []
-    for r in sel:
-        if r["method"] not in methods:
-            methods.append(r["method"])
+    methods = list(dict.fromkeys(r["method"] for r in sel))  # in the preset's order
     top = ns[-1]
     out = [f"| method (κ = {kappa:g}) | " + " | ".join(f"n = {n}" for n in ns) +
            f" | CPU s (n = {top}) | max bond stretch (n = {top}) |",
